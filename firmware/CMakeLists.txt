@@ -1,0 +1,4 @@
+# The vessel application usv-fw (fixed-rate loop behind the HAL): issue 5.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/CMakeLists.txt)
+  add_subdirectory(src)
+endif()
