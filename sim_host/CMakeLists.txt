@@ -1,4 +1,17 @@
-# placeholder, filled below
+# The host simulator: plant integration, scenarios, disturbances, metrics, result files, usv-sim.
+add_library(usv_sim STATIC
+  scenario.cpp disturbance.cpp metrics.cpp simulation.cpp formation_method.cpp pid_method.cpp
+  article_reference.cpp result_files.cpp plotting.cpp pid_tuning.cpp cli.cpp)
+target_include_directories(usv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(usv_sim PUBLIC usv_control PRIVATE usv_warnings)
+target_compile_definitions(usv_sim PRIVATE USV_SOURCE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_results.py")
+
+add_executable(usv-sim usv_sim_main.cpp)
+target_link_libraries(usv-sim PRIVATE usv_sim usv_warnings)
+
+# The plot script beside the binaries: build/<preset>/share/usv-formation/plot_results.py.
+configure_file(plot_results.py ${CMAKE_BINARY_DIR}/share/usv-formation/plot_results.py COPYONLY)
+
 foreach(part qp_tool)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

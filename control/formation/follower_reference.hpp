@@ -1,0 +1,55 @@
+#pragma once
+#include <Eigen/Core>
+
+#include "formation/formation_geometry.hpp"
+#include "formation/tracking_differentiator.hpp"
+#include "model/vessel_types.hpp"
+
+namespace usv {
+
+/// What a follower knows of the leader at one control step.
+struct LeaderObservation {
+  State state = State::Zero();       ///< leader state chi_l (measured or assumed)
+  State state_rate = State::Zero();  ///< chi_l' = f(chi_l, tau_l, d_hat_l), for the acceleration
+  double distance_to_desired_m = 0.0;  ///< |Y_l - Y_ld|, drives the switching rule (Eq. 9)
+};
+
+/// Settings of a follower's reference.
+struct FollowerReferenceSettings {
+  Eigen::Vector2d offset_body_m = Eigen::Vector2d::Zero();  ///< L_j in the leader's body frame
+  double td_speed_factor_radps = 1.0;                        ///< alpha of the tracking differentiator
+  double td_trigger_m = 0.1;                                 ///< beta of Eq. 9
+  double step_s = 0.1;                                       ///< control period h
+  /// Time constant of the two cascaded first-order low-pass filters on the slot acceleration
+  /// (0: none). The leader's measured acceleration jumps with every input increment; without a
+  /// filter those jumps reach the follower's course rate and yaw feed-forward.
+  double acceleration_filter_s = 0.0;
+};
+
+/// A follower's slot Y_jd = Y_l + R(psi) L_j, with psi the leader's heading smoothed by the
+/// tracking differentiator while the leader is outside the beta band and the raw heading inside.
+class FollowerReference {
+ public:
+  explicit FollowerReference(const FollowerReferenceSettings& settings);
+
+  /// Starts the differentiator at the leader's heading with zero rate.
+  void reset(double leader_heading_rad);
+
+  /// The slot kinematics at this step; advances the differentiator by one step.
+  PathKinematics step(const LeaderObservation& leader);
+
+  /// Whether the last step used the smoothed heading.
+  bool used_smoothed_heading() const { return used_smoothed_; }
+
+  const FollowerReferenceSettings& settings() const { return settings_; }
+
+ private:
+  FollowerReferenceSettings settings_;
+  TrackingDifferentiator differentiator_;
+  bool used_smoothed_ = false;
+  bool filter_started_ = false;
+  Eigen::Vector2d acc_stage1_mps2_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d acc_stage2_mps2_ = Eigen::Vector2d::Zero();
+};
+
+}  // namespace usv

@@ -1,0 +1,638 @@
+#pragma once
+/// Dense dual active-set QP solver (Goldfarb-Idnani family, in the form of DAQP).
+///
+/// One `QpSolver<N, M>` object is the whole workspace: factors, Gram matrix, working set
+/// and results live in fixed-size member arrays; `solve` never allocates, never throws and
+/// every loop has a compile-time or settings-given bound. See docs/qp.md for the method.
+///
+/// Method in brief. With H = L L' and the constraint normals stacked as Abar = [I; A]
+/// ((N + M) x N), the solver forms the Gram matrix G = Abar H^-1 Abar' ((N + M) x (N + M))
+/// once per solve and then works entirely in constraint space: for a working set W with
+/// orientations s (+1 upper, -1 lower) it keeps G_WW = L_W D_W L_W' (unit lower L_W,
+/// diagonal D_W) and updates that factor in O(|W|^2) per added or removed constraint.
+/// Rows of A that are cumulative sums (row = earlier row + unit vector, as in the condensed
+/// MPC) are detected once per distinct A and give G in O((N + M)^2) instead of O(M N^2).
+#include "qp/qp_types.hpp"
+
+#include <cmath>
+#include <cstddef>
+
+namespace usv::qp {
+
+namespace detail {
+
+/// Sum a[i] b[i] for i < n, with four independent partial sums (no reassociation flags needed).
+inline double dot(const double* __restrict a, const double* __restrict b, int n) {
+  double s0 = 0.0;
+  double s1 = 0.0;
+  double s2 = 0.0;
+  double s3 = 0.0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+/// y[i] += alpha x[i] for i < n.
+inline void axpy(double* __restrict y, double alpha, const double* __restrict x, int n) {
+  for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
+}
+
+}  // namespace detail
+
+/// The QP workspace and solver for N variables and M general rows (see qp_types.hpp).
+/// Size: about 8 ((N + M)^2 + 3 N^2 + M N) bytes; keep it static or as a long-lived member.
+/// Not thread-safe: one object per concurrent solve.
+template <int N, int M>
+class QpSolver {
+ public:
+  static constexpr int kVars = N;             ///< variables
+  static constexpr int kRows = M;             ///< general rows
+  static constexpr int kConstraints = N + M;  ///< bounds + rows
+  static constexpr int kMaxActive = N;        ///< at most N linearly independent constraints
+  static constexpr int kIterationHardCap = 100000;  ///< upper clamp of QpSettings::max_iterations
+
+  using Problem = QpProblem<N, M>;        ///< problem data type
+  using WorkingSet = QpWorkingSet<N, M>;  ///< working-set type
+  using VectorN = Eigen::Matrix<double, N, 1>;  ///< N-vector
+  using VectorM = Eigen::Matrix<double, M, 1>;  ///< M-vector
+
+  /// Cold solve (empty initial working set). Returns the status, also kept in status().
+  /// Cost: O(N^3) setup (Cholesky, H^-1), O((N + M)^2) Gram matrix for structured rows
+  /// (O(M N^2 + (N + M) M_dense N) for dense rows), then O((N + M) |W| + |W|^2) per iteration.
+  QpStatus solve(const Problem& qp, const QpSettings& settings = QpSettings{}) {
+    warm_.clear();
+    return solve_impl(qp, settings, false);
+  }
+
+  /// Warm solve: starts from `warm` (typically working_set() of the previous solve).
+  /// Entries that are inconsistent with `qp` (an infinite active bound, `equality` on a
+  /// constraint whose bounds differ) or linearly dependent on earlier entries are dropped.
+  /// The result does not depend on `warm` beyond ties; only the iteration count does.
+  QpStatus solve(const Problem& qp, const WorkingSet& warm, const QpSettings& settings = QpSettings{}) {
+    warm_ = warm;
+    return solve_impl(qp, settings, true);
+  }
+
+  /// Status of the last solve.
+  QpStatus status() const { return status_; }
+  /// Primal solution of the last solve (N). optimal: the minimizer. iteration_limit or
+  /// infeasible: the last iterate, H^-1-projection of the unconstrained minimizer onto the
+  /// final working set (dual feasible, possibly primal infeasible). not_convex/invalid: zero.
+  const VectorN& x() const { return x_; }
+  /// Multipliers of the bounds (N): > 0 at an active upper bound, < 0 at an active lower
+  /// bound, 0 when inactive, so that H x + g + lambda_bounds + A' lambda_rows = 0 at optimum.
+  const VectorN& bound_multipliers() const { return lambda_bounds_; }
+  /// Multipliers of the rows (M), same sign convention as bound_multipliers().
+  const VectorM& row_multipliers() const { return lambda_rows_; }
+  /// Final working set (pass it to the next warm solve). Cleared on not_convex / invalid.
+  const WorkingSet& working_set() const { return result_set_; }
+  /// Working-set changes (additions + removals) made by the last solve.
+  int iterations() const { return iterations_; }
+  /// 1/2 x'Hx + g'x at x(); NaN on not_convex / invalid.
+  double objective() const { return objective_; }
+  /// True when the last iteration_limit status came from the cycle guard, not the cap.
+  bool cycle_detected() const { return cycle_detected_; }
+  /// Number of rows of the last A recognised as cumulative-sum chains (0..M).
+  int structured_rows() const { return structured_rows_; }
+
+ private:
+  static constexpr int C = N + M;
+  static constexpr std::size_t kN = static_cast<std::size_t>(N);
+  static constexpr std::size_t kM = static_cast<std::size_t>(M);
+  static constexpr std::size_t kC = static_cast<std::size_t>(C);
+
+  static std::size_t at(int i) { return static_cast<std::size_t>(i); }
+  double& gram(int i, int j) { return gram_[at(i) * kC + at(j)]; }
+  double* gram_row(int i) { return &gram_[at(i) * kC]; }
+  double* chol_row(int i) { return &chol_[at(i) * kN]; }
+  double* ldl_row(int q) { return &ldl_l_[at(q) * kN]; }
+
+  QpStatus solve_impl(const Problem& qp, const QpSettings& settings, bool warm) {
+    iterations_ = 0;
+    cycle_detected_ = false;
+    k_ = 0;
+    pos_.fill(-1);
+    if (!validate(qp)) return fail(QpStatus::invalid);
+    if (!factor(qp, settings)) return fail(QpStatus::not_convex);
+    update_structure(qp);
+    build_gram();
+    unconstrained(qp);
+    if (warm) load_working_set(settings);
+    iterate(settings);
+    finish(qp);
+    return status_;
+  }
+
+  QpStatus fail(QpStatus status) {
+    status_ = status;
+    x_.setZero();
+    lambda_bounds_.setZero();
+    lambda_rows_.setZero();
+    result_set_.clear();
+    objective_ = __builtin_nan("");
+    return status_;
+  }
+
+  /// Finite H, g, A; no NaN bound; lower <= upper; no bound at the wrong infinity.
+  bool validate(const Problem& qp) {
+    // x * 0 is NaN exactly when x is infinite or NaN.
+    double probe = 0.0;
+    for (int j = 0; j < N; ++j) {
+      for (int i = 0; i < N; ++i) probe += qp.H(i, j) * 0.0;
+      probe += qp.g(j) * 0.0;
+    }
+    for (int j = 0; j < N; ++j) {
+      for (int r = 0; r < M; ++r) probe += qp.A(r, j) * 0.0;
+    }
+    if (!(probe == 0.0)) return false;
+    for (int i = 0; i < N; ++i) {
+      const double lo = qp.lb(i);
+      const double hi = qp.ub(i);
+      if (!(lo <= hi) || lo == Problem::kInf() || hi == -Problem::kInf()) return false;
+      lo_[at(i)] = lo;
+      hi_[at(i)] = hi;
+    }
+    for (int r = 0; r < M; ++r) {
+      const double lo = qp.lbA(r);
+      const double hi = qp.ubA(r);
+      if (!(lo <= hi) || lo == Problem::kInf() || hi == -Problem::kInf()) return false;
+      lo_[at(N + r)] = lo;
+      hi_[at(N + r)] = hi;
+    }
+    return true;
+  }
+
+  /// Cholesky H = L L' (row-major lower chol_), then H^-1 into the top-left N x N block of
+  /// the Gram matrix. Returns false when a pivot is below convexity_tol * max diag(H).
+  bool factor(const Problem& qp, const QpSettings& settings) {
+    double max_diag = 0.0;
+    for (int i = 0; i < N; ++i) max_diag = qp.H(i, i) > max_diag ? qp.H(i, i) : max_diag;
+    const double pivot_floor = settings.convexity_tol * max_diag;
+    if (!(max_diag > 0.0)) return false;
+    for (int j = 0; j < N; ++j) {
+      double* lj = chol_row(j);
+      const double pivot = qp.H(j, j) - detail::dot(lj, lj, j);
+      if (!(pivot > pivot_floor)) return false;
+      const double ljj = std::sqrt(pivot);
+      lj[j] = ljj;
+      inv_diag_[at(j)] = 1.0 / ljj;
+      for (int i = j + 1; i < N; ++i) {
+        double* li = chol_row(i);
+        li[j] = (qp.H(i, j) - detail::dot(li, lj, j)) * inv_diag_[at(j)];
+      }
+    }
+    // U = L^-T (row-major upper): row i of U is column i of L^-1.
+    for (int i = 0; i < N; ++i) {
+      double* y = &inv_[at(i) * kN];
+      for (int k = 0; k < i; ++k) y[k] = 0.0;
+      y[i] = inv_diag_[at(i)];
+      for (int k = i + 1; k < N; ++k) y[k] = -detail::dot(chol_row(k) + i, y + i, k - i) * inv_diag_[at(k)];
+    }
+    // H^-1 (i, j) = sum_{k >= max(i, j)} U(i, k) U(j, k).
+    for (int i = 0; i < N; ++i) {
+      const double* ui = &inv_[at(i) * kN];
+      for (int j = i; j < N; ++j) {
+        const double* uj = &inv_[at(j) * kN];
+        const double s = detail::dot(ui + j, uj + j, N - j);
+        gram(i, j) = s;
+        gram(j, i) = s;
+      }
+    }
+    return true;
+  }
+
+  /// Detects cumulative-sum rows (row r = row parent + e_unit with 0/1 entries, or a single
+  /// unit entry) when A differs from the cached copy. O(M N) when A is unchanged.
+  void update_structure(const Problem& qp) {
+    if constexpr (M > 0) {
+      bool same = structure_valid_;
+      for (int r = 0; r < M && same; ++r) {
+        const double* cached = &a_rows_[at(r) * kN];
+        for (int j = 0; j < N; ++j) same = same && (cached[j] == qp.A(r, j));
+      }
+      if (same) return;
+      for (int r = 0; r < M; ++r) {
+        for (int j = 0; j < N; ++j) a_rows_[at(r) * kN + at(j)] = qp.A(r, j);
+      }
+      structured_rows_ = 0;
+      for (int r = 0; r < M; ++r) {
+        const double* row = &a_rows_[at(r) * kN];
+        row_parent_[at(r)] = -1;
+        row_unit_[at(r)] = -1;
+        bool binary = true;
+        int nnz = 0;
+        int last = -1;
+        for (int j = 0; j < N; ++j) {
+          binary = binary && (row[j] == 0.0 || row[j] == 1.0);
+          if (row[j] != 0.0) {
+            ++nnz;
+            last = j;
+          }
+        }
+        if (!binary || nnz == 0) continue;  // dense (or zero) row
+        if (nnz == 1) {
+          row_unit_[at(r)] = last;
+          ++structured_rows_;
+          continue;
+        }
+        for (int s = r - 1; s >= 0; --s) {
+          if (row_unit_[at(s)] < 0) continue;
+          const double* other = &a_rows_[at(s) * kN];
+          bool match = other[last] == 0.0;
+          for (int j = 0; j < N && match; ++j) match = (j == last) || (other[j] == row[j]);
+          if (match) {
+            row_parent_[at(r)] = s;
+            row_unit_[at(r)] = last;
+            ++structured_rows_;
+            break;
+          }
+        }
+      }
+      structure_valid_ = true;
+    }
+  }
+
+  /// Fills G = Abar H^-1 Abar' (all (N + M)^2 entries); the top-left block is already H^-1.
+  void build_gram() {
+    if constexpr (M > 0) {
+      // Row constraints against bounds: G(N + r, 0:N) = a_r' H^-1.
+      for (int r = 0; r < M; ++r) {
+        double* dst = gram_row(N + r);
+        const int unit = row_unit_[at(r)];
+        if (unit >= 0) {
+          const int parent = row_parent_[at(r)];
+          const double* hu = gram_row(unit);
+          if (parent >= 0) {
+            const double* hp = gram_row(N + parent);
+            for (int j = 0; j < N; ++j) dst[j] = hp[j] + hu[j];
+          } else {
+            for (int j = 0; j < N; ++j) dst[j] = hu[j];
+          }
+        } else {
+          const double* a = &a_rows_[at(r) * kN];
+          for (int j = 0; j < N; ++j) dst[j] = 0.0;
+          for (int c = 0; c < N; ++c) {
+            if (a[c] != 0.0) detail::axpy(dst, a[c], gram_row(c), N);
+          }
+        }
+      }
+      // Every constraint against the rows: G(i, N + s) = G(i, 0:N) a_s.
+      for (int i = 0; i < C; ++i) {
+        double* gi = gram_row(i);
+        for (int s = 0; s < M; ++s) {
+          const int unit = row_unit_[at(s)];
+          if (unit >= 0) {
+            const int parent = row_parent_[at(s)];
+            gi[N + s] = (parent >= 0 ? gi[N + parent] : 0.0) + gi[unit];
+          } else {
+            gi[N + s] = detail::dot(gi, &a_rows_[at(s) * kN], N);
+          }
+        }
+      }
+    }
+  }
+
+  /// x_unc = -H^-1 g and the constraint values Abar x_unc.
+  void unconstrained(const Problem& qp) {
+    for (int i = 0; i < N; ++i) g_[at(i)] = qp.g(i);
+    for (int i = 0; i < N; ++i) {
+      const double v = -detail::dot(gram_row(i), g_.data(), N);
+      x_unc_[at(i)] = v;
+      v_unc_[at(i)] = v;
+    }
+    for (int r = 0; r < M; ++r) {
+      const int unit = row_unit_[at(r)];
+      if (unit >= 0) {
+        const int parent = row_parent_[at(r)];
+        v_unc_[at(N + r)] = (parent >= 0 ? v_unc_[at(N + parent)] : 0.0) + x_unc_[at(unit)];
+      } else {
+        v_unc_[at(N + r)] = detail::dot(&a_rows_[at(r) * kN], x_unc_.data(), N);
+      }
+    }
+  }
+
+  /// Candidate row of the L D L' factor for constraint p with orientation sign (+1 / -1):
+  /// writes l into ldl_row(k_) and returns the new pivot G_pp - l' D l (O(k^2)).
+  double ldl_candidate(int p, double sign) {
+    double* y = ldl_row(k_);
+    const double* gp = gram_row(p);
+    for (int q = 0; q < k_; ++q) y[q] = sign * w_sign_[at(q)] * gp[w_idx_[at(q)]];
+    double pivot = gp[p];
+    for (int q = 0; q < k_; ++q) {
+      const double yq = y[q] - detail::dot(ldl_row(q), y, q);
+      y[q] = yq;
+    }
+    for (int q = 0; q < k_; ++q) {
+      const double lq = y[q] / ldl_d_[at(q)];
+      pivot -= lq * y[q];
+      y[q] = lq;
+    }
+    return pivot;
+  }
+
+  /// Appends the candidate row written by ldl_candidate as working-set entry k_.
+  void ldl_commit(int p, double sign, double pivot, bool free_multiplier, double lambda) {
+    w_idx_[at(k_)] = p;
+    w_sign_[at(k_)] = sign;
+    w_free_[at(k_)] = free_multiplier;
+    ldl_d_[at(k_)] = pivot;
+    lambda_[at(k_)] = lambda;
+    pos_[at(p)] = k_;
+    ++k_;
+  }
+
+  /// Removes working-set entry q; rank-one update of the trailing factor (O(k^2)).
+  void ldl_remove(int q) {
+    const int tail = k_ - 1 - q;
+    for (int i = 0; i < tail; ++i) tmp_[at(i)] = ldl_row(q + 1 + i)[q];
+    double alpha = ldl_d_[at(q)];
+    pos_[at(w_idx_[at(q)])] = -1;
+    for (int i = q + 1; i < k_; ++i) {
+      double* src = ldl_row(i);
+      double* dst = ldl_row(i - 1);
+      for (int j = 0; j < q; ++j) dst[j] = src[j];
+      for (int j = q + 1; j < i; ++j) dst[j - 1] = src[j];
+      ldl_d_[at(i - 1)] = ldl_d_[at(i)];
+      w_idx_[at(i - 1)] = w_idx_[at(i)];
+      w_sign_[at(i - 1)] = w_sign_[at(i)];
+      w_free_[at(i - 1)] = w_free_[at(i)];
+      lambda_[at(i - 1)] = lambda_[at(i)];
+      pos_[at(w_idx_[at(i - 1)])] = i - 1;
+    }
+    --k_;
+    // L22 D2 L22' + alpha w w' (Gill, Golub, Murray & Saunders 1974, method C1).
+    for (int j = 0; j < tail; ++j) {
+      const int jj = q + j;
+      const double p = tmp_[at(j)];
+      const double d_old = ldl_d_[at(jj)];
+      const double d_new = d_old + alpha * p * p;
+      const double beta = p * alpha / d_new;
+      alpha = d_old * alpha / d_new;
+      ldl_d_[at(jj)] = d_new;
+      for (int i = j + 1; i < tail; ++i) {
+        double& lij = ldl_row(q + i)[jj];
+        tmp_[at(i)] -= p * lij;
+        lij += beta * tmp_[at(i)];
+      }
+    }
+  }
+
+  /// In place: b <- L^-T b over the first k_ entries (unit upper solve).
+  void ldl_back(double* b) {
+    for (int q = k_ - 1; q > 0; --q) detail::axpy(b, -b[q], ldl_row(q), q);
+  }
+
+  /// In place: b <- (L D L')^-1 b over the first k_ entries.
+  void ldl_solve(double* b) {
+    for (int q = 1; q < k_; ++q) b[q] -= detail::dot(ldl_row(q), b, q);
+    for (int q = 0; q < k_; ++q) b[q] /= ldl_d_[at(q)];
+    ldl_back(b);
+  }
+
+  /// Oriented unconstrained slack of working-set entry q: s_q (Abar x_unc - bound)_q.
+  double oriented_slack(int q) const {
+    const int i = w_idx_[at(q)];
+    const double s = w_sign_[at(q)];
+    return s * (v_unc_[at(i)] - (s > 0.0 ? hi_[at(i)] : lo_[at(i)]));
+  }
+
+  /// Adds the warm-start constraints in index order, dropping inconsistent or dependent ones.
+  void load_working_set(const QpSettings& settings) {
+    for (int i = 0; i < C && k_ < kMaxActive; ++i) {
+      const QpActive side = warm_.side[at(i)];
+      if (side == QpActive::inactive) continue;
+      const bool equal = lo_[at(i)] == hi_[at(i)];
+      double sign = 1.0;
+      if (side == QpActive::lower) {
+        if (lo_[at(i)] == -Problem::kInf()) continue;
+        sign = -1.0;
+      } else if (side == QpActive::upper) {
+        if (hi_[at(i)] == Problem::kInf()) continue;
+      } else if (!equal) {
+        continue;
+      }
+      const double pivot = ldl_candidate(i, sign);
+      if (pivot > settings.pivot_tol * gram(i, i)) ldl_commit(i, sign, pivot, equal, 0.0);
+    }
+  }
+
+  /// Constraint values v = Abar x(lambda) for all constraints, O((N + M) k).
+  void constraint_values() {
+    for (int i = 0; i < C; ++i) v_[at(i)] = v_unc_[at(i)];
+    for (int q = 0; q < k_; ++q) {
+      const double coef = -w_sign_[at(q)] * lambda_[at(q)];
+      if (coef != 0.0) detail::axpy(v_.data(), coef, gram_row(w_idx_[at(q)]), C);
+    }
+  }
+
+  /// The DAQP-form dual active-set loop. Every pass either stops or changes the working set.
+  void iterate(const QpSettings& settings) {
+    const int cap = cap_of(settings);
+    status_ = QpStatus::iteration_limit;
+    double last_dual = -Problem::kInf();
+    int stalls = 0;
+    // Bound: each pass below increments iterations_ or returns; iterations_ <= cap.
+    for (int pass = 0; pass <= cap + 1; ++pass) {
+      // 1. Equality-constrained dual optimum lambda* on W: G_WW lambda* = d_W.
+      for (int q = 0; q < k_; ++q) star_[at(q)] = oriented_slack(q);
+      ldl_solve(star_.data());
+      // 2. Blocking: the first inequality multiplier to reach zero on the way to lambda*.
+      double t = 1.0;
+      int block = -1;
+      for (int q = 0; q < k_; ++q) {
+        if (w_free_[at(q)] || !(star_[at(q)] < -settings.dual_tol)) continue;
+        const double lam = lambda_[at(q)] > 0.0 ? lambda_[at(q)] : 0.0;
+        const double tq = lam / (lam - star_[at(q)]);
+        if (tq < t) {
+          t = tq;
+          block = q;
+        }
+      }
+      if (block >= 0) {
+        if (iterations_ >= cap) return;
+        for (int q = 0; q < k_; ++q) lambda_[at(q)] += t * (star_[at(q)] - lambda_[at(q)]);
+        ldl_remove(block);
+        ++iterations_;
+        continue;
+      }
+      for (int q = 0; q < k_; ++q) lambda_[at(q)] = star_[at(q)];
+      // 3. Most violated constraint outside W.
+      constraint_values();
+      int p = -1;
+      double worst = settings.primal_tol;
+      double sign = 1.0;
+      for (int i = 0; i < C; ++i) {
+        if (pos_[at(i)] >= 0) continue;
+        const double above = v_[at(i)] - hi_[at(i)];
+        const double below = lo_[at(i)] - v_[at(i)];
+        if (above > worst) {
+          worst = above;
+          p = i;
+          sign = 1.0;
+        }
+        if (below > worst) {
+          worst = below;
+          p = i;
+          sign = -1.0;
+        }
+      }
+      if (p < 0) {
+        status_ = QpStatus::optimal;
+        return;
+      }
+      // Cycle guard: the dual objective 1/2 d_W' lambda* must rise between additions.
+      double dual = 0.0;
+      for (int q = 0; q < k_; ++q) dual += oriented_slack(q) * lambda_[at(q)];
+      dual *= 0.5;
+      const double scale = dual < 0.0 ? -dual : dual;
+      if (dual <= last_dual + 1e-15 * (scale > 1.0 ? scale : 1.0)) {
+        if (++stalls > settings.cycle_guard) {
+          cycle_detected_ = true;
+          return;
+        }
+      } else {
+        stalls = 0;
+      }
+      last_dual = dual > last_dual ? dual : last_dual;
+      if (iterations_ >= cap) return;
+      if (!add_constraint(p, sign, settings)) return;
+    }
+  }
+
+  /// Adds violated constraint p (orientation sign). When p depends linearly on W, moves the
+  /// multipliers along the dual ray and drops the blocking entry first (repeatedly).
+  /// Returns false when the solve must stop (infeasible, or the cap was reached).
+  bool add_constraint(int p, double sign, const QpSettings& settings) {
+    const bool equal = lo_[at(p)] == hi_[at(p)];
+    double lambda_p = 0.0;
+    const double gpp = gram(p, p);
+    // Bound: each round removes one entry of W (k_ <= N), so N + 1 rounds suffice.
+    for (int round = 0; round <= kMaxActive + 1; ++round) {
+      const double pivot = ldl_candidate(p, sign);
+      if (k_ < kMaxActive && pivot > settings.pivot_tol * gpp) {
+        ldl_commit(p, sign, pivot, equal, lambda_p);
+        ++iterations_;
+        return true;
+      }
+      // Dependent: ray d_lambda = (-G_WW^-1 G_Wp, +1) leaves x unchanged and raises the dual.
+      double* r = ray_.data();
+      const double* l = ldl_row(k_);
+      for (int q = 0; q < k_; ++q) r[q] = l[q];
+      ldl_back(r);
+      double rmax = 1.0;
+      for (int q = 0; q < k_; ++q) rmax = std::fabs(r[q]) > rmax ? std::fabs(r[q]) : rmax;
+      double t = Problem::kInf();
+      int block = -1;
+      for (int q = 0; q < k_; ++q) {
+        // d_lambda_q = -r_q; blocks when negative, i.e. r_q > 0.
+        if (w_free_[at(q)] || !(r[q] > 1e-12 * rmax)) continue;
+        const double lam = lambda_[at(q)] > 0.0 ? lambda_[at(q)] : 0.0;
+        const double tq = lam / r[q];
+        if (tq < t) {
+          t = tq;
+          block = q;
+        }
+      }
+      if (block < 0) {
+        status_ = QpStatus::infeasible;
+        return false;
+      }
+      if (iterations_ >= cap_of(settings)) return false;
+      for (int q = 0; q < k_; ++q) lambda_[at(q)] -= t * r[q];
+      lambda_p += t;
+      ldl_remove(block);
+      ++iterations_;
+      if (iterations_ >= cap_of(settings)) return false;
+    }
+    return false;
+  }
+
+  static int cap_of(const QpSettings& settings) {
+    return settings.max_iterations < 0 ? 0
+           : (settings.max_iterations > kIterationHardCap ? kIterationHardCap : settings.max_iterations);
+  }
+
+  /// x = -H^-1 (g + Abar_W' lambda_W) by two triangular solves; multipliers, working set, objective.
+  void finish(const Problem& qp) {
+    lambda_bounds_.setZero();
+    lambda_rows_.setZero();
+    result_set_.clear();
+    for (int i = 0; i < N; ++i) rhs_[at(i)] = g_[at(i)];
+    for (int q = 0; q < k_; ++q) {
+      const int i = w_idx_[at(q)];
+      const double lam = w_sign_[at(q)] * lambda_[at(q)];
+      if (i < N) {
+        rhs_[at(i)] += lam;
+        lambda_bounds_(i) = lam;
+      } else {
+        detail::axpy(rhs_.data(), lam, &a_rows_[at(i - N) * kN], N);
+        lambda_rows_(i - N) = lam;
+      }
+      result_set_.side[at(i)] =
+          w_free_[at(q)] ? QpActive::equality : (w_sign_[at(q)] > 0.0 ? QpActive::upper : QpActive::lower);
+    }
+    // L y = -rhs, then L' x = y.
+    for (int i = 0; i < N; ++i) {
+      rhs_[at(i)] = (-rhs_[at(i)] - detail::dot(chol_row(i), rhs_.data(), i)) * inv_diag_[at(i)];
+    }
+    for (int i = N - 1; i >= 0; --i) {
+      const double xi = rhs_[at(i)] * inv_diag_[at(i)];
+      rhs_[at(i)] = xi;
+      const double* li = chol_row(i);
+      for (int j = 0; j < i; ++j) rhs_[at(j)] -= li[j] * xi;
+    }
+    for (int i = 0; i < N; ++i) x_(i) = rhs_[at(i)];
+    objective_ = 0.5 * x_.dot(qp.H * x_) + qp.g.dot(x_);
+  }
+
+  // ---- factors of H (per solve) ----
+  std::array<double, kN * kN> chol_{};  ///< Cholesky factor L of H, N x N row-major lower
+  std::array<double, kN * kN> inv_{};   ///< L^-T, N x N row-major upper
+  std::array<double, kN> inv_diag_{};   ///< 1 / L(i, i), N
+  std::array<double, kN> g_{};          ///< copy of g, N
+  std::array<double, kN> x_unc_{};      ///< unconstrained minimizer -H^-1 g, N
+  std::array<double, kN> rhs_{};        ///< scratch for the final solve, N
+  // ---- constraints (per solve) ----
+  std::array<double, kC * kC> gram_{};  ///< G = Abar H^-1 Abar', (N + M) x (N + M) row-major, symmetric
+  std::array<double, kC> lo_{};         ///< lower bounds [lb; lbA], N + M
+  std::array<double, kC> hi_{};         ///< upper bounds [ub; ubA], N + M
+  std::array<double, kC> v_unc_{};      ///< Abar x_unc, N + M
+  std::array<double, kC> v_{};          ///< Abar x(lambda), N + M
+  // ---- row structure (cached across solves while A is unchanged) ----
+  std::array<double, kM * kN> a_rows_{};  ///< copy of A, M x N row-major
+  std::array<int, kM> row_parent_{};      ///< earlier row that this row extends, or -1
+  std::array<int, kM> row_unit_{};        ///< unit column added to the parent, or -1 for a dense row
+  bool structure_valid_ = false;          ///< a_rows_ / row_* describe the cached A
+  int structured_rows_ = 0;               ///< rows with row_unit_ >= 0
+  // ---- working set W and its factor G_WW = L D L' (oriented) ----
+  int k_ = 0;                               ///< |W|, 0..N
+  std::array<int, kN> w_idx_{};             ///< constraint index of entry q, |W|
+  std::array<double, kN> w_sign_{};         ///< orientation +1 upper / -1 lower, |W|
+  std::array<bool, kN> w_free_{};           ///< equality constraint (multiplier of either sign), |W|
+  std::array<int, kC> pos_{};               ///< entry of constraint i in W, or -1; N + M
+  std::array<double, (kN + 1) * kN> ldl_l_{};  ///< unit lower L (row q holds L(q, 0..q-1)), (N + 1) x N
+                                            ///< row-major; row |W| holds the candidate row
+  std::array<double, kN> ldl_d_{};          ///< D, |W|
+  std::array<double, kN> lambda_{};         ///< oriented multipliers (>= 0 for inequalities), |W|
+  std::array<double, kN> star_{};           ///< lambda* of the equality-constrained dual, |W|
+  std::array<double, kN> ray_{};            ///< dual ray for a dependent addition, |W|
+  std::array<double, kN> tmp_{};            ///< scratch for the factor update, |W|
+  WorkingSet warm_{};                       ///< warm-start request of the current solve
+  // ---- results ----
+  QpStatus status_ = QpStatus::invalid;     ///< status of the last solve
+  VectorN x_ = VectorN::Zero();             ///< solution, N
+  VectorN lambda_bounds_ = VectorN::Zero(); ///< bound multipliers, N
+  VectorM lambda_rows_ = VectorM::Zero();   ///< row multipliers, M
+  WorkingSet result_set_{};                 ///< final working set
+  int iterations_ = 0;                      ///< working-set changes of the last solve
+  double objective_ = 0.0;                  ///< objective at x_
+  bool cycle_detected_ = false;             ///< iteration_limit came from the cycle guard
+};
+
+}  // namespace usv::qp

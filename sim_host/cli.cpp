@@ -1,0 +1,311 @@
+#include "cli.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "formation_method.hpp"
+#include "pid_tuning.hpp"
+#include "plotting.hpp"
+#include "result_files.hpp"
+#include "simulation.hpp"
+
+namespace usv::sim {
+
+namespace {
+
+constexpr const char* kMainUsage =
+    "usage: usv-sim <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  run     simulate one case with one method\n"
+    "  paper   simulate the article's three cases with every method: tables and plots\n"
+    "  tune-pid  search the PID baseline's gains (docs/pid.md)\n"
+    "  help    show this text\n"
+    "\n"
+    "Run 'usv-sim <command> --help' for the options of a command.\n";
+
+constexpr const char* kRunUsage =
+    "usage: usv-sim run --case {1|2|3} --method {pid} [--duration S] [--period S] [--band M] [--out DIR]\n"
+    "\n"
+    "  --case N       1 straight line, 2 circle, 3 sine (paper.md section 6)\n"
+    "  --method M     pid (Method 2)\n"
+    "  --duration S   run length in seconds (default: the case's, 100 or 160)\n"
+    "  --period S     control period h in seconds (default 0.1; the plant substep is <= 10 ms)\n"
+    "  --band M       convergence band eps in metres (default 0.5)\n"
+    "  --out DIR      folder for timeseries.csv and metrics.json (default results/run)\n"
+    "  --quiet        do not print the table\n";
+
+constexpr const char* kPaperUsage =
+    "usage: usv-sim paper [--out DIR] [--period S] [--band M] [--no-plots]\n"
+    "\n"
+    "  --out DIR      output folder (default results): metrics.json, tables.md, case<N>_<method>/, PNG figures\n"
+    "  --period S     control period h in seconds (default 0.1)\n"
+    "  --band M       convergence band eps in metres (default 0.5)\n"
+    "  --no-plots     write the data and tables only\n";
+
+constexpr const char* kTuneUsage =
+    "usage: usv-sim tune-pid [--iterations N] [--seed S] [--period S]\n"
+    "\n"
+    "  Random search ((1+1) evolution strategy) of the PID gains from the shipped defaults over the\n"
+    "  three cases; prints the best gains as JSON. Objective: docs/pid.md.\n"
+    "  --iterations N   candidate gain sets to try (default 400)\n"
+    "  --seed S         random seed (default 1)\n"
+    "  --period S       control period h in seconds (default 0.1)\n";
+
+/// Parsed options: flags map to "" and valued options to their text.
+struct Options {
+  std::map<std::string, std::string> values;
+  bool has(const std::string& key) const { return values.count(key) != 0; }
+};
+
+int usage_error(const std::string& message, const char* usage) {
+  std::fprintf(stderr, "usv-sim: %s\n%s", message.c_str(), usage);
+  return 2;
+}
+
+/// Returns an error message, or nothing when argv parsed against the allowed options.
+std::optional<std::string> parse_options(int argc, char** argv, int first, const std::vector<std::string>& valued,
+                                         const std::vector<std::string>& flags, Options& out) {
+  for (int k = first; k < argc; ++k) {
+    std::string arg = argv[k];
+    std::string value;
+    bool inline_value = false;
+    if (const auto eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      inline_value = true;
+    }
+    const bool is_valued = std::find(valued.begin(), valued.end(), arg) != valued.end();
+    const bool is_flag = std::find(flags.begin(), flags.end(), arg) != flags.end();
+    if (!is_valued && !is_flag) {
+      return "unknown option '" + arg + "'";
+    }
+    if (out.has(arg)) {
+      return "option " + arg + " given twice";
+    }
+    if (is_flag) {
+      if (inline_value) {
+        return "option " + arg + " takes no value";
+      }
+      out.values[arg] = "";
+      continue;
+    }
+    if (!inline_value) {
+      if (k + 1 >= argc) {
+        return "option " + arg + " needs a value";
+      }
+      value = argv[++k];
+    }
+    out.values[arg] = value;
+  }
+  return std::nullopt;
+}
+
+/// A strictly positive finite number, or an error message.
+std::optional<std::string> parse_positive(const std::string& key, const std::string& text, double& out) {
+  errno = 0;
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE || !std::isfinite(x)) {
+    return key + " must be a number, got '" + text + "'";
+  }
+  if (!(x > 0.0)) {
+    return key + " must be positive, got '" + text + "'";
+  }
+  out = x;
+  return std::nullopt;
+}
+
+/// Applies --period/--band (and --duration when allowed) to a scenario; returns an error message.
+std::optional<std::string> apply_common(const Options& opts, Scenario& s) {
+  if (opts.has("--period")) {
+    if (auto err = parse_positive("--period", opts.values.at("--period"), s.period_s)) return err;
+    if (s.period_s > 1.0) return "--period must be at most 1 s, got '" + opts.values.at("--period") + "'";
+  }
+  if (opts.has("--band")) {
+    if (auto err = parse_positive("--band", opts.values.at("--band"), s.band_m)) return err;
+  }
+  if (opts.has("--duration")) {
+    if (auto err = parse_positive("--duration", opts.values.at("--duration"), s.duration_s)) return err;
+    if (s.duration_s > 86400.0) return "--duration must be at most 86400 s, got '" + opts.values.at("--duration") + "'";
+  }
+  if (s.duration_s < s.period_s) {
+    return "--duration must be at least one control period";
+  }
+  return std::nullopt;
+}
+
+int write_run(const RunResult& run, const std::filesystem::path& dir, std::string& error) {
+  if (!write_file_atomically(dir / "timeseries.csv", timeseries_csv(run), error) ||
+      !write_file_atomically(dir / "metrics.json", run_metrics_json(run) + "\n", error)) {
+    return 1;
+  }
+  return 0;
+}
+
+int command_run(int argc, char** argv) {
+  Options opts;
+  if (auto err = parse_options(argc, argv, 2, {"--case", "--method", "--duration", "--period", "--band", "--out"},
+                               {"--help", "-h", "--quiet"}, opts)) {
+    return usage_error(*err, kRunUsage);
+  }
+  if (opts.has("--help") || opts.has("-h")) {
+    std::fputs(kRunUsage, stdout);
+    return 0;
+  }
+  if (!opts.has("--case")) return usage_error("missing --case", kRunUsage);
+  if (!opts.has("--method")) return usage_error("missing --method", kRunUsage);
+  const std::string case_text = opts.values.at("--case");
+  std::optional<Scenario> scenario;
+  if (case_text == "1" || case_text == "2" || case_text == "3") {
+    scenario = paper_case(case_text[0] - '0');
+  }
+  if (!scenario) return usage_error("unknown case '" + case_text + "' (expected 1, 2 or 3)", kRunUsage);
+  const std::string method_name = opts.values.at("--method");
+  std::unique_ptr<FormationMethod> method = make_method(method_name);
+  if (!method) return usage_error("unknown method '" + method_name + "' (expected pid)", kRunUsage);
+  if (auto err = apply_common(opts, *scenario)) return usage_error(*err, kRunUsage);
+  const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/run";
+  std::string error;
+  if (!prepare_output_dir(out_dir, error)) return usage_error(error, kRunUsage);
+
+  const RunResult run = run_simulation(*scenario, *method);
+  if (write_run(run, out_dir, error) != 0) {
+    std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
+    return 1;
+  }
+  if (!opts.has("--quiet")) {
+    std::fputs(metrics_table_text(run).c_str(), stdout);
+    std::printf("wrote %s and %s\n", (out_dir / "timeseries.csv").c_str(), (out_dir / "metrics.json").c_str());
+  }
+  return run.diverged ? 1 : 0;
+}
+
+int command_paper(int argc, char** argv) {
+  Options opts;
+  if (auto err = parse_options(argc, argv, 2, {"--out", "--period", "--band"}, {"--help", "-h", "--no-plots"}, opts)) {
+    return usage_error(*err, kPaperUsage);
+  }
+  if (opts.has("--help") || opts.has("-h")) {
+    std::fputs(kPaperUsage, stdout);
+    return 0;
+  }
+  std::vector<Scenario> scenarios;
+  for (int c = 1; c <= 3; ++c) {
+    Scenario s = *paper_case(c);
+    if (auto err = apply_common(opts, s)) return usage_error(*err, kPaperUsage);
+    scenarios.push_back(s);
+  }
+  const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results";
+  std::string error;
+  if (!prepare_output_dir(out_dir, error)) return usage_error(error, kPaperUsage);
+
+  std::vector<std::unique_ptr<RunResult>> runs;
+  for (const Scenario& s : scenarios) {
+    for (const char* name : available_methods()) {
+      std::unique_ptr<FormationMethod> method = make_method(name);
+      runs.push_back(std::make_unique<RunResult>(run_simulation(s, *method)));
+      const RunResult& run = *runs.back();
+      const std::filesystem::path run_dir = out_dir / ("case" + std::to_string(s.case_id) + "_" + run.method);
+      if (!prepare_output_dir(run_dir, error) || write_run(run, run_dir, error) != 0) {
+        std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
+        return 1;
+      }
+      std::fputs(metrics_table_text(run).c_str(), stdout);
+      std::fputs("\n", stdout);
+    }
+  }
+  std::vector<const RunResult*> views;
+  for (const auto& r : runs) views.push_back(r.get());
+  if (!write_file_atomically(out_dir / "metrics.json", runs_metrics_json(views), error) ||
+      !write_file_atomically(out_dir / "tables.md", paper_tables_markdown(views), error)) {
+    std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("wrote %s and %s\n", (out_dir / "metrics.json").c_str(), (out_dir / "tables.md").c_str());
+  if (!opts.has("--no-plots")) {
+    std::string message;
+    if (plot_paper_results(out_dir, message)) {
+      std::printf("wrote the figures to %s\n", out_dir.c_str());
+    } else {
+      std::printf("%s\n", message.c_str());
+    }
+  }
+  return 0;
+}
+
+/// A positive whole number, or an error message.
+std::optional<std::string> parse_count(const std::string& key, const std::string& text, long max, long& out) {
+  errno = 0;
+  char* end = nullptr;
+  const long x = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE) {
+    return key + " must be a whole number, got '" + text + "'";
+  }
+  if (x < 0 || x > max) {
+    return key + " must be between 0 and " + std::to_string(max) + ", got '" + text + "'";
+  }
+  out = x;
+  return std::nullopt;
+}
+
+int command_tune(int argc, char** argv) {
+  Options opts;
+  if (auto err = parse_options(argc, argv, 2, {"--iterations", "--seed", "--period"}, {"--help", "-h"}, opts)) {
+    return usage_error(*err, kTuneUsage);
+  }
+  if (opts.has("--help") || opts.has("-h")) {
+    std::fputs(kTuneUsage, stdout);
+    return 0;
+  }
+  PidTuningSettings settings;
+  long value = 0;
+  if (opts.has("--iterations")) {
+    if (auto err = parse_count("--iterations", opts.values.at("--iterations"), 1000000, value)) {
+      return usage_error(*err, kTuneUsage);
+    }
+    settings.iterations = static_cast<int>(value);
+  }
+  if (opts.has("--seed")) {
+    if (auto err = parse_count("--seed", opts.values.at("--seed"), 2147483647L, value)) {
+      return usage_error(*err, kTuneUsage);
+    }
+    settings.seed = static_cast<std::uint64_t>(value);
+  }
+  if (opts.has("--period")) {
+    if (auto err = parse_positive("--period", opts.values.at("--period"), settings.period_s)) {
+      return usage_error(*err, kTuneUsage);
+    }
+  }
+  const PidTuningResult result = tune_pid_gains(PidGains{}, settings, true);
+  std::printf("best objective %.4f after %d evaluations\n%s\n", result.objective, result.evaluations,
+              pid_gains_json(result.gains).c_str());
+  return 0;
+}
+
+}  // namespace
+
+int usv_sim_main(int argc, char** argv) {
+  if (argc < 2) {
+    return usage_error("missing command", kMainUsage);
+  }
+  const std::string command = argv[1];
+  if (command == "help" || command == "--help" || command == "-h") {
+    std::fputs(kMainUsage, stdout);
+    return 0;
+  }
+  if (command == "run") return command_run(argc, argv);
+  if (command == "paper") return command_paper(argc, argv);
+  if (command == "tune-pid") return command_tune(argc, argv);
+  return usage_error("unknown command '" + command + "'", kMainUsage);
+}
+
+}  // namespace usv::sim

@@ -1,0 +1,42 @@
+#pragma once
+#include <array>
+#include <memory>
+#include <string>
+
+#include "model/vessel_types.hpp"
+#include "scenario.hpp"
+
+namespace usv::sim {
+
+/// What a method reports for one vessel at one control step.
+struct VesselCommand {
+  Input tau = Input::Zero();                 ///< input applied over the next period
+  State desired = State::Zero();             ///< the desired state the vessel tracked at this step
+  Disturbance estimate = Disturbance::Zero();///< disturbance estimate (methods with an observer)
+};
+
+/// A formation control method as the simulator drives it: all vessels, one step at a time.
+class FormationMethod {
+ public:
+  virtual ~FormationMethod() = default;
+  /// Short name used in files and on the command line ("pid", "nmpc").
+  virtual std::string name() const = 0;
+  /// Whether VesselCommand::estimate carries a disturbance estimate.
+  virtual bool has_disturbance_estimate() const = 0;
+  /// Called once before the first step.
+  virtual void reset(const Scenario& scenario) = 0;
+  /// One control step at time t_s with the measured states and the inputs applied until now.
+  virtual void step(double t_s, const std::array<State, kVesselCount>& states,
+                    const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) = 0;
+  /// Called after each plant substep (observers integrate here); default: nothing.
+  virtual void after_substep(const std::array<State, kVesselCount>& /*states*/,
+                             const std::array<Input, kVesselCount>& /*applied*/, double /*dt_s*/) {}
+};
+
+/// Names accepted by make_method, in the order `usv-sim paper` runs them.
+std::array<const char*, 1> available_methods();
+
+/// The method called `name`, or nullptr when there is none.
+std::unique_ptr<FormationMethod> make_method(const std::string& name);
+
+}  // namespace usv::sim

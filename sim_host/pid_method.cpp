@@ -1,0 +1,57 @@
+#include "pid_method.hpp"
+
+#include "formation/leader_path.hpp"
+#include "model/vessel_model.hpp"
+
+namespace usv::sim {
+
+PidMethod::PidMethod(const PidGains& gains) : gains_(gains) {}
+
+void PidMethod::reset(const Scenario& scenario) {
+  scenario_ = scenario;
+  first_step_ = true;
+  const InputLimits limits;
+  for (int i = 0; i < kVesselCount; ++i) {
+    generators_[i].emplace(scenario.vessel);
+    trackers_[i].emplace(scenario.vessel, gains_, limits, scenario.period_s);
+  }
+  for (int j = 0; j < kFollowerCount; ++j) {
+    FollowerReferenceSettings settings;
+    settings.offset_body_m = scenario.offsets_body_m[j];
+    settings.td_speed_factor_radps = scenario.td_speed_factor_radps;
+    settings.td_trigger_m = scenario.td_trigger_m;
+    settings.step_s = scenario.period_s;
+    settings.acceleration_filter_s = gains_.slot_acceleration_filter_s;
+    follower_refs_[j].emplace(settings);
+    follower_refs_[j]->reset(scenario.initial_states[0][kPsi]);
+  }
+}
+
+void PidMethod::step(double t_s, const std::array<State, kVesselCount>& states,
+                     const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) {
+  const Disturbance no_estimate = Disturbance::Zero();  // the PID has no observer
+  const double h = scenario_.period_s;
+  const PathKinematics leader_path = evaluate_path(scenario_.leader_path, t_s);
+  const DesiredState& leader_desired =
+      first_step_ ? generators_[0]->reset(leader_path, no_estimate, states[0][kPsi])
+                  : generators_[0]->advance(leader_path, no_estimate, h);
+
+  LeaderObservation leader;
+  leader.state = states[0];
+  leader.state_rate = vessel_dynamics(scenario_.vessel, states[0], applied[0], no_estimate);
+  leader.distance_to_desired_m = (Eigen::Vector2d(states[0][kX], states[0][kY]) - leader_path.pos_m).norm();
+
+  out[0].tau = trackers_[0]->step(states[0], applied[0], leader_desired);
+  out[0].desired = leader_desired.chi;
+  for (int j = 0; j < kFollowerCount; ++j) {
+    const int i = j + 1;
+    const PathKinematics slot = follower_refs_[j]->step(leader);
+    const DesiredState& desired = first_step_ ? generators_[i]->reset(slot, no_estimate, states[i][kPsi])
+                                              : generators_[i]->advance(slot, no_estimate, h);
+    out[i].tau = trackers_[i]->step(states[i], applied[i], desired);
+    out[i].desired = desired.chi;
+  }
+  first_step_ = false;
+}
+
+}  // namespace usv::sim

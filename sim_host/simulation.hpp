@@ -1,0 +1,46 @@
+#pragma once
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "formation_method.hpp"
+#include "metrics.hpp"
+#include "scenario.hpp"
+
+namespace usv::sim {
+
+/// Everything logged at one control instant t_k = k h.
+struct StepRecord {
+  double t_s = 0.0;
+  std::array<State, kVesselCount> state;
+  std::array<State, kVesselCount> desired;           ///< what each vessel's controller tracked
+  std::array<Input, kVesselCount> tau;               ///< input applied over [t_k, t_k + h)
+  Disturbance disturbance = Disturbance::Zero();     ///< true disturbance at t_k (same on every vessel)
+  std::array<Disturbance, kVesselCount> estimate;
+  std::array<Eigen::Vector2d, kVesselCount> metric_reference_m;  ///< Y_id of the metrics (docs/metrics.md)
+  std::array<double, kVesselCount> error_m{};        ///< |Y_i - Y_id|
+};
+
+/// A finished run.
+struct RunResult {
+  Scenario scenario;
+  std::string method;
+  bool has_estimate = false;
+  std::vector<StepRecord> records;
+  std::array<VesselMetrics, kVesselCount> metrics;
+  bool diverged = false;                 ///< a state became non-finite or an error exceeded 1 km
+  std::optional<double> diverged_at_s;
+  int substeps_per_period = 0;
+};
+
+/// Runs `scenario` with `method`: control at period h, the plant integrated with RK4 at
+/// ceil(h / max_substep) equal substeps per period, inputs held over each period.
+RunResult run_simulation(const Scenario& scenario, FormationMethod& method);
+
+/// The position error of every vessel at one instant: the leader against its path, a follower
+/// against Y_l + R(psi_l) L_j built from the leader's actual pose.
+void formation_errors(const Scenario& scenario, double t_s, const std::array<State, kVesselCount>& states,
+                      std::array<Eigen::Vector2d, kVesselCount>& reference_m, std::array<double, kVesselCount>& error_m);
+
+}  // namespace usv::sim

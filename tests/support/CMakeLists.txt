@@ -1,0 +1,5 @@
+# usv_alloc_counter: counting global operator new/delete (+ glibc malloc interposition outside
+# ASan) for zero-allocation tests. Link it into a test executable; see alloc_counter.hpp.
+add_library(usv_alloc_counter STATIC alloc_counter.cpp)
+target_include_directories(usv_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(usv_alloc_counter PRIVATE usv_warnings)
