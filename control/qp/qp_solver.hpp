@@ -570,7 +570,7 @@ class QpSolver {
       if (i < N) {
         rhs_[at(i)] += lam;
         lambda_bounds_(i) = lam;
-      } else {
+      } else if constexpr (M > 0) {
         detail::axpy(rhs_.data(), lam, &a_rows_[at(i - N) * kN], N);
         lambda_rows_(i - N) = lam;
       }
