@@ -39,8 +39,8 @@ double pid_objective(const PidGains& gains, double period_s) {
       return 1e6;
     }
     for (const VesselMetrics& m : run.metrics) {
-      const double conv = m.converged ? *m.convergence_s : s.duration_s + 50.0;
-      total += m.msse_m + 0.01 * conv;
+      const double conv = m.converged ? *m.convergence_s : s.duration_s + 100.0;
+      total += 5.0 * m.msse_m + m.rmse_m + 0.02 * conv;
     }
   }
   return total;
@@ -71,7 +71,7 @@ PidTuningResult tune_pid_gains(const PidGains& start, const PidTuningSettings& s
         std::fflush(stdout);
       }
     } else {
-      sigma = std::max(sigma * std::pow(1.5, -0.25), 0.02);
+      sigma = std::max(sigma * std::pow(1.5, -0.25), 0.05);
     }
   }
   return best;

@@ -21,8 +21,8 @@ struct PidTuningResult {
 };
 
 /// The objective the search minimizes over the article's three cases and all vessels:
-/// sum of MSSE (m) + 0.01 * convergence time (s), with a never-converged vessel counted as
-/// converging at the end of its run plus 50 s, and a diverged run as 1e6.
+/// sum over vessels of 5 MSSE (m) + RMSE (m) + 0.02 convergence time (s), a never-converged
+/// vessel counted as converging 100 s after the end of its run, and a diverged run as 1e6.
 double pid_objective(const PidGains& gains, double period_s);
 
 /// A (1+1) evolution strategy in the logarithm of every gain, from `start`, step size adapted

@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""Figures of a `usv-sim paper` output folder, read from its CSV files.
+
+usage: plot_results.py DIR
+
+DIR holds metrics.json (a list of runs) and case<N>_<method>/timeseries.csv. Writes, per case:
+case<N>_trajectories.png, case<N>_errors.png, case<N>_attitude.png, case<N>_velocities.png,
+case<N>_inputs.png, case<N>_disturbances.png.
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+VESSELS = ["leader", "follower1", "follower2"]
+COLOURS = {"leader": "C0", "follower1": "C1", "follower2": "C2"}
+STYLES = {"nmpc": "-", "pid": "--"}
+LABELS = {"nmpc": "Method 1 (QIH-MPC)", "pid": "Method 2 (PID)"}
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    cols = {name: [float(r[k]) for r in body] for k, name in enumerate(header)}
+    return cols
+
+
+def style(method):
+    return STYLES.get(method, ":")
+
+
+def label(method):
+    return LABELS.get(method, method)
+
+
+def plot_trajectories(case, runs, out):
+    fig, axes = plt.subplots(1, len(runs), figsize=(6.5 * len(runs), 6), squeeze=False)
+    for ax, (method, d) in zip(axes[0], runs):
+        for v in VESSELS:
+            ax.plot(d[v + "_y_m"], d[v + "_x_m"], color=COLOURS[v], lw=1.4, label=v)
+            ax.plot(d[v + "_ref_y_m"], d[v + "_ref_x_m"], color=COLOURS[v], lw=0.9, ls=":",
+                    label=v + " desired")
+            ax.plot(d[v + "_y_m"][0], d[v + "_x_m"][0], "o", color=COLOURS[v], ms=4)
+        ax.set_xlabel("y, east (m)")
+        ax.set_ylabel("x, north (m)")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+        ax.set_title(f"Case {case}: {label(method)}")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def plot_per_vessel(case, runs, out, channels, ylabels, title, log_scale=False, band=None):
+    fig, axes = plt.subplots(len(channels), 3, figsize=(16, 3.0 * len(channels)), squeeze=False, sharex=True)
+    for row, (chan, ylab) in enumerate(zip(channels, ylabels)):
+        for col, v in enumerate(VESSELS):
+            ax = axes[row][col]
+            for method, d in runs:
+                for suffix, extra in chan:
+                    key = v + "_" + suffix
+                    if key not in d:
+                        continue
+                    y = d[key]
+                    if log_scale:
+                        y = [max(e, 1e-4) for e in y]
+                    ax.plot(d["t_s"], y, ls=":" if extra.strip() in ("desired", "estimate") else style(method), lw=1.1,
+                            label=f"{label(method)}{extra}")
+            if log_scale:
+                ax.set_yscale("log")
+            if band is not None:
+                ax.axhline(band, color="k", lw=0.6)
+            ax.grid(alpha=0.3)
+            if row == 0:
+                ax.set_title(v)
+            if col == 0:
+                ax.set_ylabel(ylab)
+            if row == len(channels) - 1:
+                ax.set_xlabel("t (s)")
+            if row == 0 and col == 0:
+                ax.legend(fontsize=7)
+    fig.suptitle(f"Case {case}: {title}")
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+
+
+def main(argv):
+    if len(argv) != 2 or argv[1] in ("-h", "--help"):
+        print(__doc__.strip(), file=sys.stderr if len(argv) != 2 else sys.stdout)
+        return 0 if len(argv) == 2 else 2
+    out_dir = argv[1]
+    with open(os.path.join(out_dir, "metrics.json")) as f:
+        metrics = json.load(f)
+    cases = {}
+    for run in metrics:
+        cases.setdefault(run["case"], []).append(run)
+    for case, case_runs in sorted(cases.items()):
+        runs = []
+        band = case_runs[0].get("band_m", 0.5)
+        for run in case_runs:
+            path = os.path.join(out_dir, f"case{case}_{run['method']}", "timeseries.csv")
+            runs.append((run["method"], read_csv(path)))
+        prefix = os.path.join(out_dir, f"case{case}_")
+        plot_trajectories(case, runs, prefix + "trajectories.png")
+        plot_per_vessel(case, runs, prefix + "errors.png", [[("error_m", "")]], ["position error (m)"],
+                        "position errors (band shown)", log_scale=True, band=band)
+        plot_per_vessel(case, runs, prefix + "attitude.png",
+                        [[("phi_rad", "")], [("psi_rad", ""), ("psid_rad", " desired")]],
+                        ["roll (rad)", "heading (rad)"], "roll and heading")
+        plot_per_vessel(case, runs, prefix + "velocities.png",
+                        [[("u_mps", ""), ("ud_mps", " desired")], [("v_mps", ""), ("vd_mps", " desired")],
+                         [("p_radps", "")], [("r_radps", ""), ("rd_radps", " desired")]],
+                        ["surge u (m/s)", "sway v (m/s)", "roll rate p (rad/s)", "yaw rate r (rad/s)"], "velocities")
+        plot_per_vessel(case, runs, prefix + "inputs.png",
+                        [[("tau_u_n", "")], [("tau_p_nm", "")], [("tau_r_nm", "")]],
+                        ["tau_u (N)", "tau_p (N m)", "tau_r (N m)"], "control inputs")
+        plot_per_vessel(case, runs, prefix + "disturbances.png",
+                        [[("d_u_n", " true"), ("dhat_u_n", " estimate")], [("d_v_n", " true"), ("dhat_v_n", " estimate")],
+                         [("d_p_nm", " true"), ("dhat_p_nm", " estimate")], [("d_r_nm", " true"), ("dhat_r_nm", " estimate")]],
+                        ["d_u (N)", "d_v (N)", "d_p (N m)", "d_r (N m)"], "disturbances and their estimates")
+        print(f"plot_results.py: case {case}: 6 figures in {out_dir}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

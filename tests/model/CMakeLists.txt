@@ -1,0 +1,2 @@
+usv_add_gtest(test_vessel_model test_vessel_model.cpp)
+target_link_libraries(test_vessel_model PRIVATE usv_control)

@@ -1,0 +1,106 @@
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Outcome {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Outcome run_sim(const std::string& args) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto out_file = dir / "usv_cli_test_stdout.txt";
+  const auto err_file = dir / "usv_cli_test_stderr.txt";
+  const std::string cmd = std::string(USV_SIM_BINARY) + " " + args + " >" + out_file.string() + " 2>" +
+                          err_file.string();
+  const int raw = std::system(cmd.c_str());
+  Outcome o;
+  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  o.out = read_all(out_file);
+  o.err = read_all(err_file);
+  return o;
+}
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+void expect_usage_error(const std::string& args, const std::string& message_part) {
+  const Outcome o = run_sim(args);
+  EXPECT_EQ(o.status, 2) << args;
+  EXPECT_EQ(o.err.rfind("usv-sim: ", 0), 0u) << args << ": " << o.err;
+  EXPECT_NE(o.err.find(message_part), std::string::npos) << args << ": " << o.err;
+  EXPECT_NE(o.err.find("usage: usv-sim"), std::string::npos) << args;
+  EXPECT_TRUE(o.out.empty()) << args << ": " << o.out;
+}
+
+TEST(UsvSimCli, RejectsBadInputWithOneLineAndUsage) {
+  const auto dir = fresh_dir("usv_cli_bad");
+  const std::string out = " --out " + dir.string();
+  expect_usage_error("", "missing command");
+  expect_usage_error("fly", "unknown command 'fly'");
+  expect_usage_error("run --case 4 --method pid" + out, "unknown case '4'");
+  expect_usage_error("run --case one --method pid" + out, "unknown case 'one'");
+  expect_usage_error("run --case 1 --method lqr" + out, "unknown method 'lqr'");
+  expect_usage_error("run --case 1" + out, "missing --method");
+  expect_usage_error("run --case 1 --method pid --duration -5" + out, "--duration must be positive");
+  expect_usage_error("run --case 1 --method pid --duration abc" + out, "--duration must be a number");
+  expect_usage_error("run --case 1 --method pid --period 0" + out, "--period must be positive");
+  expect_usage_error("run --case 1 --method pid --period 0.1x" + out, "--period must be a number");
+  expect_usage_error("run --case 1 --method pid --period nan" + out, "--period must be a number");
+  expect_usage_error("run --case 1 --method pid --colour red" + out, "unknown option '--colour'");
+  expect_usage_error("run --case 1 --method pid --duration" , "--duration needs a value");
+  expect_usage_error("paper --period -1" + out, "--period must be positive");
+  // Nothing was written for any of them.
+  EXPECT_FALSE(std::filesystem::exists(dir / "metrics.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "timeseries.csv"));
+}
+
+TEST(UsvSimCli, RejectsAnOutputFolderThatCannotBeWritten) {
+  const auto blocker = fresh_dir("usv_cli_blocker");
+  std::ofstream(blocker.string()) << "a file, not a folder";
+  expect_usage_error("run --case 1 --method pid --duration 1 --out " + blocker.string(), "not a folder");
+  expect_usage_error("run --case 1 --method pid --duration 1 --out " + (blocker / "sub").string(), "cannot create");
+  std::filesystem::remove(blocker);
+}
+
+TEST(UsvSimCli, HelpOnEveryCommand) {
+  for (const std::string args : {"--help", "help", "run --help", "paper --help", "tune-pid --help"}) {
+    const Outcome o = run_sim(args);
+    EXPECT_EQ(o.status, 0) << args;
+    EXPECT_NE(o.out.find("usage: usv-sim"), std::string::npos) << args;
+    EXPECT_TRUE(o.err.empty()) << args;
+  }
+}
+
+TEST(UsvSimCli, RunWritesTimeseriesAndMetrics) {
+  const auto dir = fresh_dir("usv_cli_run");
+  const Outcome o = run_sim("run --case 3 --method pid --duration 5 --period 0.05 --out " + dir.string());
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("follower2"), std::string::npos);
+  const std::string json = read_all(dir / "metrics.json");
+  EXPECT_NE(json.find("\"period_s\": 0.05"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"duration_s\": 5"), std::string::npos) << json;
+  EXPECT_TRUE(std::filesystem::exists(dir / "timeseries.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
