@@ -558,24 +558,17 @@ class QpSolver {
            : (settings.max_iterations > kIterationHardCap ? kIterationHardCap : settings.max_iterations);
   }
 
-  /// x = -H^-1 (g + Abar_W' lambda_W) by two triangular solves; multipliers, working set, objective.
-  void finish(const Problem& qp) {
-    lambda_bounds_.setZero();
-    lambda_rows_.setZero();
-    result_set_.clear();
+  /// x = -H^-1 (g + Abar_W' lambda_W) into x_ by two triangular solves (backward stable).
+  void primal_from_multipliers() {
     for (int i = 0; i < N; ++i) rhs_[at(i)] = g_[at(i)];
     for (int q = 0; q < k_; ++q) {
       const int i = w_idx_[at(q)];
       const double lam = w_sign_[at(q)] * lambda_[at(q)];
       if (i < N) {
         rhs_[at(i)] += lam;
-        lambda_bounds_(i) = lam;
       } else if constexpr (M > 0) {
         detail::axpy(rhs_.data(), lam, &a_rows_[at(i - N) * kN], N);
-        lambda_rows_(i - N) = lam;
       }
-      result_set_.side[at(i)] =
-          w_free_[at(q)] ? QpActive::equality : (w_sign_[at(q)] > 0.0 ? QpActive::upper : QpActive::lower);
     }
     // L y = -rhs, then L' x = y.
     for (int i = 0; i < N; ++i) {
@@ -588,8 +581,61 @@ class QpSolver {
       for (int j = 0; j < i; ++j) rhs_[at(j)] -= li[j] * xi;
     }
     for (int i = 0; i < N; ++i) x_(i) = rhs_[at(i)];
+  }
+
+  /// Oriented residual of working-set entry q at x_: s_q (abar_i' x - bound), O(1) or O(N).
+  double active_residual(int q) const {
+    const int i = w_idx_[at(q)];
+    const double s = w_sign_[at(q)];
+    double v = 0.0;
+    if (i < N) {
+      v = x_(i);
+    } else if constexpr (M > 0) {
+      const double* a = &a_rows_[at(i - N) * kN];
+      for (int j = 0; j < N; ++j) v += a[j] * x_(j);
+    }
+    return s * (v - (s > 0.0 ? hi_[at(i)] : lo_[at(i)]));
+  }
+
+  /// x_, then at most kRefinements corrections G_WW delta = residual_W of the multipliers
+  /// (iterative refinement against the rounding of H^-1 when H is ill-conditioned), then the
+  /// multipliers, working set and objective.
+  void finish(const Problem& qp) {
+    primal_from_multipliers();
+    for (int pass = 0; pass < kRefinements; ++pass) {
+      double worst = 0.0;
+      for (int q = 0; q < k_; ++q) {
+        const double r = active_residual(q);
+        star_[at(q)] = r;
+        const int i = w_idx_[at(q)];
+        const double bound = std::fabs(w_sign_[at(q)] > 0.0 ? hi_[at(i)] : lo_[at(i)]);
+        const double rel = std::fabs(r) / (1.0 + bound);
+        worst = rel > worst ? rel : worst;
+      }
+      if (!(worst > kRefineThreshold)) break;
+      ldl_solve(star_.data());
+      for (int q = 0; q < k_; ++q) lambda_[at(q)] += star_[at(q)];
+      primal_from_multipliers();
+    }
+    lambda_bounds_.setZero();
+    lambda_rows_.setZero();
+    result_set_.clear();
+    for (int q = 0; q < k_; ++q) {
+      const int i = w_idx_[at(q)];
+      const double lam = w_sign_[at(q)] * lambda_[at(q)];
+      if (i < N) {
+        lambda_bounds_(i) = lam;
+      } else if constexpr (M > 0) {
+        lambda_rows_(i - N) = lam;
+      }
+      result_set_.side[at(i)] =
+          w_free_[at(q)] ? QpActive::equality : (w_sign_[at(q)] > 0.0 ? QpActive::upper : QpActive::lower);
+    }
     objective_ = 0.5 * x_.dot(qp.H * x_) + qp.g.dot(x_);
   }
+
+  static constexpr int kRefinements = 2;            ///< cap on refinement passes in finish()
+  static constexpr double kRefineThreshold = 1e-12;  ///< relative active residual that triggers one
 
   // ---- factors of H (per solve) ----
   std::array<double, kN * kN> chol_{};  ///< Cholesky factor L of H, N x N row-major lower
