@@ -28,13 +28,6 @@ PathKinematics formation_slot(const LeaderPose& leader, const Eigen::Vector2d& o
   return slot;
 }
 
-Eigen::Vector2d earth_velocity_mps(const State& chi) {
-  const double cps = std::cos(chi[kPsi]);
-  const double sps = std::sin(chi[kPsi]);
-  const double cph = std::cos(chi[kPhi]);
-  return Eigen::Vector2d(chi[kU] * cps - chi[kV] * sps * cph, chi[kU] * sps + chi[kV] * cps * cph);
-}
-
 Eigen::Vector2d earth_acceleration_mps2(const State& chi, const State& chi_dot) {
   const double cps = std::cos(chi[kPsi]);
   const double sps = std::sin(chi[kPsi]);

@@ -2,7 +2,7 @@
 #include <Eigen/Core>
 
 #include "formation/path_kinematics.hpp"
-#include "model/vessel_types.hpp"
+#include "model/vessel_model.hpp"
 
 namespace usv {
 
@@ -22,9 +22,6 @@ Eigen::Matrix2d rotation(double psi_rad);
 /// Y_jd = Y_l + R(psi_l) L_j and its first three time derivatives (Eq. 2-3).
 /// offset_body_m = L_j = [l_x, l_y] in the leader's body frame (x forward, y starboard).
 PathKinematics formation_slot(const LeaderPose& leader, const Eigen::Vector2d& offset_body_m);
-
-/// Earth-frame velocity [x', y'] of a vessel in state chi (the kinematics of Eq. 1).
-Eigen::Vector2d earth_velocity_mps(const State& chi);
 
 /// Earth-frame acceleration [x'', y''] of a vessel in state chi moving with chi_dot = f(chi, tau, d).
 Eigen::Vector2d earth_acceleration_mps2(const State& chi, const State& chi_dot);

@@ -23,20 +23,21 @@ Disturbance kinetic_forces(const VesselParams& q, const State& chi, const Input&
   return forces;
 }
 
+Eigen::Vector2d earth_velocity_mps(const State& chi) {
+  const double cps = std::cos(chi[kPsi]);
+  const double sps = std::sin(chi[kPsi]);
+  const double cph = std::cos(chi[kPhi]);
+  return Eigen::Vector2d(chi[kU] * cps - chi[kV] * sps * cph, chi[kU] * sps + chi[kV] * cps * cph);
+}
+
 State vessel_dynamics(const VesselParams& q, const State& chi, const Input& tau, const Disturbance& d) {
-  const double phi = chi[kPhi];
-  const double psi = chi[kPsi];
-  const double u = chi[kU];
-  const double v = chi[kV];
-  const double cos_psi = std::cos(psi);
-  const double sin_psi = std::sin(psi);
-  const double cos_phi = std::cos(phi);
   const Disturbance forces = kinetic_forces(q, chi, tau) + d;
+  const Eigen::Vector2d earth_velocity = earth_velocity_mps(chi);
   State chi_dot;
-  chi_dot[kX] = u * cos_psi - v * sin_psi * cos_phi;
-  chi_dot[kY] = u * sin_psi + v * cos_psi * cos_phi;
+  chi_dot[kX] = earth_velocity.x();
+  chi_dot[kY] = earth_velocity.y();
   chi_dot[kPhi] = chi[kP];
-  chi_dot[kPsi] = chi[kR] * cos_phi;
+  chi_dot[kPsi] = chi[kR] * std::cos(chi[kPhi]);
   chi_dot[kU] = forces[kDu] / q.m11();
   chi_dot[kV] = forces[kDv] / q.m22();
   chi_dot[kP] = forces[kDp] / q.m33();

@@ -9,6 +9,9 @@ namespace usv {
 /// observer and the inverse dynamics so the three can never disagree.
 Disturbance kinetic_forces(const VesselParams& params, const State& chi, const Input& tau);
 
+/// Earth-frame velocity [x', y'] of a vessel in state chi (the kinematics of Eq. 1).
+Eigen::Vector2d earth_velocity_mps(const State& chi);
+
 /// chi' = f(chi, tau, d): the 4-DOF model of paper.md section 1.
 State vessel_dynamics(const VesselParams& params, const State& chi, const Input& tau, const Disturbance& d);
 
