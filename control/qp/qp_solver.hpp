@@ -5,9 +5,11 @@
 /// and results live in fixed-size member arrays; `solve` never allocates, never throws and
 /// every loop has a compile-time or settings-given bound. See docs/qp.md for the method.
 ///
-/// Method in brief. With H = L L' and the constraint normals stacked as Abar = [I; A]
-/// ((N + M) x N), the solver forms the Gram matrix G = Abar H^-1 Abar' ((N + M) x (N + M))
-/// once per solve and then works entirely in constraint space: for a working set W with
+/// Method in brief. With the constraint normals stacked as Abar = [I; A] ((N + M) x N), the
+/// solver inverts H once per solve (symmetric sweep, i.e. Gauss-Jordan on the SPD matrix, whose
+/// pivots are the LDL' pivots and so double as the convexity test), forms rows of the Gram
+/// matrix G = Abar H^-1 Abar' ((N + M) x (N + M)) as needed, and then works entirely in
+/// constraint space: for a working set W with
 /// orientations s (+1 upper, -1 lower) it keeps G_WW = L_W D_W L_W' (unit lower L_W,
 /// diagonal D_W) and updates that factor in O(|W|^2) per added or removed constraint.
 /// Rows of A that are cumulative sums (row = earlier row + unit vector, as in the condensed
@@ -16,6 +18,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 
 namespace usv::qp {
 
@@ -106,11 +109,12 @@ class QpSolver {
   static constexpr std::size_t kN = static_cast<std::size_t>(N);
   static constexpr std::size_t kM = static_cast<std::size_t>(M);
   static constexpr std::size_t kC = static_cast<std::size_t>(C);
+  static constexpr int kPad = N + (N % 2);  ///< N rounded up to even: aligned SIMD columns in the sweep
+  static constexpr std::size_t kP = static_cast<std::size_t>(kPad);
 
   static std::size_t at(int i) { return static_cast<std::size_t>(i); }
   double& gram(int i, int j) { return gram_[at(i) * kC + at(j)]; }
   double* gram_row(int i) { return &gram_[at(i) * kC]; }
-  double* chol_row(int i) { return &chol_[at(i) * kN]; }
   double* ldl_row(int q) { return &ldl_l_[at(q) * kN]; }
 
   QpStatus solve_impl(const Problem& qp, const QpSettings& settings, bool warm) {
@@ -123,6 +127,7 @@ class QpSolver {
     update_structure(qp);
     build_gram();
     unconstrained(qp);
+    row_ready_.fill(false);
     if (warm) load_working_set(settings);
     iterate(settings);
     finish(qp);
@@ -141,16 +146,10 @@ class QpSolver {
 
   /// Finite H, g, A; no NaN bound; lower <= upper; no bound at the wrong infinity.
   bool validate(const Problem& qp) {
-    // x * 0 is NaN exactly when x is infinite or NaN.
-    double probe = 0.0;
-    for (int j = 0; j < N; ++j) {
-      for (int i = 0; i < N; ++i) probe += qp.H(i, j) * 0.0;
-      probe += qp.g(j) * 0.0;
+    if (!qp.H.allFinite() || !qp.g.allFinite()) return false;
+    if constexpr (M > 0) {
+      if (!qp.A.allFinite()) return false;
     }
-    for (int j = 0; j < N; ++j) {
-      for (int r = 0; r < M; ++r) probe += qp.A(r, j) * 0.0;
-    }
-    if (!(probe == 0.0)) return false;
     for (int i = 0; i < N; ++i) {
       const double lo = qp.lb(i);
       const double hi = qp.ub(i);
@@ -168,41 +167,36 @@ class QpSolver {
     return true;
   }
 
-  /// Cholesky H = L L' (row-major lower chol_), then H^-1 into the top-left N x N block of
-  /// the Gram matrix. Returns false when a pivot is below convexity_tol * max diag(H).
+  /// H^-1 by the symmetric sweep operator on the (even-padded) matrix sweep_: after sweeping
+  /// pivots 0..N-1, sweep_ holds -H^-1. Pivot k is the k-th LDL' pivot of H (a Schur
+  /// complement), so a pivot below convexity_tol * max diag(H) means not (numerically) SPD.
+  /// Cost: N (N + 1)^2 multiply-adds, fixed-size and vectorized. Then copies H^-1 into the
+  /// top-left N x N block of the Gram matrix.
   bool factor(const Problem& qp, const QpSettings& settings) {
     double max_diag = 0.0;
     for (int i = 0; i < N; ++i) max_diag = qp.H(i, i) > max_diag ? qp.H(i, i) : max_diag;
-    const double pivot_floor = settings.convexity_tol * max_diag;
     if (!(max_diag > 0.0)) return false;
-    for (int j = 0; j < N; ++j) {
-      double* lj = chol_row(j);
-      const double pivot = qp.H(j, j) - detail::dot(lj, lj, j);
+    const double pivot_floor = settings.convexity_tol * max_diag;
+    sweep_.setIdentity();
+    sweep_.template topLeftCorner<N, N>() = qp.H.template triangularView<Eigen::Lower>();
+    sweep_.template topLeftCorner<N, N>().template triangularView<Eigen::StrictlyUpper>() =
+        qp.H.template triangularView<Eigen::StrictlyLower>().transpose();
+    for (int k = 0; k < N; ++k) {
+      const double pivot = sweep_(k, k);
       if (!(pivot > pivot_floor)) return false;
-      const double ljj = std::sqrt(pivot);
-      lj[j] = ljj;
-      inv_diag_[at(j)] = 1.0 / ljj;
-      for (int i = j + 1; i < N; ++i) {
-        double* li = chol_row(i);
-        li[j] = (qp.H(i, j) - detail::dot(li, lj, j)) * inv_diag_[at(j)];
-      }
+      const double inv = 1.0 / pivot;
+      sweep_col_ = sweep_.col(k);
+      sweep_col_(k) = 0.0;
+      sweep_scaled_ = sweep_col_ * inv;
+      sweep_.noalias() -= sweep_scaled_ * sweep_col_.transpose();  // rows and columns other than k
+      sweep_.col(k) = sweep_scaled_;
+      sweep_.row(k) = sweep_scaled_.transpose();
+      sweep_(k, k) = -inv;
     }
-    // U = L^-T (row-major upper): row i of U is column i of L^-1.
     for (int i = 0; i < N; ++i) {
-      double* y = &inv_[at(i) * kN];
-      for (int k = 0; k < i; ++k) y[k] = 0.0;
-      y[i] = inv_diag_[at(i)];
-      for (int k = i + 1; k < N; ++k) y[k] = -detail::dot(chol_row(k) + i, y + i, k - i) * inv_diag_[at(k)];
-    }
-    // H^-1 (i, j) = sum_{k >= max(i, j)} U(i, k) U(j, k).
-    for (int i = 0; i < N; ++i) {
-      const double* ui = &inv_[at(i) * kN];
-      for (int j = i; j < N; ++j) {
-        const double* uj = &inv_[at(j) * kN];
-        const double s = detail::dot(ui + j, uj + j, N - j);
-        gram(i, j) = s;
-        gram(j, i) = s;
-      }
+      double* gi = gram_row(i);
+      const double* col = sweep_.data() + at(i) * kP;
+      for (int j = 0; j < N; ++j) gi[j] = -col[j];
     }
     return true;
   }
@@ -211,12 +205,8 @@ class QpSolver {
   /// unit entry) when A differs from the cached copy. O(M N) when A is unchanged.
   void update_structure(const Problem& qp) {
     if constexpr (M > 0) {
-      bool same = structure_valid_;
-      for (int r = 0; r < M && same; ++r) {
-        const double* cached = &a_rows_[at(r) * kN];
-        for (int j = 0; j < N; ++j) same = same && (cached[j] == qp.A(r, j));
-      }
-      if (same) return;
+      if (structure_valid_ && std::memcmp(a_cache_.data(), qp.A.data(), sizeof(double) * kM * kN) == 0) return;
+      a_cache_ = qp.A;
       for (int r = 0; r < M; ++r) {
         for (int j = 0; j < N; ++j) a_rows_[at(r) * kN + at(j)] = qp.A(r, j);
       }
@@ -258,10 +248,10 @@ class QpSolver {
     }
   }
 
-  /// Fills G = Abar H^-1 Abar' (all (N + M)^2 entries); the top-left block is already H^-1.
+  /// Fills the first N columns of G = Abar H^-1 Abar' for the rows: G(N + r, 0:N) = a_r' H^-1
+  /// (O(N) per cumulative row, O(N^2) per dense row). The top-left block is already H^-1.
   void build_gram() {
     if constexpr (M > 0) {
-      // Row constraints against bounds: G(N + r, 0:N) = a_r' H^-1.
       for (int r = 0; r < M; ++r) {
         double* dst = gram_row(N + r);
         const int unit = row_unit_[at(r)];
@@ -282,29 +272,37 @@ class QpSolver {
           }
         }
       }
-      // Every constraint against the rows: G(i, N + s) = G(i, 0:N) a_s.
-      for (int i = 0; i < C; ++i) {
-        double* gi = gram_row(i);
-        for (int s = 0; s < M; ++s) {
-          const int unit = row_unit_[at(s)];
-          if (unit >= 0) {
-            const int parent = row_parent_[at(s)];
-            gi[N + s] = (parent >= 0 ? gi[N + parent] : 0.0) + gi[unit];
-          } else {
-            gi[N + s] = detail::dot(gi, &a_rows_[at(s) * kN], N);
-          }
+    }
+  }
+
+  /// Completes row i of G (columns N..N+M-1, G(i, N + s) = G(i, 0:N) a_s) the first time it is
+  /// needed in a solve: O(M) for cumulative rows, O(N) per dense row.
+  const double* full_row(int i) {
+    double* gi = gram_row(i);
+    if constexpr (M > 0) {
+      if (row_ready_[at(i)]) return gi;
+      row_ready_[at(i)] = true;
+      for (int s = 0; s < M; ++s) {
+        const int unit = row_unit_[at(s)];
+        if (unit >= 0) {
+          const int parent = row_parent_[at(s)];
+          gi[N + s] = (parent >= 0 ? gi[N + parent] : 0.0) + gi[unit];
+        } else {
+          gi[N + s] = detail::dot(gi, &a_rows_[at(s) * kN], N);
         }
       }
     }
+    return gi;
   }
 
   /// x_unc = -H^-1 g and the constraint values Abar x_unc.
   void unconstrained(const Problem& qp) {
-    for (int i = 0; i < N; ++i) g_[at(i)] = qp.g(i);
+    rhs_.setZero();
+    rhs_.template head<N>() = qp.g;
+    xp_.noalias() = sweep_ * rhs_;  // -H^-1 g (padding entries stay 0)
     for (int i = 0; i < N; ++i) {
-      const double v = -detail::dot(gram_row(i), g_.data(), N);
-      x_unc_[at(i)] = v;
-      v_unc_[at(i)] = v;
+      x_unc_[at(i)] = xp_(i);
+      v_unc_[at(i)] = xp_(i);
     }
     for (int r = 0; r < M; ++r) {
       const int unit = row_unit_[at(r)];
@@ -321,7 +319,7 @@ class QpSolver {
   /// writes l into ldl_row(k_) and returns the new pivot G_pp - l' D l (O(k^2)).
   double ldl_candidate(int p, double sign) {
     double* y = ldl_row(k_);
-    const double* gp = gram_row(p);
+    const double* gp = full_row(p);
     for (int q = 0; q < k_; ++q) y[q] = sign * w_sign_[at(q)] * gp[w_idx_[at(q)]];
     double pivot = gp[p];
     for (int q = 0; q < k_; ++q) {
@@ -511,7 +509,7 @@ class QpSolver {
   bool add_constraint(int p, double sign, const QpSettings& settings) {
     const bool equal = lo_[at(p)] == hi_[at(p)];
     double lambda_p = 0.0;
-    const double gpp = gram(p, p);
+    const double gpp = full_row(p)[p];
     // Bound: each round removes one entry of W (k_ <= N), so N + 1 rounds suffice.
     for (int round = 0; round <= kMaxActive + 1; ++round) {
       const double pivot = ldl_candidate(p, sign);
@@ -558,29 +556,34 @@ class QpSolver {
            : (settings.max_iterations > kIterationHardCap ? kIterationHardCap : settings.max_iterations);
   }
 
-  /// x = -H^-1 (g + Abar_W' lambda_W) into x_ by two triangular solves (backward stable).
-  void primal_from_multipliers() {
-    for (int i = 0; i < N; ++i) rhs_[at(i)] = g_[at(i)];
+  /// x = -H^-1 (g + Abar_W' lambda_W) into x_, then at most kRefinements steps of iterative
+  /// refinement x -= H^-1 (H x + g + Abar_W' lambda_W) (restores backward stability when H is
+  /// ill-conditioned). Leaves H x in hx_. O(N^2 + |W| N).
+  void primal_from_multipliers(const Problem& qp) {
+    rhs_.setZero();
+    rhs_.template head<N>() = qp.g;
     for (int q = 0; q < k_; ++q) {
       const int i = w_idx_[at(q)];
       const double lam = w_sign_[at(q)] * lambda_[at(q)];
       if (i < N) {
-        rhs_[at(i)] += lam;
+        rhs_(i) += lam;
       } else if constexpr (M > 0) {
-        detail::axpy(rhs_.data(), lam, &a_rows_[at(i - N) * kN], N);
+        const double* a = &a_rows_[at(i - N) * kN];
+        for (int j = 0; j < N; ++j) rhs_(j) += lam * a[j];
       }
     }
-    // L y = -rhs, then L' x = y.
-    for (int i = 0; i < N; ++i) {
-      rhs_[at(i)] = (-rhs_[at(i)] - detail::dot(chol_row(i), rhs_.data(), i)) * inv_diag_[at(i)];
+    xp_.noalias() = sweep_ * rhs_;
+    x_ = xp_.template head<N>();
+    const double scale = 1.0 + rhs_.template lpNorm<Eigen::Infinity>();
+    for (int pass = 0; pass < kRefinements; ++pass) {
+      hx_.noalias() = qp.H * x_;
+      resid_.setZero();
+      resid_.template head<N>() = hx_ + rhs_.template head<N>();
+      if (!(resid_.template lpNorm<Eigen::Infinity>() > kRefineThreshold * scale)) return;
+      xp_.noalias() = sweep_ * resid_;
+      x_ += xp_.template head<N>();
     }
-    for (int i = N - 1; i >= 0; --i) {
-      const double xi = rhs_[at(i)] * inv_diag_[at(i)];
-      rhs_[at(i)] = xi;
-      const double* li = chol_row(i);
-      for (int j = 0; j < i; ++j) rhs_[at(j)] -= li[j] * xi;
-    }
-    for (int i = 0; i < N; ++i) x_(i) = rhs_[at(i)];
+    hx_.noalias() = qp.H * x_;
   }
 
   /// Oriented residual of working-set entry q at x_: s_q (abar_i' x - bound), O(1) or O(N).
@@ -601,7 +604,7 @@ class QpSolver {
   /// (iterative refinement against the rounding of H^-1 when H is ill-conditioned), then the
   /// multipliers, working set and objective.
   void finish(const Problem& qp) {
-    primal_from_multipliers();
+    primal_from_multipliers(qp);
     for (int pass = 0; pass < kRefinements; ++pass) {
       double worst = 0.0;
       for (int q = 0; q < k_; ++q) {
@@ -615,7 +618,7 @@ class QpSolver {
       if (!(worst > kRefineThreshold)) break;
       ldl_solve(star_.data());
       for (int q = 0; q < k_; ++q) lambda_[at(q)] += star_[at(q)];
-      primal_from_multipliers();
+      primal_from_multipliers(qp);
     }
     lambda_bounds_.setZero();
     lambda_rows_.setZero();
@@ -631,26 +634,33 @@ class QpSolver {
       result_set_.side[at(i)] =
           w_free_[at(q)] ? QpActive::equality : (w_sign_[at(q)] > 0.0 ? QpActive::upper : QpActive::lower);
     }
-    objective_ = 0.5 * x_.dot(qp.H * x_) + qp.g.dot(x_);
+    objective_ = 0.5 * x_.dot(hx_) + qp.g.dot(x_);
   }
 
   static constexpr int kRefinements = 2;            ///< cap on refinement passes in finish()
-  static constexpr double kRefineThreshold = 1e-12;  ///< relative active residual that triggers one
+  static constexpr double kRefineThreshold = 1e-13;  ///< relative residual that triggers a refinement
 
   // ---- factors of H (per solve) ----
-  std::array<double, kN * kN> chol_{};  ///< Cholesky factor L of H, N x N row-major lower
-  std::array<double, kN * kN> inv_{};   ///< L^-T, N x N row-major upper
-  std::array<double, kN> inv_diag_{};   ///< 1 / L(i, i), N
-  std::array<double, kN> g_{};          ///< copy of g, N
+  using MatrixP = Eigen::Matrix<double, kPad, kPad>;
+  using VectorP = Eigen::Matrix<double, kPad, 1>;
+  MatrixP sweep_ = MatrixP::Identity();      ///< -H^-1 after factor() (padded with -I), P x P, P = N rounded up to even
+  VectorP sweep_col_ = VectorP::Zero();      ///< sweep pivot column, P
+  VectorP sweep_scaled_ = VectorP::Zero();   ///< sweep pivot column / pivot, P
+  VectorP rhs_ = VectorP::Zero();            ///< g + Abar_W' lambda (padded), P
+  VectorP xp_ = VectorP::Zero();             ///< padded products with sweep_, P
+  VectorP resid_ = VectorP::Zero();          ///< stationarity residual (padded), P
+  VectorN hx_ = VectorN::Zero();             ///< H x at the returned x, N
   std::array<double, kN> x_unc_{};      ///< unconstrained minimizer -H^-1 g, N
-  std::array<double, kN> rhs_{};        ///< scratch for the final solve, N
   // ---- constraints (per solve) ----
-  std::array<double, kC * kC> gram_{};  ///< G = Abar H^-1 Abar', (N + M) x (N + M) row-major, symmetric
+  std::array<double, kC * kC> gram_{};  ///< G = Abar H^-1 Abar', (N + M) x (N + M) row-major, symmetric;
+                                        ///< columns 0..N-1 filled per solve, the rest per row on demand
+  std::array<bool, kC> row_ready_{};    ///< row i of gram_ complete in this solve, N + M
   std::array<double, kC> lo_{};         ///< lower bounds [lb; lbA], N + M
   std::array<double, kC> hi_{};         ///< upper bounds [ub; ubA], N + M
   std::array<double, kC> v_unc_{};      ///< Abar x_unc, N + M
   std::array<double, kC> v_{};          ///< Abar x(lambda), N + M
   // ---- row structure (cached across solves while A is unchanged) ----
+  Eigen::Matrix<double, M, N> a_cache_ = Eigen::Matrix<double, M, N>::Zero();  ///< copy of A, M x N (change test)
   std::array<double, kM * kN> a_rows_{};  ///< copy of A, M x N row-major
   std::array<int, kM> row_parent_{};      ///< earlier row that this row extends, or -1
   std::array<int, kM> row_unit_{};        ///< unit column added to the parent, or -1 for a dense row
