@@ -1,4 +1,6 @@
-# QP solver tests (control/qp). All link usv_control; see docs/qp.md for what each proves.
+# QP solver tests (control/qp). See docs/qp.md for what each proves.
+set(USV_QP_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/qp")
+
 usv_add_gtest(usv_qp_tests test_qp_kkt.cpp test_qp_brute_force.cpp test_qp_edge_cases.cpp)
 target_link_libraries(usv_qp_tests PRIVATE usv_control usv_alloc_counter)
 
@@ -6,3 +8,10 @@ target_link_libraries(usv_qp_tests PRIVATE usv_control usv_alloc_counter)
 usv_add_gtest(usv_qp_alloc_tests test_qp_alloc.cpp)
 target_link_libraries(usv_qp_alloc_tests PRIVATE usv_control usv_alloc_counter)
 target_compile_definitions(usv_qp_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+
+# Reference sequences, file formats and the usv-qp command (black box).
+usv_add_gtest(usv_qp_io_tests test_qp_reference.cpp test_qp_io.cpp test_qp_tool.cpp)
+target_link_libraries(usv_qp_io_tests PRIVATE usv_qp_io usv_control)
+target_compile_definitions(usv_qp_io_tests PRIVATE USV_QP_DATA_DIR="${USV_QP_DATA_DIR}"
+                                                   USV_QP_TOOL="$<TARGET_FILE:usv-qp>")
+add_dependencies(usv_qp_io_tests usv-qp)
