@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -24,9 +25,11 @@ std::string read_all(const std::filesystem::path& p) {
 }
 
 Outcome run_sim(const std::string& args) {
+  // Unique per process: CTest runs the cases of this file in parallel.
   const auto dir = std::filesystem::temp_directory_path();
-  const auto out_file = dir / "usv_cli_test_stdout.txt";
-  const auto err_file = dir / "usv_cli_test_stderr.txt";
+  const std::string tag = std::to_string(getpid());
+  const auto out_file = dir / ("usv_cli_test_stdout_" + tag + ".txt");
+  const auto err_file = dir / ("usv_cli_test_stderr_" + tag + ".txt");
   const std::string cmd = std::string(USV_SIM_BINARY) + " " + args + " >" + out_file.string() + " 2>" +
                           err_file.string();
   const int raw = std::system(cmd.c_str());
@@ -34,11 +37,13 @@ Outcome run_sim(const std::string& args) {
   o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   o.out = read_all(out_file);
   o.err = read_all(err_file);
+  std::filesystem::remove(out_file);
+  std::filesystem::remove(err_file);
   return o;
 }
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / name;
+  const auto dir = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   return dir;
 }

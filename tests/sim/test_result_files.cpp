@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -50,7 +51,7 @@ TEST(ResultFiles, CsvHasAHeaderAndOneRowPerControlInstant) {
 }
 
 TEST(ResultFiles, AtomicWriteLeavesNoPartialFile) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "usv_atomic_write_test";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("usv_atomic_write_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::string error;
   ASSERT_TRUE(prepare_output_dir(dir, error)) << error;

@@ -1,0 +1,1 @@
+target_sources(usv_control PRIVATE disturbance_observer.cpp)

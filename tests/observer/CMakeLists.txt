@@ -1,0 +1,2 @@
+usv_add_gtest(test_observer test_disturbance_observer.cpp)
+target_link_libraries(test_observer PRIVATE usv_control)

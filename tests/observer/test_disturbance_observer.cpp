@@ -1,0 +1,69 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "model/vessel_model.hpp"
+#include "observer/disturbance_observer.hpp"
+
+namespace usv {
+namespace {
+
+struct ConstantDisturbance {
+  Disturbance d;
+};
+
+TEST(DisturbanceObserver, ConvergesToAConstantDisturbanceInFiniteTime) {
+  const VesselParams params;
+  ConstantDisturbance truth{Disturbance(3.0, -2.0, 0.4, 1.5)};
+  DisturbanceSource source;
+  source.context = &truth;
+  source.evaluate = [](const void* c, double) { return static_cast<const ConstantDisturbance*>(c)->d; };
+  State chi = State::Zero();
+  chi[kU] = 1.0;
+  // Start at the roll equilibrium under d_p: the roll mode is almost undamped, and a lasting
+  // 5.8 rad/s oscillation would leave a discretization error of ~1e-4 N m in the roll channel.
+  chi[kPhi] = std::asin(truth.d[kDp] / -params.roll_restoring_nm());
+  const Input tau(20.0, 0.0, 0.5);
+  DisturbanceObserver observer(params, ObserverGains{});
+  observer.reset(chi);
+  const double dt = 0.01;
+  double t = 0.0;
+  for (int k = 0; k < 6000; ++k) {  // 60 s
+    chi = rk4_step(params, chi, tau, source, t, dt);
+    observer.update(chi, tau, dt);
+    t += dt;
+  }
+  EXPECT_LT((observer.estimate() - truth.d).cwiseAbs().maxCoeff(), 1e-6) << observer.estimate().transpose();
+}
+
+TEST(DisturbanceObserver, ReportsNoDisturbanceWhenThereIsNone) {
+  // The restoring roll moment is part of the model, so a rolled vessel is no disturbance.
+  const VesselParams params;
+  State chi = State::Zero();
+  chi[kPhi] = 0.2;
+  chi[kU] = 0.8;
+  DisturbanceObserver observer(params, ObserverGains{});
+  observer.reset(chi);
+  double t = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    chi = rk4_step(params, chi, Input(10.0, 0.0, 0.0), DisturbanceSource{}, t, 0.01);
+    observer.update(chi, Input(10.0, 0.0, 0.0), 0.01);
+    t += 0.01;
+  }
+  EXPECT_LT(observer.estimate().cwiseAbs().maxCoeff(), 1e-3) << observer.estimate().transpose();
+}
+
+TEST(DisturbanceObserver, RejectsNonFiniteMeasurements) {
+  const VesselParams params;
+  DisturbanceObserver observer(params, ObserverGains{});
+  observer.reset(State::Zero());
+  State bad = State::Zero();
+  bad[kV] = std::numeric_limits<double>::quiet_NaN();
+  observer.update(bad, Input::Zero(), 0.01);
+  EXPECT_EQ(observer.rejected_updates(), 1);
+  EXPECT_TRUE(observer.estimate().allFinite());
+}
+
+}  // namespace
+}  // namespace usv
