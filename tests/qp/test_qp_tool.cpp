@@ -2,6 +2,7 @@
 // and the reference check on the shared sequences.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -30,7 +31,8 @@ std::string slurp(const std::string& path) {
 }
 
 ToolRun run_tool(const std::string& args) {
-  const std::string err_path = ::testing::TempDir() + "/usv_qp_stderr.txt";
+  // Unique per process: CTest runs these cases in parallel.
+  const std::string err_path = ::testing::TempDir() + "/usv_qp_stderr_" + std::to_string(::getpid()) + ".txt";
   const std::string cmd = std::string(USV_QP_TOOL) + " " + args + " 2>" + err_path;
   ToolRun r;
   std::FILE* p = popen(cmd.c_str(), "r");
