@@ -1,6 +1,6 @@
 # The host simulator: plant integration, scenarios, disturbances, metrics, result files, usv-sim.
 add_library(usv_sim STATIC
-  scenario.cpp disturbance.cpp metrics.cpp simulation.cpp formation_method.cpp pid_method.cpp
+  scenario.cpp disturbance.cpp metrics.cpp simulation.cpp formation_method.cpp pid_method.cpp nmpc_method.cpp
   article_reference.cpp result_files.cpp plotting.cpp pid_tuning.cpp cli.cpp)
 target_include_directories(usv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(usv_sim PUBLIC usv_control PRIVATE usv_warnings)

@@ -31,10 +31,14 @@ class FormationMethod {
   /// Called after each plant substep (observers integrate here); default: nothing.
   virtual void after_substep(const std::array<State, kVesselCount>& /*states*/,
                              const std::array<Input, kVesselCount>& /*applied*/, double /*dt_s*/) {}
+  /// Method-specific members appended to the run's metrics.json object (", \"key\": ..." or "").
+  virtual std::string extra_metrics_json(const std::array<std::string, kVesselCount>& /*vessel_names*/) const {
+    return "";
+  }
 };
 
 /// Names accepted by make_method, in the order `usv-sim paper` runs them.
-std::array<const char*, 1> available_methods();
+std::array<const char*, 2> available_methods();
 
 /// The method called `name`, or nullptr when there is none.
 std::unique_ptr<FormationMethod> make_method(const std::string& name);

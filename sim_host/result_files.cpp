@@ -42,6 +42,30 @@ std::string fixed(const std::optional<double>& x, int decimals) {
   return buf;
 }
 
+/// ", \"observer_rms_error\": {vessel: [u, v, p, r]}" over t >= 10 s, or "" without an estimate.
+std::string observer_error_json(const RunResult& run) {
+  if (!run.has_estimate) {
+    return "";
+  }
+  std::string out = ", \"observer_rms_error\": {";
+  for (int i = 0; i < kVesselCount; ++i) {
+    Disturbance sum_sq = Disturbance::Zero();
+    long n = 0;
+    for (const StepRecord& rec : run.records) {
+      if (rec.t_s >= 10.0) {
+        sum_sq += (rec.estimate[i] - rec.disturbance).cwiseAbs2();
+        ++n;
+      }
+    }
+    out += std::string(i == 0 ? "" : ", ") + "\"" + kVesselNames[i] + "\": [";
+    for (int c = 0; c < kDisturbanceDim; ++c) {
+      out += std::string(c == 0 ? "" : ", ") + json_number(n > 0 ? std::sqrt(sum_sq[c] / static_cast<double>(n)) : std::nan(""));
+    }
+    out += "]";
+  }
+  return out + "}";
+}
+
 }  // namespace
 
 std::string timeseries_csv(const RunResult& run) {
@@ -84,7 +108,8 @@ std::string run_metrics_json(const RunResult& run, int indent) {
                     ", \"band_m\": " + json_number(run.scenario.band_m) +
                     ", \"substeps_per_period\": " + std::to_string(run.substeps_per_period) +
                     ", \"diverged\": " + (run.diverged ? "true" : "false") +
-                    ", \"diverged_at_s\": " + json_optional(run.diverged_at_s) + ", \"vessels\": [";
+                    ", \"diverged_at_s\": " + json_optional(run.diverged_at_s) + run.method_metrics_json +
+                    observer_error_json(run) + ", \"vessels\": [";
   for (int i = 0; i < kVesselCount; ++i) {
     const VesselMetrics& m = run.metrics[i];
     out += std::string(i == 0 ? "" : ", ") + "\n" + pad + "  {\"name\": \"" + kVesselNames[i] +

@@ -32,6 +32,7 @@ struct RunResult {
   bool diverged = false;                 ///< a state became non-finite or an error exceeded 1 km
   std::optional<double> diverged_at_s;
   int substeps_per_period = 0;
+  std::string method_metrics_json;       ///< FormationMethod::extra_metrics_json() at the end of the run
 };
 
 /// Runs `scenario` with `method`: control at period h, the plant integrated with RK4 at

@@ -1,3 +1,3 @@
 target_sources(usv_control PRIVATE leader_path.cpp formation_geometry.cpp desired_state.cpp
                                    tracking_differentiator.cpp input_limits.cpp
-                                   follower_reference.cpp)
+                                   follower_reference.cpp transition_reference.cpp)

@@ -1,0 +1,77 @@
+#include "formation/transition_reference.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace usv {
+
+void TransitionReference::start(double t_s, const Eigen::Vector2d& vessel_pos_m, const PathKinematics& desired,
+                                const Eigen::Vector2d& nominal_vel_mps) {
+  const Eigen::Vector2d offset = vessel_pos_m - desired.pos_m;
+  distance0_m_ = offset.norm();
+  started_ = true;
+  ++activations_;
+  t_on_s_ = t_s;
+  if (!(distance0_m_ > 1e-9)) {
+    duration_s_ = 0.0;
+    return;
+  }
+  direction_ = offset / distance0_m_;
+  double speed = settings_.closing_speed_mps;
+  const double accel = settings_.closing_accel_mps2;
+  const double nominal = nominal_vel_mps.norm();
+  if (nominal > 1e-6) {
+    // Ahead of the slot, closing means slowing down: keep at least a fraction of the nominal speed.
+    const double along = direction_.dot(nominal_vel_mps) / nominal;
+    if (along > 0.0) {
+      speed = std::min(speed, (1.0 - settings_.min_along_speed_fraction) * nominal / along);
+    }
+  }
+  if (distance0_m_ < speed * speed / accel) {
+    speed = std::sqrt(distance0_m_ * accel);  // triangular profile
+  }
+  speed_mps_ = speed;
+  accel_mps2_ = accel;
+  accel_time_s_ = speed / accel;
+  duration_s_ = distance0_m_ / speed + accel_time_s_;
+}
+
+void TransitionReference::profile(double tau, double& d, double& d1, double& d2) const {
+  const double vc = speed_mps_;
+  const double ac = accel_mps2_;
+  const double t1 = accel_time_s_;
+  const double total = duration_s_;
+  if (!started_ || tau >= total) {
+    d = d1 = d2 = 0.0;
+  } else if (tau <= 0.0) {
+    d = distance0_m_;
+    d1 = d2 = 0.0;
+  } else if (tau < t1) {
+    d = distance0_m_ - 0.5 * ac * tau * tau;
+    d1 = -ac * tau;
+    d2 = -ac;
+  } else if (tau <= total - t1) {
+    d = distance0_m_ - 0.5 * ac * t1 * t1 - vc * (tau - t1);
+    d1 = -vc;
+    d2 = 0.0;
+  } else {
+    const double rest = total - tau;
+    d = 0.5 * ac * rest * rest;
+    d1 = -ac * rest;
+    d2 = ac;
+  }
+}
+
+PathKinematics TransitionReference::apply(double t_s, const PathKinematics& desired) const {
+  double d = 0.0;
+  double d1 = 0.0;
+  double d2 = 0.0;
+  profile(t_s - t_on_s_, d, d1, d2);
+  PathKinematics out = desired;
+  out.pos_m += d * direction_;
+  out.vel_mps += d1 * direction_;
+  out.acc_mps2 += d2 * direction_;
+  return out;
+}
+
+}  // namespace usv

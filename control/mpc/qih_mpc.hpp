@@ -1,0 +1,315 @@
+#pragma once
+/// The quasi-infinite-horizon MPC of paper.md section 4 for one vessel: linearized prediction,
+/// incremental inputs, LQR terminal controller with Lyapunov terminal weight and terminal level,
+/// condensed QP solved by our active-set solver, warm start, fallback. Fixed-size, no heap.
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+
+#include "common/angles.hpp"
+#include "formation/input_limits.hpp"
+#include "model/vessel_model.hpp"
+#include "mpc/riccati.hpp"
+#include "qp/qp_solver.hpp"
+
+namespace usv::mpc {
+
+inline constexpr int kXiDim = kStateDim + kInputDim;  ///< xi = [chi_err; tau_err(k-1)], 11
+
+/// Where the prediction model is linearized.
+enum class Linearization {
+  kCurrentState,  ///< ours: at the measured state and previous input (absolute-state LTV prediction)
+  kDesired,       ///< the article's: at the desired point chi_d(k), tau_d(k)
+};
+
+/// Settings of the controller (Table 2 and our choices; docs/mpc.md).
+struct MpcSettings {
+  Eigen::Matrix<double, kStateDim, 1> q_diagonal = Eigen::Matrix<double, kStateDim, 1>::Ones();  ///< Q
+  Input r_diagonal = Input::Ones();           ///< R
+  double mu = 1.0;                            ///< Lyapunov weight factor of Eq. 14
+  double period_s = 0.1;                      ///< h
+  InputLimits limits;                         ///< Table 2 bounds
+  Linearization linearization = Linearization::kCurrentState;
+  double min_terminal_speed_mps = 0.2;        ///< surge floor of the terminal linearization point
+  double max_linearization_roll_rad = 0.3;    ///< roll used in Jacobians is clamped to this
+  qp::QpSettings qp;
+};
+
+/// Desired states and inputs over the horizon, s = k .. k+Np.
+template <int Np>
+struct MpcReference {
+  std::array<State, Np + 1> chi;
+  std::array<Input, Np + 1> tau;
+};
+
+/// What one step did.
+struct MpcStepReport {
+  Input tau = Input::Zero();               ///< applied input tau(k) = tau(k-1) + dtau(k|k)
+  Input dtau = Input::Zero();
+  qp::QpStatus qp_status = qp::QpStatus::invalid;
+  int qp_iterations = 0;
+  bool fallback = false;                   ///< the terminal law was applied instead of the QP
+  bool terminal_inside = false;            ///< xi(k+Np)' P xi(k+Np) <= a after the solve
+  double terminal_value = 0.0;             ///< xi(k+Np)' P xi(k+Np)
+  double terminal_level = 0.0;             ///< a
+  MatrixEquationStatus dare_status = MatrixEquationStatus::kNotConverged;
+  MatrixEquationStatus lyapunov_status = MatrixEquationStatus::kNotConverged;
+};
+
+template <int Np, int Nc>
+class QihMpc {
+  static_assert(Nc >= 1 && Nc <= Np, "control horizon must be within the prediction horizon");
+
+ public:
+  static constexpr int kDecision = kInputDim * Nc;  ///< U = [dtau(k); ...; dtau(k+Nc-1)]
+  using Solver = qp::QpSolver<kDecision, kDecision>;
+  using Problem = qp::QpProblem<kDecision, kDecision>;
+  using Decision = Eigen::Matrix<double, kDecision, 1>;
+  using Reference = MpcReference<Np>;
+  using StateMatrix = Eigen::Matrix<double, kStateDim, kStateDim>;
+  using XiMatrix = Eigen::Matrix<double, kXiDim, kXiDim>;
+  using Sensitivity = Eigen::Matrix<double, kStateDim, kDecision>;  ///< dx(s)/dU, 8 x 3Nc
+
+  QihMpc(const VesselParams& params, const MpcSettings& settings)
+      : params_(params), settings_(settings), input_jacobian_(vessel_input_jacobian(params)) {
+    working_set_.clear();
+  }
+
+  /// Forgets the previous solution (no warm start at the next step).
+  void reset() { working_set_.clear(); }
+
+  /// One control step from the measured state chi, the input applied until now and the desired
+  /// trajectory; d_hat is held constant over the horizon (Eq. 17).
+  MpcStepReport step(const State& chi, const Input& tau_prev, const Reference& ref_in, const Disturbance& d_hat) {
+    MpcStepReport report;
+    // The desired heading on the branch nearest the vessel's, so errors are wrapped.
+    Reference ref = ref_in;
+    const double turns = std::round((chi[kPsi] - ref.chi[0][kPsi]) / (2.0 * kPi));
+    for (State& x : ref.chi) x[kPsi] += 2.0 * kPi * turns;
+
+    terminal_ingredients(ref, report);
+    prediction_model(chi, tau_prev, ref, d_hat);
+    condense(chi, tau_prev, ref);
+
+    const bool solved = solver_.solve(problem_, shifted_working_set(), settings_.qp) == qp::QpStatus::optimal;
+    report.qp_status = solver_.status();
+    report.qp_iterations = solver_.iterations();
+    Decision u = Decision::Zero();
+    if (solved) {
+      u = solver_.x();
+      working_set_ = solver_.working_set();
+      report.dtau = u.template head<kInputDim>();
+      report.tau = tau_prev + report.dtau;
+    } else {
+      // Terminal law dtau = K xi at the current point, within the limits.
+      working_set_.clear();
+      Eigen::Matrix<double, kXiDim, 1> xi0;
+      xi0 << chi - ref.chi[0], tau_prev - ref.tau[0];
+      xi0[kPsi] = wrap_angle_rad(xi0[kPsi]);
+      report.tau = apply_input_limits(settings_.limits, tau_prev + gain_ * xi0, tau_prev);
+      report.dtau = report.tau - tau_prev;
+      report.fallback = true;
+      u.template head<kInputDim>() = report.dtau;
+    }
+    predict(tau_prev, u, ref);
+    const Eigen::Matrix<double, kXiDim, 1> xi_n = terminal_state(ref);
+    report.terminal_value = xi_n.dot(terminal_weight_ * xi_n);
+    report.terminal_level = terminal_level_;
+    report.terminal_inside = report.terminal_value <= terminal_level_;
+    return report;
+  }
+
+  /// Predicted states x(s|k), s = k .. k+Np+1 (the last by the terminal law), after step().
+  const std::array<State, Np + 2>& predicted_states() const { return predicted_states_; }
+  /// Predicted inputs tau(s|k), s = k .. k+Np (the last by the terminal law), after step().
+  const std::array<Input, Np + 1>& predicted_inputs() const { return predicted_inputs_; }
+  /// The QP of the last step (for --dump-qp and tests).
+  const Problem& last_problem() const { return problem_; }
+  /// Terminal gain K (3 x 11), weight P (11 x 11) and level a of the last step.
+  const Eigen::Matrix<double, kInputDim, kXiDim>& terminal_gain() const { return gain_; }
+  const XiMatrix& terminal_weight() const { return terminal_weight_; }
+  double terminal_level() const { return terminal_level_; }
+  /// Incremental model (Phi_t, M_t) of the last terminal linearization.
+  const XiMatrix& augmented_a() const { return phi_t_; }
+  const Eigen::Matrix<double, kXiDim, kInputDim>& augmented_b() const { return m_t_; }
+  /// Condensed predictions: x(s) = free(s) + sensitivity(s) U, s = 0 .. Np.
+  const std::array<State, Np + 1>& free_response() const { return free_; }
+  const std::array<Sensitivity, Np + 1>& sensitivity() const { return sens_; }
+  /// Prediction model x(s+1) = A x(s) + B tau(s) + c(s).
+  const StateMatrix& model_a() const { return a_; }
+  const InputJacobian& model_b() const { return b_; }
+  const std::array<State, Np + 1>& model_c() const { return c_; }
+
+ private:
+  /// Cumulative-sum selector: tau(s) = tau(k-1) + selector(s) U.
+  static Eigen::Matrix<double, kInputDim, kDecision> selector(int s) {
+    Eigen::Matrix<double, kInputDim, kDecision> t = Eigen::Matrix<double, kInputDim, kDecision>::Zero();
+    const int last = s < Nc - 1 ? s : Nc - 1;
+    for (int i = 0; i <= last; ++i) {
+      t.template block<kInputDim, kInputDim>(0, kInputDim * i).setIdentity();
+    }
+    return t;
+  }
+
+  State linearization_point(State x) const {
+    const double limit = settings_.max_linearization_roll_rad;
+    x[kPhi] = std::clamp(x[kPhi], -limit, limit);
+    return x;
+  }
+
+  void terminal_ingredients(const Reference& ref, MpcStepReport& report) {
+    const double h = settings_.period_s;
+    State lin = linearization_point(ref.chi[0]);
+    lin[kU] = std::max(lin[kU], settings_.min_terminal_speed_mps);
+    const StateMatrix ad = StateMatrix::Identity() + h * vessel_state_jacobian(params_, lin);
+    const InputJacobian bd = h * input_jacobian_;
+    phi_t_.setZero();
+    phi_t_.template topLeftCorner<kStateDim, kStateDim>() = ad;
+    phi_t_.template topRightCorner<kStateDim, kInputDim>() = bd;
+    phi_t_.template bottomRightCorner<kInputDim, kInputDim>().setIdentity();
+    m_t_.template topRows<kStateDim>() = bd;
+    m_t_.template bottomRows<kInputDim>().setIdentity();
+    XiMatrix q_bar = XiMatrix::Zero();
+    q_bar.diagonal().template head<kStateDim>() = settings_.q_diagonal;
+    q_bar.diagonal().template tail<kInputDim>().setOnes();
+    const Eigen::Matrix<double, kInputDim, kInputDim> r = settings_.r_diagonal.asDiagonal();
+    XiMatrix riccati;
+    report.dare_status = solve_dare<kXiDim, kInputDim>(phi_t_, m_t_, q_bar, r, riccati, gain_);
+    const XiMatrix closed = phi_t_ + m_t_ * gain_;
+    const XiMatrix q_mu = settings_.mu * (q_bar + gain_.transpose() * r * gain_);
+    report.lyapunov_status = solve_discrete_lyapunov<kXiDim>(closed, q_mu, terminal_weight_);
+    if (report.lyapunov_status != MatrixEquationStatus::kConverged) {
+      terminal_weight_ = riccati;  // the DARE solution is the mu = 1 weight
+    }
+    // Level a: the terminal law keeps increments and absolute inputs inside their bounds on Omega.
+    const Eigen::LLT<XiMatrix> llt(terminal_weight_);
+    const XiMatrix p_inv = llt.solve(XiMatrix::Identity());
+    Eigen::Matrix<double, 2 * kInputDim, kXiDim> rows;
+    Eigen::Matrix<double, 2 * kInputDim, 1> bounds;
+    const Input& tau_ref = ref.tau[Np - 1];
+    for (int i = 0; i < kInputDim; ++i) {
+      rows.row(i) = gain_.row(i);
+      bounds[i] = settings_.limits.dtau_max[i];
+      rows.row(kInputDim + i) = gain_.row(i);
+      rows(kInputDim + i, kStateDim + i) += 1.0;
+      bounds[kInputDim + i] =
+          std::min(settings_.limits.tau_max[i] - tau_ref[i], tau_ref[i] - settings_.limits.tau_min[i]);
+    }
+    terminal_level_ = llt.info() == Eigen::Success
+                          ? ellipsoid_level_inside_polytope<kXiDim, 2 * kInputDim>(p_inv, rows, bounds)
+                          : 0.0;
+  }
+
+  void prediction_model(const State& chi, const Input& tau_prev, const Reference& ref, const Disturbance& d_hat) {
+    const double h = settings_.period_s;
+    b_ = h * input_jacobian_;
+    if (settings_.linearization == Linearization::kCurrentState) {
+      const State lin = linearization_point(chi);
+      a_ = StateMatrix::Identity() + h * vessel_state_jacobian(params_, lin);
+      const State c = lin + h * vessel_dynamics(params_, lin, tau_prev, d_hat) - a_ * lin - b_ * tau_prev;
+      c_.fill(c);
+    } else {
+      a_ = StateMatrix::Identity() + h * vessel_state_jacobian(params_, linearization_point(ref.chi[0]));
+      for (int s = 0; s <= Np; ++s) {
+        const State& xd = ref.chi[s];
+        c_[s] = xd + h * vessel_dynamics(params_, xd, ref.tau[s], d_hat) - a_ * xd - b_ * ref.tau[s];
+      }
+    }
+  }
+
+  void condense(const State& chi, const Input& tau_prev, const Reference& ref) {
+    const Eigen::Matrix<double, kStateDim, kStateDim> q = settings_.q_diagonal.asDiagonal();
+    free_[0] = chi;
+    sens_[0].setZero();
+    for (int s = 0; s < Np; ++s) {
+      free_[s + 1] = a_ * free_[s] + b_ * tau_prev + c_[s];
+      sens_[s + 1].noalias() = a_ * sens_[s];
+      sens_[s + 1].noalias() += b_ * selector(s);
+    }
+    Eigen::Matrix<double, kDecision, kDecision> hess = Eigen::Matrix<double, kDecision, kDecision>::Zero();
+    Decision grad = Decision::Zero();
+    for (int s = 1; s < Np; ++s) {
+      hess.noalias() += sens_[s].transpose() * q * sens_[s];
+      grad.noalias() += sens_[s].transpose() * (q * (free_[s] - ref.chi[s]));
+    }
+    Eigen::Matrix<double, kXiDim, kDecision> xi_sens;
+    xi_sens << sens_[Np], selector(Np - 1);
+    Eigen::Matrix<double, kXiDim, 1> xi_free;
+    xi_free << free_[Np] - ref.chi[Np], tau_prev - ref.tau[Np - 1];
+    hess.noalias() += xi_sens.transpose() * terminal_weight_ * xi_sens;
+    grad.noalias() += xi_sens.transpose() * (terminal_weight_ * xi_free);
+    for (int i = 0; i < Nc; ++i) {
+      for (int j = 0; j < kInputDim; ++j) hess(kInputDim * i + j, kInputDim * i + j) += settings_.r_diagonal[j];
+    }
+    // J = 1/2 U'HU + g'U + const with H = 2 (...), g = 2 (...).
+    problem_.H = hess + hess.transpose();
+    problem_.g = 2.0 * grad;
+    const InputLimits& lim = settings_.limits;
+    for (int i = 0; i < Nc; ++i) {
+      problem_.lb.template segment<kInputDim>(kInputDim * i) = -lim.dtau_max;
+      problem_.ub.template segment<kInputDim>(kInputDim * i) = lim.dtau_max;
+      problem_.A.template middleRows<kInputDim>(kInputDim * i) = selector(i);
+      // A previous input outside the box (never produced here) would make the rows infeasible.
+      const Input base = tau_prev.cwiseMax(lim.tau_min).cwiseMin(lim.tau_max);
+      problem_.lbA.template segment<kInputDim>(kInputDim * i) = lim.tau_min - base;
+      problem_.ubA.template segment<kInputDim>(kInputDim * i) = lim.tau_max - base;
+    }
+  }
+
+  /// The previous working set moved one step earlier (the shift of the warm start).
+  typename Solver::WorkingSet shifted_working_set() const {
+    typename Solver::WorkingSet shifted;
+    shifted.clear();
+    for (int part = 0; part < 2; ++part) {  // bounds, then rows
+      const int base = part * kDecision;
+      for (int i = 0; i + 1 < Nc; ++i) {
+        for (int j = 0; j < kInputDim; ++j) {
+          shifted.side[static_cast<std::size_t>(base + kInputDim * i + j)] =
+              working_set_.side[static_cast<std::size_t>(base + kInputDim * (i + 1) + j)];
+        }
+      }
+    }
+    return shifted;
+  }
+
+  Eigen::Matrix<double, kXiDim, 1> terminal_state(const Reference& ref) const {
+    Eigen::Matrix<double, kXiDim, 1> xi;
+    xi << predicted_states_[Np] - ref.chi[Np], predicted_inputs_[Np - 1] - ref.tau[Np - 1];
+    return xi;
+  }
+
+  void predict(const Input& tau_prev, const Decision& u, const Reference& ref) {
+    for (int s = 0; s <= Np; ++s) {
+      predicted_states_[s] = free_[s] + sens_[s] * u;
+    }
+    for (int s = 0; s < Np; ++s) {
+      predicted_inputs_[s] = tau_prev + selector(s) * u;
+    }
+    const Eigen::Matrix<double, kXiDim, 1> xi = terminal_state(ref);
+    predicted_inputs_[Np] =
+        apply_input_limits(settings_.limits, predicted_inputs_[Np - 1] + gain_ * xi, predicted_inputs_[Np - 1]);
+    predicted_states_[Np + 1] = a_ * predicted_states_[Np] + b_ * predicted_inputs_[Np] + c_[Np];
+  }
+
+  VesselParams params_;
+  MpcSettings settings_;
+  InputJacobian input_jacobian_;                              ///< df/dtau, 8 x 3 (constant)
+  StateMatrix a_ = StateMatrix::Identity();                   ///< prediction A, 8 x 8
+  InputJacobian b_ = InputJacobian::Zero();                   ///< prediction B, 8 x 3
+  std::array<State, Np + 1> c_{};                             ///< prediction affine terms, 8 each
+  std::array<State, Np + 1> free_{};                          ///< free response, 8 each
+  std::array<Sensitivity, Np + 1> sens_{};                    ///< dx(s)/dU, 8 x 3Nc each
+  XiMatrix phi_t_ = XiMatrix::Identity();                     ///< Phi_t, 11 x 11
+  Eigen::Matrix<double, kXiDim, kInputDim> m_t_ = Eigen::Matrix<double, kXiDim, kInputDim>::Zero();  ///< M_t, 11 x 3
+  Eigen::Matrix<double, kInputDim, kXiDim> gain_ = Eigen::Matrix<double, kInputDim, kXiDim>::Zero();  ///< K, 3 x 11
+  XiMatrix terminal_weight_ = XiMatrix::Identity();           ///< P, 11 x 11
+  double terminal_level_ = 0.0;                               ///< a
+  Problem problem_;
+  Solver solver_;
+  typename Solver::WorkingSet working_set_;
+  std::array<State, Np + 2> predicted_states_{};
+  std::array<Input, Np + 1> predicted_inputs_{};
+};
+
+}  // namespace usv::mpc

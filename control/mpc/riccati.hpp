@@ -1,0 +1,100 @@
+#pragma once
+/// Terminal ingredients of the quasi-infinite-horizon MPC (paper.md section 4, item 4):
+/// the discrete algebraic Riccati equation, the discrete Lyapunov equation, and the level of
+/// the terminal region. Fixed-size, allocation-free, every loop bounded.
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+namespace usv::mpc {
+
+/// Outcome of an iterative matrix-equation solve.
+enum class MatrixEquationStatus { kConverged, kNotConverged, kNotFinite };
+
+/// Solves X = A'XA - A'XB (R + B'XB)^-1 B'XA + Q with the structured doubling algorithm
+/// (Chu, Fan, Lin and Wang 2004), quadratically convergent: at most max_iterations doublings,
+/// stopping when the relative change of X is below tol. Returns the gain K = -(R + B'XB)^-1 B'XA
+/// of the control law u = K x. Needs (A, B) stabilizable and (A, Q^1/2) detectable.
+template <int Nx, int Nu>
+MatrixEquationStatus solve_dare(const Eigen::Matrix<double, Nx, Nx>& a, const Eigen::Matrix<double, Nx, Nu>& b,
+                                const Eigen::Matrix<double, Nx, Nx>& q, const Eigen::Matrix<double, Nu, Nu>& r,
+                                Eigen::Matrix<double, Nx, Nx>& x, Eigen::Matrix<double, Nu, Nx>& k,
+                                int max_iterations = 60, double tol = 1e-13) {
+  using MatX = Eigen::Matrix<double, Nx, Nx>;
+  const Eigen::Matrix<double, Nu, Nu> r_inv = r.inverse();
+  MatX ak = a;
+  MatX gk = b * r_inv * b.transpose();
+  MatX hk = q;
+  MatrixEquationStatus status = MatrixEquationStatus::kNotConverged;
+  for (int it = 0; it < max_iterations; ++it) {
+    const Eigen::PartialPivLU<MatX> w(MatX::Identity() + gk * hk);
+    const MatX w_a = w.solve(ak);                 // (I + G H)^-1 A
+    const MatX w_g = w.solve(gk);                 // (I + G H)^-1 G
+    const MatX h_next = hk + ak.transpose() * hk * w_a;
+    gk = gk + ak * w_g * ak.transpose();
+    ak = ak * w_a;
+    const double change = (h_next - hk).norm();
+    hk = 0.5 * (h_next + h_next.transpose());
+    if (!hk.allFinite()) {
+      status = MatrixEquationStatus::kNotFinite;
+      break;
+    }
+    if (change <= tol * hk.norm()) {
+      status = MatrixEquationStatus::kConverged;
+      break;
+    }
+  }
+  x = hk;
+  const Eigen::Matrix<double, Nu, Nu> s = r + b.transpose() * x * b;
+  k = -s.partialPivLu().solve(b.transpose() * x * a);
+  return status;
+}
+
+/// Solves A'PA - P + Q = 0 by Smith's doubling P <- P + A_k' P A_k, A_k <- A_k^2 (at most
+/// max_iterations doublings, i.e. 2^max_iterations terms of the series). Converges iff the
+/// spectral radius of A is below 1; kNotConverged otherwise.
+template <int Nx>
+MatrixEquationStatus solve_discrete_lyapunov(const Eigen::Matrix<double, Nx, Nx>& a,
+                                             const Eigen::Matrix<double, Nx, Nx>& q,
+                                             Eigen::Matrix<double, Nx, Nx>& p, int max_iterations = 64,
+                                             double tol = 1e-15) {
+  using MatX = Eigen::Matrix<double, Nx, Nx>;
+  MatX ak = a;
+  p = q;
+  for (int it = 0; it < max_iterations; ++it) {
+    const MatX term = ak.transpose() * p * ak;
+    p += term;
+    ak = ak * ak;
+    if (!p.allFinite()) {
+      return MatrixEquationStatus::kNotFinite;
+    }
+    // A_k = A^(2^k) must vanish: a sum that merely stops growing in relative terms can be the
+    // divergent series of an unstable A.
+    if (term.norm() <= tol * p.norm() && ak.norm() < 1e-6) {
+      p = 0.5 * (p + p.transpose());
+      return MatrixEquationStatus::kConverged;
+    }
+  }
+  return MatrixEquationStatus::kNotConverged;
+}
+
+/// Largest a such that every c_i' xi <= b_i holds on {xi : xi' P xi <= a}:
+/// a = min_i b_i^2 / (c_i' P^-1 c_i) over the rows c_i of `rows` (b_i >= 0; a row with b_i <= 0
+/// gives a = 0). P must be positive definite; p_inverse is P^-1.
+template <int Nx, int Rows>
+double ellipsoid_level_inside_polytope(const Eigen::Matrix<double, Nx, Nx>& p_inverse,
+                                       const Eigen::Matrix<double, Rows, Nx>& rows,
+                                       const Eigen::Matrix<double, Rows, 1>& bounds) {
+  double level = __builtin_huge_val();
+  for (int i = 0; i < Rows; ++i) {
+    if (!(bounds[i] > 0.0)) {
+      return 0.0;
+    }
+    const double spread = rows.row(i) * p_inverse * rows.row(i).transpose();
+    if (spread > 0.0) {
+      level = std::min(level, bounds[i] * bounds[i] / spread);
+    }
+  }
+  return level;
+}
+
+}  // namespace usv::mpc
