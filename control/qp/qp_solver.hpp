@@ -24,26 +24,61 @@ namespace usv::qp {
 
 namespace detail {
 
-/// Sum a[i] b[i] for i < n, with four independent partial sums (no reassociation flags needed).
-inline double dot(const double* __restrict a, const double* __restrict b, int n) {
-  double s0 = 0.0;
-  double s1 = 0.0;
-  double s2 = 0.0;
-  double s3 = 0.0;
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
-  }
-  for (; i < n; ++i) s0 += a[i] * b[i];
-  return (s0 + s1) + (s2 + s3);
+/// Two doubles as one SIMD value (GCC/Clang vector extension; SSE2 on x86-64, NEON on AArch64,
+/// plain scalar code elsewhere).
+typedef double Double2 __attribute__((vector_size(16)));
+
+/// Unaligned load of p[0], p[1].
+inline Double2 load2(const double* p) {
+  Double2 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
 }
 
-/// y[i] += alpha x[i] for i < n.
+/// Unaligned store of v to p[0], p[1].
+inline void store2(double* p, Double2 v) { std::memcpy(p, &v, sizeof(v)); }
+
+/// Sum a[i] b[i] for i < n: two-lane partial sums, no reassociation flags needed.
+inline double dot(const double* __restrict a, const double* __restrict b, int n) {
+  Double2 s0 = {0.0, 0.0};
+  Double2 s1 = {0.0, 0.0};
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += load2(a + i) * load2(b + i);
+    s1 += load2(a + i + 2) * load2(b + i + 2);
+  }
+  if (i + 2 <= n) {
+    s0 += load2(a + i) * load2(b + i);
+    i += 2;
+  }
+  s0 += s1;
+  double s = s0[0] + s0[1];
+  if (i < n) s += a[i] * b[i];
+  return s;
+}
+
+/// y[i] += alpha x[i] for i < n (the even-length main loop vectorizes at -O2).
 inline void axpy(double* __restrict y, double alpha, const double* __restrict x, int n) {
-  for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
+  const int even = n & ~1;
+  for (int i = 0; i < even; ++i) y[i] += alpha * x[i];
+  if (even != n) y[even] += alpha * x[even];
+}
+
+/// True when every p[i], i < n, is finite: x - x is 0 for finite x and NaN otherwise.
+inline bool all_finite(const double* p, int n) {
+  Double2 s0 = {0.0, 0.0};
+  Double2 s1 = {0.0, 0.0};
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const Double2 a = load2(p + i);
+    const Double2 b = load2(p + i + 2);
+    s0 += a - a;
+    s1 += b - b;
+  }
+  s0 += s1;
+  double s = s0[0] + s0[1];
+  for (; i < n; ++i) s += p[i] - p[i];
+  return s == 0.0;
 }
 
 }  // namespace detail
@@ -146,9 +181,9 @@ class QpSolver {
 
   /// Finite H, g, A; no NaN bound; lower <= upper; no bound at the wrong infinity.
   bool validate(const Problem& qp) {
-    if (!qp.H.allFinite() || !qp.g.allFinite()) return false;
+    if (!detail::all_finite(qp.H.data(), N * N) || !detail::all_finite(qp.g.data(), N)) return false;
     if constexpr (M > 0) {
-      if (!qp.A.allFinite()) return false;
+      if (!detail::all_finite(qp.A.data(), M * N)) return false;
     }
     for (int i = 0; i < N; ++i) {
       const double lo = qp.lb(i);
@@ -167,35 +202,87 @@ class QpSolver {
     return true;
   }
 
-  /// H^-1 by the symmetric sweep operator on the (even-padded) matrix sweep_: after sweeping
-  /// pivots 0..N-1, sweep_ holds -H^-1. Pivot k is the k-th LDL' pivot of H (a Schur
-  /// complement), so a pivot below convexity_tol * max diag(H) means not (numerically) SPD.
-  /// Cost: N (N + 1)^2 multiply-adds, fixed-size and vectorized. Then copies H^-1 into the
+  /// H^-1 by the symmetric sweep operator on the (even-padded) matrix sweep_, two pivots per
+  /// pass (a 2 x 2 block sweep: one read-modify-write of the matrix per pair of pivots). After
+  /// sweeping pivots 0..P-1, sweep_ holds -H^-1 (and -1 on the padding diagonal). The pivots
+  /// p and s = r - q^2 / p of each 2 x 2 block are the LDL' pivots of H (Schur complements), so
+  /// one below convexity_tol * max diag(H) means not (numerically) SPD.
+  /// Cost: about N^3 / 2 multiply-add pairs on two-lane vectors. Then copies H^-1 into the
   /// top-left N x N block of the Gram matrix.
   bool factor(const Problem& qp, const QpSettings& settings) {
     double max_diag = 0.0;
     for (int i = 0; i < N; ++i) max_diag = qp.H(i, i) > max_diag ? qp.H(i, i) : max_diag;
     if (!(max_diag > 0.0)) return false;
     const double pivot_floor = settings.convexity_tol * max_diag;
-    sweep_.setIdentity();
-    sweep_.template topLeftCorner<N, N>() = qp.H.template triangularView<Eigen::Lower>();
-    sweep_.template topLeftCorner<N, N>().template triangularView<Eigen::StrictlyUpper>() =
-        qp.H.template triangularView<Eigen::StrictlyLower>().transpose();
-    for (int k = 0; k < N; ++k) {
-      const double pivot = sweep_(k, k);
-      if (!(pivot > pivot_floor)) return false;
-      const double inv = 1.0 / pivot;
-      sweep_col_ = sweep_.col(k);
-      sweep_col_(k) = 0.0;
-      sweep_scaled_ = sweep_col_ * inv;
-      sweep_.noalias() -= sweep_scaled_ * sweep_col_.transpose();  // rows and columns other than k
-      sweep_.col(k) = sweep_scaled_;
-      sweep_.row(k) = sweep_scaled_.transpose();
-      sweep_(k, k) = -inv;
+    double* a = sweep_.data();  // column-major P x P
+    for (int j = 0; j < kPad; ++j) {
+      double* aj = a + at(j) * kP;
+      for (int i = 0; i < kPad; ++i) {
+        if (i < N && j < N) {
+          aj[i] = i >= j ? qp.H(i, j) : qp.H(j, i);  // lower triangle of H, mirrored
+        } else {
+          aj[i] = i == j ? 1.0 : 0.0;
+        }
+      }
+    }
+    double* c0 = pair_c0_.data();
+    double* c1 = pair_c1_.data();
+    double* d0 = pair_d0_.data();
+    double* d1 = pair_d1_.data();
+    for (int k = 0; k < kPad; k += 2) {
+      double* ak0 = a + at(k) * kP;
+      double* ak1 = a + at(k + 1) * kP;
+      const double p = ak0[k];
+      const double q = ak0[k + 1];
+      const double r = ak1[k + 1];
+      if (!(p > pivot_floor)) return false;
+      const double q_over_p = q / p;
+      const double schur = r - q * q_over_p;
+      if (k + 1 < N && !(schur > pivot_floor)) return false;
+      // B^-1 for B = [p q; q r], via the Schur complement (same rounding as two single sweeps).
+      const double i11 = 1.0 / schur;
+      const double i01 = -q_over_p * i11;
+      const double i00 = 1.0 / p + q_over_p * q_over_p * i11;
+      for (int i = 0; i < kPad; ++i) {
+        c0[i] = ak0[i];
+        c1[i] = ak1[i];
+      }
+      c0[k] = 0.0;
+      c0[k + 1] = 0.0;
+      c1[k] = 0.0;
+      c1[k + 1] = 0.0;
+      const detail::Double2 v00 = {i00, i00};
+      const detail::Double2 v01 = {i01, i01};
+      const detail::Double2 v11 = {i11, i11};
+      for (int i = 0; i < kPad; i += 2) {
+        const detail::Double2 x0 = detail::load2(c0 + i);
+        const detail::Double2 x1 = detail::load2(c1 + i);
+        detail::store2(d0 + i, x0 * v00 + x1 * v01);
+        detail::store2(d1 + i, x0 * v01 + x1 * v11);
+      }
+      // A -= C B^-1 C' on every row and column outside the pair.
+      for (int j = 0; j < kPad; ++j) {
+        const detail::Double2 f0 = {c0[j], c0[j]};
+        const detail::Double2 f1 = {c1[j], c1[j]};
+        double* aj = a + at(j) * kP;
+        for (int i = 0; i < kPad; i += 2) {
+          detail::store2(aj + i, detail::load2(aj + i) - (detail::load2(d0 + i) * f0 + detail::load2(d1 + i) * f1));
+        }
+      }
+      for (int i = 0; i < kPad; ++i) {
+        ak0[i] = d0[i];
+        ak1[i] = d1[i];
+        a[at(i) * kP + at(k)] = d0[i];
+        a[at(i) * kP + at(k + 1)] = d1[i];
+      }
+      ak0[k] = -i00;
+      ak0[k + 1] = -i01;
+      ak1[k] = -i01;
+      ak1[k + 1] = -i11;
     }
     for (int i = 0; i < N; ++i) {
       double* gi = gram_row(i);
-      const double* col = sweep_.data() + at(i) * kP;
+      const double* col = a + at(i) * kP;
       for (int j = 0; j < N; ++j) gi[j] = -col[j];
     }
     return true;
@@ -644,8 +731,10 @@ class QpSolver {
   using MatrixP = Eigen::Matrix<double, kPad, kPad>;
   using VectorP = Eigen::Matrix<double, kPad, 1>;
   MatrixP sweep_ = MatrixP::Identity();      ///< -H^-1 after factor() (padded with -I), P x P, P = N rounded up to even
-  VectorP sweep_col_ = VectorP::Zero();      ///< sweep pivot column, P
-  VectorP sweep_scaled_ = VectorP::Zero();   ///< sweep pivot column / pivot, P
+  std::array<double, kP> pair_c0_{};        ///< sweep: first pivot column (pair rows zeroed), P
+  std::array<double, kP> pair_c1_{};        ///< sweep: second pivot column (pair rows zeroed), P
+  std::array<double, kP> pair_d0_{};        ///< sweep: first column of C B^-1, P
+  std::array<double, kP> pair_d1_{};        ///< sweep: second column of C B^-1, P
   VectorP rhs_ = VectorP::Zero();            ///< g + Abar_W' lambda (padded), P
   VectorP xp_ = VectorP::Zero();             ///< padded products with sweep_, P
   VectorP resid_ = VectorP::Zero();          ///< stationarity residual (padded), P
