@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -33,15 +34,21 @@ constexpr const char* kMainUsage =
     "Run 'usv-sim <command> --help' for the options of a command.\n";
 
 constexpr const char* kRunUsage =
-    "usage: usv-sim run --case {1|2|3} --method {pid} [--duration S] [--period S] [--band M] [--out DIR]\n"
+    "usage: usv-sim run --case {1|2|3} --method {nmpc|pid} [--duration S] [--period S] [--band M] [--out DIR]\n"
+    "                   [--variant {ours|article}] [--no-observer] [--observer-gain X] [--dump-qp FILE]\n"
     "\n"
     "  --case N       1 straight line, 2 circle, 3 sine (paper.md section 6)\n"
-    "  --method M     pid (Method 2)\n"
+    "  --method M     nmpc (Method 1, the QIH-MPC) or pid (Method 2)\n"
     "  --duration S   run length in seconds (default: the case's, 100 or 160)\n"
     "  --period S     control period h in seconds (default 0.1; the plant substep is <= 10 ms)\n"
     "  --band M       convergence band eps in metres (default 0.5)\n"
+    "  --disturbance-scale X  multiply the disturbances of paper.md section 6 by X >= 0 (default 1)\n"
     "  --out DIR      folder for timeseries.csv and metrics.json (default results/run)\n"
-    "  --quiet        do not print the table\n";
+    "  --quiet        do not print the table\n"
+    "  --variant V    nmpc only: ours (default) or article, the article's literal choices (docs/mpc.md)\n"
+    "  --no-observer  nmpc only: run without the disturbance observer (d_hat = 0)\n"
+    "  --observer-gain X  nmpc only: observer gains lambda1, lambda2 = X times Table 2's (default: 3 ours, 1 article)\n"
+    "  --dump-qp FILE nmpc only: write every QP solved, in the text format of docs/qp.md\n";
 
 constexpr const char* kPaperUsage =
     "usage: usv-sim paper [--out DIR] [--period S] [--band M] [--no-plots]\n"
@@ -153,8 +160,10 @@ int write_run(const RunResult& run, const std::filesystem::path& dir, std::strin
 
 int command_run(int argc, char** argv) {
   Options opts;
-  if (auto err = parse_options(argc, argv, 2, {"--case", "--method", "--duration", "--period", "--band", "--out"},
-                               {"--help", "-h", "--quiet"}, opts)) {
+  if (auto err = parse_options(argc, argv, 2,
+                               {"--case", "--method", "--duration", "--period", "--band", "--out", "--variant",
+                                "--observer-gain", "--dump-qp", "--disturbance-scale"},
+                               {"--help", "-h", "--quiet", "--no-observer"}, opts)) {
     return usage_error(*err, kRunUsage);
   }
   if (opts.has("--help") || opts.has("-h")) {
@@ -170,17 +179,62 @@ int command_run(int argc, char** argv) {
   }
   if (!scenario) return usage_error("unknown case '" + case_text + "' (expected 1, 2 or 3)", kRunUsage);
   const std::string method_name = opts.values.at("--method");
-  std::unique_ptr<FormationMethod> method = make_method(method_name);
-  if (!method) return usage_error("unknown method '" + method_name + "' (expected pid)", kRunUsage);
+  if (method_name != "nmpc" && method_name != "pid") {
+    return usage_error("unknown method '" + method_name + "' (expected nmpc or pid)", kRunUsage);
+  }
+  MethodOptions method_options;
+  if (opts.has("--variant")) {
+    const std::string v = opts.values.at("--variant");
+    if (v != "ours" && v != "article") return usage_error("unknown variant '" + v + "' (expected ours or article)", kRunUsage);
+    method_options.nmpc_variant = v == "ours" ? 0 : 1;
+  }
+  method_options.use_observer = !opts.has("--no-observer");
+  if (opts.has("--observer-gain")) {
+    double scale = 1.0;
+    if (auto err = parse_positive("--observer-gain", opts.values.at("--observer-gain"), scale)) {
+      return usage_error(*err, kRunUsage);
+    }
+    method_options.observer_gain_scale = scale;
+  }
+  if (method_name == "pid" &&
+      (opts.has("--variant") || opts.has("--no-observer") || opts.has("--observer-gain") || opts.has("--dump-qp"))) {
+    return usage_error("--variant, --no-observer, --observer-gain and --dump-qp apply to --method nmpc only", kRunUsage);
+  }
   if (auto err = apply_common(opts, *scenario)) return usage_error(*err, kRunUsage);
+  if (opts.has("--disturbance-scale")) {
+    const std::string text = opts.values.at("--disturbance-scale");
+    double scale = 0.0;
+    if (text != "0" && text != "0.0") {
+      if (auto err = parse_positive("--disturbance-scale", text, scale)) return usage_error(*err, kRunUsage);
+    }
+    scenario->disturbance.scale = scale;
+  }
   const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/run";
   std::string error;
   if (!prepare_output_dir(out_dir, error)) return usage_error(error, kRunUsage);
+  std::ofstream dump;
+  std::filesystem::path dump_path;
+  if (opts.has("--dump-qp")) {
+    dump_path = opts.values.at("--dump-qp");
+    dump.open(dump_path.string() + ".partial", std::ios::trunc);
+    if (!dump) return usage_error("cannot write --dump-qp file " + dump_path.string(), kRunUsage);
+    method_options.qp_dump = &dump;
+  }
+  std::unique_ptr<FormationMethod> method = make_method(method_name, method_options);
 
   const RunResult run = run_simulation(*scenario, *method);
   if (write_run(run, out_dir, error) != 0) {
     std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
     return 1;
+  }
+  if (dump.is_open()) {
+    dump.close();
+    std::error_code ec;
+    std::filesystem::rename(dump_path.string() + ".partial", dump_path, ec);
+    if (!dump || ec) {
+      std::fprintf(stderr, "usv-sim: cannot write %s\n", dump_path.c_str());
+      return 1;
+    }
   }
   if (!opts.has("--quiet")) {
     std::fputs(metrics_table_text(run).c_str(), stdout);

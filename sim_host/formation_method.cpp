@@ -7,9 +7,17 @@ namespace usv::sim {
 
 std::array<const char*, 2> available_methods() { return {"nmpc", "pid"}; }
 
-std::unique_ptr<FormationMethod> make_method(const std::string& name) {
+std::unique_ptr<FormationMethod> make_method(const std::string& name, const MethodOptions& options) {
   if (name == "nmpc") {
-    return std::make_unique<NmpcMethod>();
+    NmpcOptions nmpc;
+    nmpc.variant = options.nmpc_variant == 0 ? NmpcVariant::kOurs : NmpcVariant::kArticle;
+    nmpc.use_observer = options.use_observer;
+    const double scale = options.observer_gain_scale.value_or(
+        nmpc.variant == NmpcVariant::kOurs ? kOursObserverGainScale : 1.0);
+    nmpc.observer_gains.lambda1 *= scale;
+    nmpc.observer_gains.lambda2 *= scale;
+    nmpc.qp_dump = options.qp_dump;
+    return std::make_unique<NmpcMethod>(nmpc);
   }
   if (name == "pid") {
     return std::make_unique<PidMethod>();

@@ -1,6 +1,8 @@
 #pragma once
 #include <array>
+#include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "model/vessel_types.hpp"
@@ -40,7 +42,16 @@ class FormationMethod {
 /// Names accepted by make_method, in the order `usv-sim paper` runs them.
 std::array<const char*, 2> available_methods();
 
+/// Options a method may use (the PID ignores them).
+struct MethodOptions {
+  int nmpc_variant = 0;              ///< 0 ours, 1 the article's literal choices
+  bool use_observer = true;
+  /// Multiplies lambda1 and lambda2 of Table 2; unset: 3 for our variant, 1 for the article's.
+  std::optional<double> observer_gain_scale;
+  std::ostream* qp_dump = nullptr;   ///< every QP solved, in the text format of docs/qp.md
+};
+
 /// The method called `name`, or nullptr when there is none.
-std::unique_ptr<FormationMethod> make_method(const std::string& name);
+std::unique_ptr<FormationMethod> make_method(const std::string& name, const MethodOptions& options = {});
 
 }  // namespace usv::sim

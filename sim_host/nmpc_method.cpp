@@ -7,6 +7,7 @@
 #include "formation/formation_geometry.hpp"
 #include "formation/leader_path.hpp"
 #include "model/vessel_model.hpp"
+#include "qp_io.hpp"
 
 namespace usv::sim {
 
@@ -29,6 +30,9 @@ PathKinematics motion_of(const VesselParams& params, const State& chi, const Inp
 NmpcMethod::NmpcMethod(const NmpcOptions& options) : options_(options) {}
 
 void NmpcMethod::reset(const Scenario& scenario) {
+  if (options_.qp_dump != nullptr) {
+    qp_io::write_qp_text_header(*options_.qp_dump);
+  }
   scenario_ = scenario;
   first_step_ = true;
   const bool ours = options_.variant == NmpcVariant::kOurs;
@@ -79,6 +83,11 @@ void NmpcMethod::build_reference(DesiredStateGenerator& gen, bool first,
 }
 
 void NmpcMethod::record(int vessel, double t_s, const mpc::MpcStepReport& report) {
+  if (options_.qp_dump != nullptr) {
+    *options_.qp_dump << "# t_s " << t_s << " vessel " << kVesselNames[vessel] << " status "
+                      << qp::to_string(report.qp_status) << "\n";
+    qp_io::write_qp_text(*options_.qp_dump, qp_io::to_record(controllers_[vessel]->last_problem()));
+  }
   Stats& st = stats_[vessel];
   ++st.steps;
   st.terminal_inside += report.terminal_inside ? 1 : 0;

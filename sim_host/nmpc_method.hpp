@@ -1,5 +1,6 @@
 #pragma once
 #include <array>
+#include <ostream>
 #include <optional>
 #include <string>
 
@@ -23,7 +24,12 @@ struct NmpcOptions {
   NmpcVariant variant = NmpcVariant::kOurs;
   bool use_observer = true;
   ObserverGains observer_gains;
+  std::ostream* qp_dump = nullptr;  ///< every QP solved is written here (text format, docs/qp.md)
 };
+
+/// Our observer gains are this multiple of Table 2's (docs/mpc.md: the estimation error of the
+/// fast surge disturbance falls 3x, leader MSSE halves; no sensor noise is simulated yet).
+inline constexpr double kOursObserverGainScale = 3.0;
 
 inline constexpr int kHorizon = 7;         ///< Np (Table 2)
 inline constexpr int kControlHorizon = 7;  ///< Nc (Table 2)
