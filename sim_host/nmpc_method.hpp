@@ -49,7 +49,7 @@ class NmpcMethod final : public FormationMethod {
                      double dt_s) override;
   std::string extra_metrics_json(const std::array<std::string, kVesselCount>& vessel_names) const override;
 
- private:
+ public:
   /// Per-vessel counters for metrics.json.
   struct Stats {
     long steps = 0;
@@ -60,6 +60,10 @@ class NmpcMethod final : public FormationMethod {
     long iterations_total = 0;
     int iterations_max = 0;
   };
+  /// Counters of vessel i since reset().
+  const Stats& stats(int vessel) const { return stats_[vessel]; }
+
+ private:
 
   /// Fills `ref` from the persistent generator `gen` advanced to the first sample, then copies of it.
   void build_reference(DesiredStateGenerator& gen, bool first, const std::array<PathKinematics, kHorizon + 1>& path,

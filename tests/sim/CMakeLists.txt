@@ -1,5 +1,5 @@
-usv_add_gtest(test_sim test_metrics.cpp test_pid_runs.cpp test_result_files.cpp)
-target_link_libraries(test_sim PRIVATE usv_sim)
+usv_add_gtest(test_sim test_metrics.cpp test_pid_runs.cpp test_result_files.cpp test_nmpc_runs.cpp)
+target_link_libraries(test_sim PRIVATE usv_sim usv_alloc_counter)
 
 usv_add_gtest(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE USV_SIM_BINARY="$<TARGET_FILE:usv-sim>")
