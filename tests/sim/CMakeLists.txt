@@ -2,8 +2,9 @@ usv_add_gtest(test_sim test_metrics.cpp test_pid_runs.cpp test_result_files.cpp 
 target_link_libraries(test_sim PRIVATE usv_sim usv_alloc_counter)
 
 usv_add_gtest(test_cli test_cli.cpp)
-target_compile_definitions(test_cli PRIVATE USV_SIM_BINARY="$<TARGET_FILE:usv-sim>")
-add_dependencies(test_cli usv-sim)
+target_compile_definitions(test_cli PRIVATE USV_SIM_BINARY="$<TARGET_FILE:usv-sim>"
+                                            USV_QP_BINARY="$<TARGET_FILE:usv-qp>")
+add_dependencies(test_cli usv-sim usv-qp)
 
 # control/ is pure computation: no hal/ and no operating-system header may be included there.
 add_test(NAME control_has_no_os_or_hal_includes

@@ -74,6 +74,10 @@ TEST(UsvSimCli, RejectsBadInputWithOneLineAndUsage) {
   expect_usage_error("run --case 1 --method pid --colour red" + out, "unknown option '--colour'");
   expect_usage_error("run --case 1 --method pid --duration" , "--duration needs a value");
   expect_usage_error("paper --period -1" + out, "--period must be positive");
+  expect_usage_error("run --case 1 --method nmpc --variant literal" + out, "unknown variant 'literal'");
+  expect_usage_error("run --case 1 --method nmpc --observer-gain -2" + out, "--observer-gain must be positive");
+  expect_usage_error("run --case 1 --method pid --variant article" + out, "apply to --method nmpc only");
+  expect_usage_error("run --case 1 --method nmpc --disturbance-scale x" + out, "--disturbance-scale must be a number");
   // Nothing was written for any of them.
   EXPECT_FALSE(std::filesystem::exists(dir / "metrics.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "timeseries.csv"));
@@ -85,6 +89,28 @@ TEST(UsvSimCli, RejectsAnOutputFolderThatCannotBeWritten) {
   expect_usage_error("run --case 1 --method pid --duration 1 --out " + blocker.string(), "not a folder");
   expect_usage_error("run --case 1 --method pid --duration 1 --out " + (blocker / "sub").string(), "cannot create");
   std::filesystem::remove(blocker);
+}
+
+TEST(UsvSimCli, DumpQpWritesEveryQpOfTheRun) {
+  const auto dir = fresh_dir("usv_cli_dump");
+  const auto dump = dir.string() + ".qp";
+  const Outcome o = run_sim("run --case 1 --method nmpc --duration 1 --quiet --out " + dir.string() + " --dump-qp " + dump);
+  EXPECT_EQ(o.status, 0) << o.err;
+  const std::string text = read_all(dump);
+  std::size_t records = 0;
+  for (std::size_t at = text.find("\nqp 21 21\n"); at != std::string::npos; at = text.find("\nqp 21 21\n", at + 1)) {
+    ++records;
+  }
+  EXPECT_EQ(records, 3u * 11u);  // three vessels, control instants 0 .. 1 s
+  EXPECT_FALSE(std::filesystem::exists(dump + ".partial"));
+  // usv-qp reads the dump back and solves every QP to optimality.
+  const std::string cmd = std::string(USV_QP_BINARY) + " solve " + dump + " --json > " + dump + ".json";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  const std::string json = read_all(dump + ".json");
+  EXPECT_NE(json.find("\"solves\": 33, \"optimal\": 33"), std::string::npos) << json.substr(json.size() > 300 ? json.size() - 300 : 0);
+  std::filesystem::remove(dump + ".json");
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(dump);
 }
 
 TEST(UsvSimCli, HelpOnEveryCommand) {
