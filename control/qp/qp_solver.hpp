@@ -144,12 +144,13 @@ class QpSolver {
   static constexpr std::size_t kN = static_cast<std::size_t>(N);
   static constexpr std::size_t kM = static_cast<std::size_t>(M);
   static constexpr std::size_t kC = static_cast<std::size_t>(C);
+  static constexpr std::size_t kG = kC + 1;  ///< Gram row stride: column N + M is a constant 0
   static constexpr int kPad = N + (N % 2);  ///< N rounded up to even: aligned SIMD columns in the sweep
   static constexpr std::size_t kP = static_cast<std::size_t>(kPad);
 
   static std::size_t at(int i) { return static_cast<std::size_t>(i); }
-  double& gram(int i, int j) { return gram_[at(i) * kC + at(j)]; }
-  double* gram_row(int i) { return &gram_[at(i) * kC]; }
+  double& gram(int i, int j) { return gram_[at(i) * kG + at(j)]; }
+  double* gram_row(int i) { return &gram_[at(i) * kG]; }
   double* ldl_row(int q) { return &ldl_l_[at(q) * kN]; }
 
   QpStatus solve_impl(const Problem& qp, const QpSettings& settings, bool warm) {
@@ -215,15 +216,11 @@ class QpSolver {
     if (!(max_diag > 0.0)) return false;
     const double pivot_floor = settings.convexity_tol * max_diag;
     double* a = sweep_.data();  // column-major P x P
-    for (int j = 0; j < kPad; ++j) {
-      double* aj = a + at(j) * kP;
-      for (int i = 0; i < kPad; ++i) {
-        if (i < N && j < N) {
-          aj[i] = i >= j ? qp.H(i, j) : qp.H(j, i);  // lower triangle of H, mirrored
-        } else {
-          aj[i] = i == j ? 1.0 : 0.0;
-        }
-      }
+    sweep_.template topLeftCorner<N, N>() = qp.H.template selfadjointView<Eigen::Lower>();
+    if constexpr (kPad > N) {
+      sweep_.col(N).setZero();
+      sweep_.row(N).setZero();
+      sweep_(N, N) = 1.0;
     }
     double* c0 = pair_c0_.data();
     double* c1 = pair_c1_.data();
@@ -331,6 +328,16 @@ class QpSolver {
           }
         }
       }
+      chain_count_ = 0;
+      dense_count_ = 0;
+      for (int r = 0; r < M; ++r) {
+        if (row_unit_[at(r)] >= 0) {
+          chain_rows_[at(chain_count_++)] = r;
+          row_source_[at(r)] = row_parent_[at(r)] >= 0 ? N + row_parent_[at(r)] : C;  // C: the zero column
+        } else {
+          dense_rows_[at(dense_count_++)] = r;
+        }
+      }
       structure_valid_ = true;
     }
   }
@@ -369,14 +376,14 @@ class QpSolver {
     if constexpr (M > 0) {
       if (row_ready_[at(i)]) return gi;
       row_ready_[at(i)] = true;
-      for (int s = 0; s < M; ++s) {
-        const int unit = row_unit_[at(s)];
-        if (unit >= 0) {
-          const int parent = row_parent_[at(s)];
-          gi[N + s] = (parent >= 0 ? gi[N + parent] : 0.0) + gi[unit];
-        } else {
-          gi[N + s] = detail::dot(gi, &a_rows_[at(s) * kN], N);
-        }
+      // Cumulative rows in increasing order (a parent precedes its children), branch-free.
+      for (int t = 0; t < chain_count_; ++t) {
+        const int s = chain_rows_[at(t)];
+        gi[N + s] = gi[row_source_[at(s)]] + gi[row_unit_[at(s)]];
+      }
+      for (int t = 0; t < dense_count_; ++t) {
+        const int s = dense_rows_[at(t)];
+        gi[N + s] = detail::dot(gi, &a_rows_[at(s) * kN], N);
       }
     }
     return gi;
@@ -414,7 +421,7 @@ class QpSolver {
       y[q] = yq;
     }
     for (int q = 0; q < k_; ++q) {
-      const double lq = y[q] / ldl_d_[at(q)];
+      const double lq = y[q] * ldl_dinv_[at(q)];
       pivot -= lq * y[q];
       y[q] = lq;
     }
@@ -427,6 +434,7 @@ class QpSolver {
     w_sign_[at(k_)] = sign;
     w_free_[at(k_)] = free_multiplier;
     ldl_d_[at(k_)] = pivot;
+    ldl_dinv_[at(k_)] = 1.0 / pivot;
     lambda_[at(k_)] = lambda;
     pos_[at(p)] = k_;
     ++k_;
@@ -444,6 +452,7 @@ class QpSolver {
       for (int j = 0; j < q; ++j) dst[j] = src[j];
       for (int j = q + 1; j < i; ++j) dst[j - 1] = src[j];
       ldl_d_[at(i - 1)] = ldl_d_[at(i)];
+      ldl_dinv_[at(i - 1)] = ldl_dinv_[at(i)];
       w_idx_[at(i - 1)] = w_idx_[at(i)];
       w_sign_[at(i - 1)] = w_sign_[at(i)];
       w_free_[at(i - 1)] = w_free_[at(i)];
@@ -457,9 +466,11 @@ class QpSolver {
       const double p = tmp_[at(j)];
       const double d_old = ldl_d_[at(jj)];
       const double d_new = d_old + alpha * p * p;
-      const double beta = p * alpha / d_new;
-      alpha = d_old * alpha / d_new;
+      const double inv_new = 1.0 / d_new;
+      const double beta = p * alpha * inv_new;
+      alpha = d_old * alpha * inv_new;
       ldl_d_[at(jj)] = d_new;
+      ldl_dinv_[at(jj)] = inv_new;
       for (int i = j + 1; i < tail; ++i) {
         double& lij = ldl_row(q + i)[jj];
         tmp_[at(i)] -= p * lij;
@@ -476,7 +487,7 @@ class QpSolver {
   /// In place: b <- (L D L')^-1 b over the first k_ entries.
   void ldl_solve(double* b) {
     for (int q = 1; q < k_; ++q) b[q] -= detail::dot(ldl_row(q), b, q);
-    for (int q = 0; q < k_; ++q) b[q] /= ldl_d_[at(q)];
+    for (int q = 0; q < k_; ++q) b[q] *= ldl_dinv_[at(q)];
     ldl_back(b);
   }
 
@@ -741,8 +752,9 @@ class QpSolver {
   VectorN hx_ = VectorN::Zero();             ///< H x at the returned x, N
   std::array<double, kN> x_unc_{};      ///< unconstrained minimizer -H^-1 g, N
   // ---- constraints (per solve) ----
-  std::array<double, kC * kC> gram_{};  ///< G = Abar H^-1 Abar', (N + M) x (N + M) row-major, symmetric;
-                                        ///< columns 0..N-1 filled per solve, the rest per row on demand
+  std::array<double, kC * kG> gram_{};  ///< G = Abar H^-1 Abar', (N + M) x (N + M + 1) row-major, symmetric;
+                                        ///< columns 0..N-1 filled per solve, N..N+M-1 per row on demand,
+                                        ///< column N + M always 0 (parent of root rows)
   std::array<bool, kC> row_ready_{};    ///< row i of gram_ complete in this solve, N + M
   std::array<double, kC> lo_{};         ///< lower bounds [lb; lbA], N + M
   std::array<double, kC> hi_{};         ///< upper bounds [ub; ubA], N + M
@@ -753,6 +765,11 @@ class QpSolver {
   std::array<double, kM * kN> a_rows_{};  ///< copy of A, M x N row-major
   std::array<int, kM> row_parent_{};      ///< earlier row that this row extends, or -1
   std::array<int, kM> row_unit_{};        ///< unit column added to the parent, or -1 for a dense row
+  std::array<int, kM> row_source_{};      ///< Gram column of the parent (N + parent), or N + M for a root
+  std::array<int, kM> chain_rows_{};      ///< cumulative rows in increasing order, chain_count_
+  std::array<int, kM> dense_rows_{};      ///< dense rows, dense_count_
+  int chain_count_ = 0;                   ///< number of cumulative rows
+  int dense_count_ = 0;                   ///< number of dense rows
   bool structure_valid_ = false;          ///< a_rows_ / row_* describe the cached A
   int structured_rows_ = 0;               ///< rows with row_unit_ >= 0
   // ---- working set W and its factor G_WW = L D L' (oriented) ----
@@ -764,6 +781,7 @@ class QpSolver {
   std::array<double, (kN + 1) * kN> ldl_l_{};  ///< unit lower L (row q holds L(q, 0..q-1)), (N + 1) x N
                                             ///< row-major; row |W| holds the candidate row
   std::array<double, kN> ldl_d_{};          ///< D, |W|
+  std::array<double, kN> ldl_dinv_{};       ///< 1 / D, |W|
   std::array<double, kN> lambda_{};         ///< oriented multipliers (>= 0 for inequalities), |W|
   std::array<double, kN> star_{};           ///< lambda* of the equality-constrained dual, |W|
   std::array<double, kN> ray_{};            ///< dual ray for a dependent addition, |W|
