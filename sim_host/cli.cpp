@@ -17,6 +17,7 @@
 #include "plotting.hpp"
 #include "result_files.hpp"
 #include "simulation.hpp"
+#include "sweep.hpp"
 
 namespace usv::sim {
 
@@ -28,6 +29,7 @@ constexpr const char* kMainUsage =
     "commands:\n"
     "  run     simulate one case with one method\n"
     "  paper   simulate the article's three cases with every method: tables and plots\n"
+    "  sweep   robustness campaign: many randomized runs of one case, in parallel\n"
     "  tune-pid  search the PID baseline's gains (docs/pid.md)\n"
     "  help    show this text\n"
     "\n"
@@ -48,7 +50,24 @@ constexpr const char* kRunUsage =
     "  --variant V    nmpc only: ours (default) or article, the article's literal choices (docs/mpc.md)\n"
     "  --no-observer  nmpc only: run without the disturbance observer (d_hat = 0)\n"
     "  --observer-gain X  nmpc only: observer gains lambda1, lambda2 = X times Table 2's (default: 3 ours, 1 article)\n"
-    "  --dump-qp FILE nmpc only: write every QP solved, in the text format of docs/qp.md\n";
+    "  --dump-qp FILE nmpc only: write every QP solved, in the text format of docs/qp.md\n"
+    "  --sweep-seed S --sweep-index I  run variation I of the sweep campaign S (what 'sweep --emit-jobs' prints)\n";
+
+constexpr const char* kSweepUsage =
+    "usage: usv-sim sweep --case {1|2|3} [--method {nmpc|pid}] [--runs N] [--seed S] [--threads T] [--json]\n"
+    "                     [--emit-jobs] [--out DIR]\n"
+    "\n"
+    "  Runs N variations of a case: initial positions within +-10 m and headings within +-pi of the\n"
+    "  nominal, disturbance scale 0 to 1.5, control period 0.05, 0.1 or 0.2 s, formation offsets mirrored\n"
+    "  or not (docs/sweep.md). Reports the fraction of runs in which every vessel converged and the MSSE\n"
+    "  distribution per vessel.\n"
+    "  --method M     nmpc (default) or pid\n"
+    "  --runs N       number of runs (default 200)\n"
+    "  --seed S       campaign seed (default 1)\n"
+    "  --threads T    worker threads (default: all cores)\n"
+    "  --json         print the summary as one JSON object\n"
+    "  --emit-jobs    print one 'usv-sim run' command a line instead of running (for GNU parallel, Slurm)\n"
+    "  --out DIR      with --emit-jobs: the folder the jobs write to (default results/sweep)\n";
 
 constexpr const char* kPaperUsage =
     "usage: usv-sim paper [--out DIR] [--period S] [--band M] [--no-plots]\n"
@@ -150,6 +169,8 @@ std::optional<std::string> apply_common(const Options& opts, Scenario& s) {
   return std::nullopt;
 }
 
+std::optional<std::string> parse_count(const std::string& key, const std::string& text, long max, long& out);
+
 int write_run(const RunResult& run, const std::filesystem::path& dir, std::string& error) {
   if (!write_file_atomically(dir / "timeseries.csv", timeseries_csv(run), error) ||
       !write_file_atomically(dir / "metrics.json", run_metrics_json(run) + "\n", error)) {
@@ -162,7 +183,7 @@ int command_run(int argc, char** argv) {
   Options opts;
   if (auto err = parse_options(argc, argv, 2,
                                {"--case", "--method", "--duration", "--period", "--band", "--out", "--variant",
-                                "--observer-gain", "--dump-qp", "--disturbance-scale"},
+                                "--observer-gain", "--dump-qp", "--disturbance-scale", "--sweep-seed", "--sweep-index"},
                                {"--help", "-h", "--quiet", "--no-observer"}, opts)) {
     return usage_error(*err, kRunUsage);
   }
@@ -208,6 +229,20 @@ int command_run(int argc, char** argv) {
       if (auto err = parse_positive("--disturbance-scale", text, scale)) return usage_error(*err, kRunUsage);
     }
     scenario->disturbance.scale = scale;
+  }
+  if (opts.has("--sweep-seed") != opts.has("--sweep-index")) {
+    return usage_error("--sweep-seed and --sweep-index go together", kRunUsage);
+  }
+  if (opts.has("--sweep-seed")) {
+    long seed = 0;
+    long index = 0;
+    if (auto err = parse_count("--sweep-seed", opts.values.at("--sweep-seed"), 2147483647L, seed)) {
+      return usage_error(*err, kRunUsage);
+    }
+    if (auto err = parse_count("--sweep-index", opts.values.at("--sweep-index"), 100000000L, index)) {
+      return usage_error(*err, kRunUsage);
+    }
+    *scenario = apply_variation(*scenario, sweep_variation(static_cast<std::uint64_t>(seed), static_cast<int>(index)));
   }
   const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/run";
   std::string error;
@@ -311,6 +346,63 @@ std::optional<std::string> parse_count(const std::string& key, const std::string
   return std::nullopt;
 }
 
+int command_sweep(int argc, char** argv) {
+  Options opts;
+  if (auto err = parse_options(argc, argv, 2, {"--case", "--method", "--runs", "--seed", "--threads", "--out"},
+                               {"--help", "-h", "--json", "--emit-jobs"}, opts)) {
+    return usage_error(*err, kSweepUsage);
+  }
+  if (opts.has("--help") || opts.has("-h")) {
+    std::fputs(kSweepUsage, stdout);
+    return 0;
+  }
+  if (!opts.has("--case")) return usage_error("missing --case", kSweepUsage);
+  const std::string case_text = opts.values.at("--case");
+  if (case_text != "1" && case_text != "2" && case_text != "3") {
+    return usage_error("unknown case '" + case_text + "' (expected 1, 2 or 3)", kSweepUsage);
+  }
+  const int case_id = case_text[0] - '0';
+  const std::string method = opts.has("--method") ? opts.values.at("--method") : "nmpc";
+  if (method != "nmpc" && method != "pid") {
+    return usage_error("unknown method '" + method + "' (expected nmpc or pid)", kSweepUsage);
+  }
+  long runs = 200;
+  long seed = 1;
+  long threads = 0;
+  if (opts.has("--runs")) {
+    if (auto err = parse_count("--runs", opts.values.at("--runs"), 1000000, runs)) return usage_error(*err, kSweepUsage);
+    if (runs < 1) return usage_error("--runs must be at least 1", kSweepUsage);
+  }
+  if (opts.has("--seed")) {
+    if (auto err = parse_count("--seed", opts.values.at("--seed"), 2147483647L, seed)) return usage_error(*err, kSweepUsage);
+  }
+  if (opts.has("--threads")) {
+    if (auto err = parse_count("--threads", opts.values.at("--threads"), 256, threads)) return usage_error(*err, kSweepUsage);
+  }
+  if (opts.has("--emit-jobs")) {
+    const std::string out = opts.has("--out") ? opts.values.at("--out") : "results/sweep";
+    for (long i = 0; i < runs; ++i) {
+      std::printf("usv-sim run --case %d --method %s --sweep-seed %ld --sweep-index %ld --quiet --out %s/run%06ld\n",
+                  case_id, method.c_str(), seed, i, out.c_str(), i);
+    }
+    return 0;
+  }
+  if (opts.has("--out")) return usage_error("--out goes with --emit-jobs", kSweepUsage);
+  const std::vector<SweepRun> results =
+      run_sweep(*paper_case(case_id), method, static_cast<std::uint64_t>(seed), static_cast<int>(runs),
+                static_cast<int>(threads));
+  const std::string json = sweep_summary_json(case_id, method, static_cast<std::uint64_t>(seed), results);
+  if (opts.has("--json")) {
+    std::printf("%s\n", json.c_str());
+  } else {
+    int converged = 0;
+    for (const SweepRun& r : results) converged += r.all_converged ? 1 : 0;
+    std::printf("case %d, method %s, seed %ld: %d of %ld runs converged (every vessel inside the band at the end)\n%s\n",
+                case_id, method.c_str(), seed, converged, runs, json.c_str());
+  }
+  return 0;
+}
+
 int command_tune(int argc, char** argv) {
   Options opts;
   if (auto err = parse_options(argc, argv, 2, {"--iterations", "--seed", "--period"}, {"--help", "-h"}, opts)) {
@@ -359,6 +451,7 @@ int usv_sim_main(int argc, char** argv) {
   if (command == "run") return command_run(argc, argv);
   if (command == "paper") return command_paper(argc, argv);
   if (command == "tune-pid") return command_tune(argc, argv);
+  if (command == "sweep") return command_sweep(argc, argv);
   return usage_error("unknown command '" + command + "'", kMainUsage);
 }
 

@@ -31,44 +31,47 @@ struct NmpcOptions {
 /// fast surge disturbance falls 3x, leader MSSE halves; no sensor noise is simulated yet).
 inline constexpr double kOursObserverGainScale = 3.0;
 
-inline constexpr int kHorizon = 7;         ///< Np (Table 2)
-inline constexpr int kControlHorizon = 7;  ///< Nc (Table 2)
+/// Np = Nc of Table 2 at its control period of 0.1 s. The horizon is kept at about 0.7 s:
+/// at h = 0.05 s the controller uses Np = Nc = 14 (a 0.35 s horizon lost every vessel in a sweep).
+inline constexpr int kHorizon = 7;
+inline constexpr int kLongHorizon = 14;
+inline constexpr double kLongHorizonBelowPeriodS = 0.075;
 
-/// Method 1: the QIH-MPC of every vessel with the tracking differentiator and the observer.
-class NmpcMethod final : public FormationMethod {
+/// Per-vessel counters for metrics.json.
+struct NmpcStats {
+  long steps = 0;
+  long terminal_inside = 0;
+  long not_optimal = 0;
+  long fallbacks = 0;
+  long fallbacks_after_5s = 0;
+  long iterations_total = 0;
+  int iterations_max = 0;
+};
+/// Method 1 with horizon Np = Nc: the QIH-MPC of every vessel with the differentiator and the observer.
+template <int Np>
+class NmpcFormation {
  public:
-  using Mpc = mpc::QihMpc<kHorizon, kControlHorizon>;
+  using Mpc = mpc::QihMpc<Np, Np>;
 
-  explicit NmpcMethod(const NmpcOptions& options = {});
-  std::string name() const override { return "nmpc"; }
-  bool has_disturbance_estimate() const override { return options_.use_observer; }
-  void reset(const Scenario& scenario) override;
+  explicit NmpcFormation(const NmpcOptions& options) : options_(options) {}
+  void reset(const Scenario& scenario);
   void step(double t_s, const std::array<State, kVesselCount>& states,
-            const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) override;
+            const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out);
   void after_substep(const std::array<State, kVesselCount>& states, const std::array<Input, kVesselCount>& applied,
-                     double dt_s) override;
-  std::string extra_metrics_json(const std::array<std::string, kVesselCount>& vessel_names) const override;
+                     double dt_s);
+  std::string extra_metrics_json(const std::array<std::string, kVesselCount>& vessel_names) const;
 
  public:
-  /// Per-vessel counters for metrics.json.
-  struct Stats {
-    long steps = 0;
-    long terminal_inside = 0;
-    long not_optimal = 0;
-    long fallbacks = 0;
-    long fallbacks_after_5s = 0;
-    long iterations_total = 0;
-    int iterations_max = 0;
-  };
+
   /// Counters of vessel i since reset().
-  const Stats& stats(int vessel) const { return stats_[vessel]; }
+  const NmpcStats& stats(int vessel) const { return stats_[vessel]; }
 
  private:
 
   /// Fills `ref` from the persistent generator `gen` advanced to the first sample, then copies of it.
-  void build_reference(DesiredStateGenerator& gen, bool first, const std::array<PathKinematics, kHorizon + 1>& path,
-                       const Disturbance& d_hat, double heading_hint, Mpc::Reference& ref,
-                       std::array<double, kHorizon + 1>* yaw_accel = nullptr) const;
+  void build_reference(DesiredStateGenerator& gen, bool first, const std::array<PathKinematics, Np + 1>& path,
+                       const Disturbance& d_hat, double heading_hint, typename Mpc::Reference& ref,
+                       std::array<double, Np + 1>* yaw_accel = nullptr) const;
   void record(int vessel, double t_s, const mpc::MpcStepReport& report);
 
   NmpcOptions options_;
@@ -80,9 +83,32 @@ class NmpcMethod final : public FormationMethod {
   std::array<std::optional<DisturbanceObserver>, kVesselCount> observers_;
   std::array<TransitionReference, kVesselCount> transitions_;
   std::optional<TrackingDifferentiator> differentiator_;
-  std::array<State, kHorizon + 2> previous_leader_states_{};
-  std::array<Input, kHorizon + 1> previous_leader_inputs_{};
-  std::array<Stats, kVesselCount> stats_{};
+  std::array<State, Np + 2> previous_leader_states_{};
+  std::array<Input, Np + 1> previous_leader_inputs_{};
+  std::array<NmpcStats, kVesselCount> stats_{};
+};
+
+/// Method 1 as the simulator drives it: picks the horizon for the control period at reset().
+class NmpcMethod final : public FormationMethod {
+ public:
+  explicit NmpcMethod(const NmpcOptions& options = {}) : options_(options) {}
+  std::string name() const override { return "nmpc"; }
+  bool has_disturbance_estimate() const override { return options_.use_observer; }
+  void reset(const Scenario& scenario) override;
+  void step(double t_s, const std::array<State, kVesselCount>& states,
+            const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) override;
+  void after_substep(const std::array<State, kVesselCount>& states, const std::array<Input, kVesselCount>& applied,
+                     double dt_s) override;
+  std::string extra_metrics_json(const std::array<std::string, kVesselCount>& vessel_names) const override;
+  /// Counters of vessel i since reset().
+  const NmpcStats& stats(int vessel) const;
+  /// The horizon Np = Nc chosen at reset().
+  int horizon() const { return long_ ? kLongHorizon : kHorizon; }
+
+ private:
+  NmpcOptions options_;
+  std::optional<NmpcFormation<kHorizon>> short_;
+  std::optional<NmpcFormation<kLongHorizon>> long_;
 };
 
 }  // namespace usv::sim

@@ -1,0 +1,121 @@
+#include "sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <thread>
+
+#include "common/angles.hpp"
+#include "formation_method.hpp"
+
+namespace usv::sim {
+
+SweepVariation sweep_variation(std::uint64_t seed, int index) {
+  // One generator per run, seeded from (seed, index), so runs do not depend on each other.
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(index)};
+  std::mt19937_64 rng(seq);
+  std::uniform_real_distribution<double> position(-10.0, 10.0);
+  std::uniform_real_distribution<double> heading(-kPi, kPi);
+  std::uniform_real_distribution<double> scale(0.0, 1.5);
+  std::uniform_int_distribution<int> period(0, 2);
+  std::uniform_int_distribution<int> coin(0, 1);
+  SweepVariation v;
+  for (Eigen::Vector3d& s : v.start_offset) {
+    s = Eigen::Vector3d(position(rng), position(rng), heading(rng));
+  }
+  v.disturbance_scale = scale(rng);
+  constexpr std::array<double, 3> kPeriods = {0.05, 0.1, 0.2};
+  v.period_s = kPeriods[static_cast<std::size_t>(period(rng))];
+  v.mirrored = coin(rng) == 1;
+  return v;
+}
+
+Scenario apply_variation(Scenario s, const SweepVariation& v) {
+  for (int i = 0; i < kVesselCount; ++i) {
+    s.initial_states[i][kX] += v.start_offset[i].x();
+    s.initial_states[i][kY] += v.start_offset[i].y();
+    s.initial_states[i][kPsi] += v.start_offset[i].z();
+  }
+  s.disturbance.scale = v.disturbance_scale;
+  s.period_s = v.period_s;
+  if (v.mirrored) {
+    for (Eigen::Vector2d& offset : s.offsets_body_m) offset.y() = -offset.y();
+  }
+  return s;
+}
+
+std::vector<SweepRun> run_sweep(const Scenario& base, const std::string& method, std::uint64_t seed, int runs,
+                                int threads) {
+  std::vector<SweepRun> out(static_cast<std::size_t>(std::max(runs, 0)));
+  int workers = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  workers = std::min(workers, std::max(runs, 1));
+  std::atomic<int> next{0};
+  const auto work = [&]() {
+    for (int i = next.fetch_add(1); i < runs; i = next.fetch_add(1)) {
+      const Scenario s = apply_variation(base, sweep_variation(seed, i));
+      std::unique_ptr<FormationMethod> m = make_method(method);
+      const RunResult r = run_simulation(s, *m);
+      SweepRun& run = out[static_cast<std::size_t>(i)];
+      run.index = i;
+      run.diverged = r.diverged;
+      run.all_converged = !r.diverged;
+      for (int v = 0; v < kVesselCount; ++v) {
+        run.msse_m[v] = r.metrics[v].msse_m;
+        run.all_converged = run.all_converged && r.metrics[v].converged;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return out;
+}
+
+namespace {
+double percentile(std::vector<double> x, double q) {
+  if (x.empty()) return std::nan("");
+  std::sort(x.begin(), x.end());
+  const double pos = q * static_cast<double>(x.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, x.size() - 1);
+  return x[lo] + (pos - static_cast<double>(lo)) * (x[hi] - x[lo]);
+}
+std::string num(double x) {
+  if (!std::isfinite(x)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+}  // namespace
+
+std::string sweep_summary_json(int case_id, const std::string& method, std::uint64_t seed,
+                               const std::vector<SweepRun>& runs) {
+  int converged = 0;
+  std::string failures;
+  for (const SweepRun& r : runs) {
+    if (r.all_converged) {
+      ++converged;
+    } else {
+      failures += (failures.empty() ? "" : ", ") + std::to_string(r.index);
+    }
+  }
+  const double fraction = runs.empty() ? 0.0 : static_cast<double>(converged) / static_cast<double>(runs.size());
+  std::string out = "{\"case\": " + std::to_string(case_id) + ", \"method\": \"" + method +
+                    "\", \"seed\": " + std::to_string(seed) + ", \"runs\": " + std::to_string(runs.size()) +
+                    ", \"converged_runs\": " + std::to_string(converged) + ", \"converged_fraction\": " + num(fraction) +
+                    ", \"msse_m\": {";
+  for (int v = 0; v < kVesselCount; ++v) {
+    std::vector<double> x;
+    for (const SweepRun& r : runs) x.push_back(r.msse_m[v]);
+    out += std::string(v == 0 ? "" : ", ") + "\"" + kVesselNames[v] + "\": {\"p50\": " + num(percentile(x, 0.5)) +
+           ", \"p90\": " + num(percentile(x, 0.9)) + ", \"p99\": " + num(percentile(x, 0.99)) +
+           ", \"max\": " + num(percentile(x, 1.0)) + "}";
+  }
+  return out + "}, \"failed_runs\": [" + failures + "]}";
+}
+
+}  // namespace usv::sim

@@ -1,0 +1,44 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scenario.hpp"
+#include "simulation.hpp"
+
+namespace usv::sim {
+
+/// One randomized variation of a case (docs/sweep.md): initial positions within +-10 m and
+/// headings within +-pi of the nominal, disturbance scale in [0, 1.5], control period from
+/// {0.05, 0.1, 0.2} s, and the formation offsets mirrored or not.
+struct SweepVariation {
+  std::array<Eigen::Vector3d, kVesselCount> start_offset;  ///< dx (m), dy (m), psi (rad) per vessel
+  double disturbance_scale = 1.0;
+  double period_s = 0.1;
+  bool mirrored = false;
+};
+
+/// The variation number `index` of the campaign `seed`: deterministic, independent of the others
+/// (so a job list can recreate any single run).
+SweepVariation sweep_variation(std::uint64_t seed, int index);
+
+/// `scenario` with the variation applied.
+Scenario apply_variation(Scenario scenario, const SweepVariation& variation);
+
+/// Outcome of one run of the campaign.
+struct SweepRun {
+  int index = 0;
+  bool all_converged = false;
+  bool diverged = false;
+  std::array<double, kVesselCount> msse_m{};
+};
+
+/// Runs `runs` variations of `base` with `method` on `threads` threads (0: all cores).
+std::vector<SweepRun> run_sweep(const Scenario& base, const std::string& method, std::uint64_t seed, int runs,
+                                int threads);
+
+/// The campaign summary as JSON: runs, converged_fraction, msse_m percentiles per vessel, failures.
+std::string sweep_summary_json(int case_id, const std::string& method, std::uint64_t seed,
+                               const std::vector<SweepRun>& runs);
+
+}  // namespace usv::sim
