@@ -101,7 +101,7 @@ class QpSolver {
   using VectorM = Eigen::Matrix<double, M, 1>;  ///< M-vector
 
   /// Cold solve (empty initial working set). Returns the status, also kept in status().
-  /// Cost: O(N^3) setup (Cholesky, H^-1), O((N + M)^2) Gram matrix for structured rows
+  /// Cost: O(N^3) setup (H^-1 by block sweep), O((N + M) N) Gram columns for structured rows
   /// (O(M N^2 + (N + M) M_dense N) for dense rows), then O((N + M) |W| + |W|^2) per iteration.
   QpStatus solve(const Problem& qp, const QpSettings& settings = QpSettings{}) {
     warm_.clear();

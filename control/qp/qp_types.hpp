@@ -21,7 +21,7 @@ enum class QpStatus : std::uint8_t {
   optimal,          ///< KKT point found to the settings' tolerances.
   infeasible,       ///< the constraints have no common point (dual unbounded ray found).
   iteration_limit,  ///< the iteration cap or the cycle guard stopped the solve; see QpSolver::solve.
-  not_convex,       ///< H is not (numerically) positive definite: Cholesky pivot below tolerance.
+  not_convex,       ///< H is not (numerically) positive definite: an LDL' pivot below tolerance.
   invalid,          ///< bad input: a non-finite entry in H, g or A, a NaN bound, lb > ub or lbA > ubA.
 };
 
@@ -83,7 +83,7 @@ struct QpSettings {
   double dual_tol = 1e-12;
   /// A new working-set pivot below pivot_tol * (its Gram diagonal) marks linear dependence.
   double pivot_tol = 1e-11;
-  /// A Cholesky pivot below convexity_tol * max(diag H) reports not_convex.
+  /// An LDL' pivot of H (sweep pivot) below convexity_tol * max(diag H) reports not_convex.
   double convexity_tol = 1e-14;
   /// Consecutive additions without strict dual-objective increase before the cycle guard stops.
   int cycle_guard = 16;
