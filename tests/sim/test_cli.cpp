@@ -113,8 +113,30 @@ TEST(UsvSimCli, DumpQpWritesEveryQpOfTheRun) {
   std::filesystem::remove(dump);
 }
 
+TEST(UsvSimCli, SweepEmitsOneReproducibleJobPerRun) {
+  const Outcome jobs = run_sim("sweep --case 2 --runs 3 --seed 7 --emit-jobs --out /tmp/sw");
+  EXPECT_EQ(jobs.status, 0) << jobs.err;
+  EXPECT_EQ(jobs.out,
+            "usv-sim run --case 2 --method nmpc --sweep-seed 7 --sweep-index 0 --quiet --out /tmp/sw/run000000\n"
+            "usv-sim run --case 2 --method nmpc --sweep-seed 7 --sweep-index 1 --quiet --out /tmp/sw/run000001\n"
+            "usv-sim run --case 2 --method nmpc --sweep-seed 7 --sweep-index 2 --quiet --out /tmp/sw/run000002\n");
+  expect_usage_error("sweep --case 2 --runs 0", "--runs must be at least 1");
+  expect_usage_error("sweep --runs 5", "missing --case");
+  expect_usage_error("sweep --case 2 --method lqr", "unknown method 'lqr'");
+  expect_usage_error("run --case 2 --method nmpc --sweep-seed 7", "--sweep-seed and --sweep-index go together");
+}
+
+TEST(UsvSimCli, SweepJsonHasTheDocumentedKeys) {
+  const Outcome o = run_sim("sweep --case 3 --method pid --runs 2 --threads 2 --json");
+  EXPECT_EQ(o.status, 0) << o.err;
+  for (const char* key : {"\"runs\": 2", "\"converged_fraction\": ", "\"msse_m\": {\"leader\": {\"p50\": ",
+                          "\"follower2\": {\"p50\": "}) {
+    EXPECT_NE(o.out.find(key), std::string::npos) << key << " in " << o.out;
+  }
+}
+
 TEST(UsvSimCli, HelpOnEveryCommand) {
-  for (const std::string args : {"--help", "help", "run --help", "paper --help", "tune-pid --help"}) {
+  for (const std::string args : {"--help", "help", "run --help", "paper --help", "tune-pid --help", "sweep --help"}) {
     const Outcome o = run_sim(args);
     EXPECT_EQ(o.status, 0) << args;
     EXPECT_NE(o.out.find("usage: usv-sim"), std::string::npos) << args;
