@@ -243,13 +243,13 @@ std::string NmpcFormation<Np>::extra_metrics_json(const std::array<std::string, 
   return terminal + "}" + qp + "}" + buf;
 }
 
-template class NmpcFormation<kHorizon>;
-template class NmpcFormation<kLongHorizon>;
+template class NmpcFormation<kArticleHorizon>;
+template class NmpcFormation<kOursHorizon>;
 
 void NmpcMethod::reset(const Scenario& scenario) {
   short_.reset();
   long_.reset();
-  if (scenario.period_s < kLongHorizonBelowPeriodS) {
+  if (options_.variant == NmpcVariant::kOurs) {
     long_.emplace(options_);
     long_->reset(scenario);
   } else {

@@ -31,11 +31,11 @@ struct NmpcOptions {
 /// fast surge disturbance falls 3x, leader MSSE halves; no sensor noise is simulated yet).
 inline constexpr double kOursObserverGainScale = 3.0;
 
-/// Np = Nc of Table 2 at its control period of 0.1 s. The horizon is kept at about 0.7 s:
-/// at h = 0.05 s the controller uses Np = Nc = 14 (a 0.35 s horizon lost every vessel in a sweep).
-inline constexpr int kHorizon = 7;
-inline constexpr int kLongHorizon = 14;
-inline constexpr double kLongHorizonBelowPeriodS = 0.075;
+/// Np = Nc of Table 2, used by the article's variant.
+inline constexpr int kArticleHorizon = 7;
+/// Np = Nc of our variant (docs/mpc.md): with 0.7 s a vessel that starts pointing away from its
+/// slot swings its heading in a limit cycle under the torque limits; 2 s lets it plan the turn.
+inline constexpr int kOursHorizon = 20;
 
 /// Per-vessel counters for metrics.json.
 struct NmpcStats {
@@ -88,7 +88,7 @@ class NmpcFormation {
   std::array<NmpcStats, kVesselCount> stats_{};
 };
 
-/// Method 1 as the simulator drives it: picks the horizon for the control period at reset().
+/// Method 1 as the simulator drives it: the horizon follows the variant.
 class NmpcMethod final : public FormationMethod {
  public:
   explicit NmpcMethod(const NmpcOptions& options = {}) : options_(options) {}
@@ -103,12 +103,12 @@ class NmpcMethod final : public FormationMethod {
   /// Counters of vessel i since reset().
   const NmpcStats& stats(int vessel) const;
   /// The horizon Np = Nc chosen at reset().
-  int horizon() const { return long_ ? kLongHorizon : kHorizon; }
+  int horizon() const { return long_ ? kOursHorizon : kArticleHorizon; }
 
  private:
   NmpcOptions options_;
-  std::optional<NmpcFormation<kHorizon>> short_;
-  std::optional<NmpcFormation<kLongHorizon>> long_;
+  std::optional<NmpcFormation<kArticleHorizon>> short_;
+  std::optional<NmpcFormation<kOursHorizon>> long_;
 };
 
 }  // namespace usv::sim

@@ -98,7 +98,8 @@ TEST(UsvSimCli, DumpQpWritesEveryQpOfTheRun) {
   EXPECT_EQ(o.status, 0) << o.err;
   const std::string text = read_all(dump);
   std::size_t records = 0;
-  for (std::size_t at = text.find("\nqp 21 21\n"); at != std::string::npos; at = text.find("\nqp 21 21\n", at + 1)) {
+  // Our variant: Np = Nc = 20, so 60 increments and 60 cumulative rows per QP.
+  for (std::size_t at = text.find("\nqp 60 60\n"); at != std::string::npos; at = text.find("\nqp 60 60\n", at + 1)) {
     ++records;
   }
   EXPECT_EQ(records, 3u * 11u);  // three vessels, control instants 0 .. 1 s
