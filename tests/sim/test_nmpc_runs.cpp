@@ -11,12 +11,17 @@ namespace {
 
 class NmpcCase : public ::testing::TestWithParam<int> {};
 
-TEST_P(NmpcCase, HoldsTheFormationWithEveryInputInsideItsLimits) {
-  const Scenario scenario = *paper_case(GetParam());
+/// Our variant as `usv-sim run --method nmpc` builds it.
+NmpcOptions ours() {
   NmpcOptions options;
   options.observer_gains.lambda1 *= kOursObserverGainScale;
   options.observer_gains.lambda2 *= kOursObserverGainScale;
-  NmpcMethod method(options);
+  return options;
+}
+
+TEST_P(NmpcCase, HoldsTheFormationWithEveryInputInsideItsLimits) {
+  const Scenario scenario = *paper_case(GetParam());
+  NmpcMethod method(ours());
   const RunResult run = run_simulation(scenario, method);
   ASSERT_FALSE(run.diverged);
   const InputLimits limits;
@@ -43,10 +48,7 @@ TEST_P(NmpcCase, HoldsTheFormationWithEveryInputInsideItsLimits) {
 
 TEST_P(NmpcCase, HalvesThePidBaselinesSteadyError) {
   const Scenario scenario = *paper_case(GetParam());
-  NmpcOptions options;
-  options.observer_gains.lambda1 *= kOursObserverGainScale;
-  options.observer_gains.lambda2 *= kOursObserverGainScale;
-  NmpcMethod nmpc(options);
+  NmpcMethod nmpc(ours());
   PidMethod pid;
   const RunResult m1 = run_simulation(scenario, nmpc);
   const RunResult m2 = run_simulation(scenario, pid);
