@@ -32,7 +32,7 @@ struct MpcSettings {
   InputLimits limits;                         ///< Table 2 bounds
   Linearization linearization = Linearization::kCurrentState;
   double min_terminal_speed_mps = 0.2;        ///< surge floor of the terminal linearization point
-  double max_linearization_roll_rad = 0.3;    ///< roll used in Jacobians is clamped to this
+  double max_linearization_roll_rad = 0.0;    ///< roll used in Jacobians is clamped to this
   qp::QpSettings qp;
 };
 
