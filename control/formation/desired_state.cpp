@@ -127,7 +127,7 @@ const DesiredState& DesiredStateGenerator::reset(const PathKinematics& path, con
 
 const DesiredState& DesiredStateGenerator::advance(const PathKinematics& path, const Disturbance& d_hat, double dt_s) {
   const double heading_hint = current_.chi[kPsi];
-  // Heun: slope at the previous sample, predictor, slope at the new sample.
+  // Heun: slope at the previous sample, predictor, slope at the next sample.
   const double slope_start = current_.sway_rate_mps2;
   const double predicted = clip_sway(sway_mps_ + dt_s * slope_start, path);
   const DesiredState at_end = desired_state_at(params_, path, predicted, d_hat, heading_hint, settings_);

@@ -18,7 +18,7 @@ struct ObserverGains {
 /// moment) and sig^a(w) = |w|^a sign(w) elementwise. Discretization (docs/mpc.md): each update
 /// closes one step of length dt: nu_hat and z advance with the estimate and w of the step's
 /// start (explicit Euler) and the mean of F at the measured states of both ends (trapezoid);
-/// then w and d_hat are formed at the new measurement. Non-finite input is rejected and counted.
+/// then w and d_hat are formed at the latest measurement. Non-finite input is rejected and counted.
 class DisturbanceObserver {
  public:
   DisturbanceObserver(const VesselParams& params, const ObserverGains& gains);
@@ -27,7 +27,7 @@ class DisturbanceObserver {
   void reset(const State& chi);
 
   /// Closes a step of dt_s: chi is the measurement at its end, tau the input applied during it.
-  /// Returns the new estimate.
+  /// Returns the updated estimate.
   const Disturbance& update(const State& chi, const Input& tau, double dt_s);
 
   /// Current estimate d_hat (N, N, N m, N m).
