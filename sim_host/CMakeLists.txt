@@ -1,7 +1,7 @@
 # The host simulator: plant integration, scenarios, disturbances, metrics, result files, usv-sim.
 add_library(usv_sim STATIC
   scenario.cpp disturbance.cpp metrics.cpp simulation.cpp formation_method.cpp pid_method.cpp nmpc_method.cpp
-  article_reference.cpp result_files.cpp plotting.cpp pid_tuning.cpp sweep.cpp cli.cpp)
+  article_reference.cpp result_files.cpp plotting.cpp pid_tuning.cpp sweep.cpp scenario_file.cpp cli.cpp)
 target_include_directories(usv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(usv_sim PUBLIC usv_control Threads::Threads PRIVATE usv_qp_io usv_warnings)

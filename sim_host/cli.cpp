@@ -17,6 +17,7 @@
 #include "plotting.hpp"
 #include "result_files.hpp"
 #include "simulation.hpp"
+#include "scenario_file.hpp"
 #include "sweep.hpp"
 
 namespace usv::sim {
@@ -36,10 +37,12 @@ constexpr const char* kMainUsage =
     "Run 'usv-sim <command> --help' for the options of a command.\n";
 
 constexpr const char* kRunUsage =
-    "usage: usv-sim run --case {1|2|3} --method {nmpc|pid} [--duration S] [--period S] [--band M] [--out DIR]\n"
+    "usage: usv-sim run {--case {1|2|3} | --scenario FILE} --method {nmpc|pid} [--duration S] [--period S] [--band M]\n"
+    "                   [--out DIR]\n"
     "                   [--variant {ours|article}] [--no-observer] [--observer-gain X] [--dump-qp FILE]\n"
     "\n"
     "  --case N       1 straight line, 2 circle, 3 sine (paper.md section 6)\n"
+    "  --scenario FILE  a scenario file instead (docs/scenarios.md; the cases ship in sim_host/scenarios/)\n"
     "  --method M     nmpc (Method 1, the QIH-MPC) or pid (Method 2)\n"
     "  --duration S   run length in seconds (default: the case's, 100 or 160)\n"
     "  --period S     control period h in seconds (default 0.1; the plant substep is <= 10 ms)\n"
@@ -182,7 +185,7 @@ int write_run(const RunResult& run, const std::filesystem::path& dir, std::strin
 int command_run(int argc, char** argv) {
   Options opts;
   if (auto err = parse_options(argc, argv, 2,
-                               {"--case", "--method", "--duration", "--period", "--band", "--out", "--variant",
+                               {"--case", "--scenario", "--method", "--duration", "--period", "--band", "--out", "--variant",
                                 "--observer-gain", "--dump-qp", "--disturbance-scale", "--sweep-seed", "--sweep-index"},
                                {"--help", "-h", "--quiet", "--no-observer"}, opts)) {
     return usage_error(*err, kRunUsage);
@@ -191,14 +194,21 @@ int command_run(int argc, char** argv) {
     std::fputs(kRunUsage, stdout);
     return 0;
   }
-  if (!opts.has("--case")) return usage_error("missing --case", kRunUsage);
+  if (opts.has("--case") && opts.has("--scenario")) return usage_error("give --case or --scenario, not both", kRunUsage);
+  if (!opts.has("--case") && !opts.has("--scenario")) return usage_error("missing --case", kRunUsage);
   if (!opts.has("--method")) return usage_error("missing --method", kRunUsage);
-  const std::string case_text = opts.values.at("--case");
   std::optional<Scenario> scenario;
-  if (case_text == "1" || case_text == "2" || case_text == "3") {
-    scenario = paper_case(case_text[0] - '0');
+  if (opts.has("--scenario")) {
+    std::string scenario_error;
+    scenario = load_scenario_file(opts.values.at("--scenario"), scenario_error);
+    if (!scenario) return usage_error(scenario_error, kRunUsage);
+  } else {
+    const std::string case_text = opts.values.at("--case");
+    if (case_text == "1" || case_text == "2" || case_text == "3") {
+      scenario = paper_case(case_text[0] - '0');
+    }
+    if (!scenario) return usage_error("unknown case '" + case_text + "' (expected 1, 2 or 3)", kRunUsage);
   }
-  if (!scenario) return usage_error("unknown case '" + case_text + "' (expected 1, 2 or 3)", kRunUsage);
   const std::string method_name = opts.values.at("--method");
   if (method_name != "nmpc" && method_name != "pid") {
     return usage_error("unknown method '" + method_name + "' (expected nmpc or pid)", kRunUsage);

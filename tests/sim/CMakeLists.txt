@@ -1,5 +1,7 @@
-usv_add_gtest(test_sim test_metrics.cpp test_pid_runs.cpp test_result_files.cpp test_nmpc_runs.cpp)
+usv_add_gtest(test_sim test_metrics.cpp test_pid_runs.cpp test_result_files.cpp test_nmpc_runs.cpp
+              test_scenario_file.cpp)
 target_link_libraries(test_sim PRIVATE usv_sim usv_alloc_counter)
+target_compile_definitions(test_sim PRIVATE USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 
 usv_add_gtest(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE USV_SIM_BINARY="$<TARGET_FILE:usv-sim>"

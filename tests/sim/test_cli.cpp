@@ -74,6 +74,8 @@ TEST(UsvSimCli, RejectsBadInputWithOneLineAndUsage) {
   expect_usage_error("run --case 1 --method pid --colour red" + out, "unknown option '--colour'");
   expect_usage_error("run --case 1 --method pid --duration" , "--duration needs a value");
   expect_usage_error("paper --period -1" + out, "--period must be positive");
+  expect_usage_error("run --scenario /nonexistent.scn --method pid" + out, "cannot read scenario file /nonexistent.scn");
+  expect_usage_error("run --case 1 --scenario x.scn --method pid" + out, "give --case or --scenario, not both");
   expect_usage_error("run --case 1 --method nmpc --variant literal" + out, "unknown variant 'literal'");
   expect_usage_error("run --case 1 --method nmpc --observer-gain -2" + out, "--observer-gain must be positive");
   expect_usage_error("run --case 1 --method pid --variant article" + out, "apply to --method nmpc only");
