@@ -410,7 +410,7 @@ class QpSolver {
   }
 
   /// Candidate row of the L D L' factor for constraint p with orientation sign (+1 / -1):
-  /// writes l into ldl_row(k_) and returns the new pivot G_pp - l' D l (O(k^2)).
+  /// writes l into ldl_row(k_) and returns the pivot G_pp - l' D l (O(k^2)).
   double ldl_candidate(int p, double sign) {
     double* y = ldl_row(k_);
     const double* gp = full_row(p);

@@ -81,7 +81,7 @@ struct QpSettings {
   double primal_tol = 1e-9;
   /// An inequality multiplier counts as having the wrong sign below -dual_tol.
   double dual_tol = 1e-12;
-  /// A new working-set pivot below pivot_tol * (its Gram diagonal) marks linear dependence.
+  /// A working-set pivot below pivot_tol * (its Gram diagonal) marks linear dependence.
   double pivot_tol = 1e-11;
   /// An LDL' pivot of H (sweep pivot) below convexity_tol * max(diag H) reports not_convex.
   double convexity_tol = 1e-14;
