@@ -225,7 +225,11 @@ class QihMpc {
     for (int s = 0; s < Np; ++s) {
       free_[s + 1] = a_ * free_[s] + b_ * tau_prev + c_[s];
       sens_[s + 1].noalias() = a_ * sens_[s];
-      sens_[s + 1].noalias() += b_ * selector(s);
+      // B selector(s): B added to every increment block applied by step s (no dense product).
+      const int last = s < Nc - 1 ? s : Nc - 1;
+      for (int i = 0; i <= last; ++i) {
+        sens_[s + 1].template middleCols<kInputDim>(kInputDim * i) += b_;
+      }
     }
     Eigen::Matrix<double, kDecision, kDecision> hess = Eigen::Matrix<double, kDecision, kDecision>::Zero();
     Decision grad = Decision::Zero();
