@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "cli_common.hpp"
+#include "cli_lockstep.hpp"
 #include "formation_method.hpp"
 #include "pid_tuning.hpp"
 #include "plotting.hpp"
@@ -32,6 +34,8 @@ constexpr const char* kMainUsage =
     "  paper   simulate the article's three cases with every method: tables and plots\n"
     "  sweep   robustness campaign: many randomized runs of one case, in parallel\n"
     "  tune-pid  search the PID baseline's gains (docs/pid.md)\n"
+    "  lockstep  the firmware of every vessel against the plants over an in-memory CAN bus\n"
+    "  firmware-config  print one vessel's usv-fw configuration for a case\n"
     "  help    show this text\n"
     "\n"
     "Run 'usv-sim <command> --help' for the options of a command.\n";
@@ -89,98 +93,6 @@ constexpr const char* kTuneUsage =
     "  --seed S         random seed (default 1)\n"
     "  --period S       control period h in seconds (default 0.1)\n";
 
-/// Parsed options: flags map to "" and valued options to their text.
-struct Options {
-  std::map<std::string, std::string> values;
-  bool has(const std::string& key) const { return values.count(key) != 0; }
-};
-
-int usage_error(const std::string& message, const char* usage) {
-  std::fprintf(stderr, "usv-sim: %s\n%s", message.c_str(), usage);
-  return 2;
-}
-
-/// Returns an error message, or nothing when argv parsed against the allowed options.
-std::optional<std::string> parse_options(int argc, char** argv, int first, const std::vector<std::string>& valued,
-                                         const std::vector<std::string>& flags, Options& out) {
-  for (int k = first; k < argc; ++k) {
-    std::string arg = argv[k];
-    std::string value;
-    bool inline_value = false;
-    if (const auto eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-      inline_value = true;
-    }
-    const bool is_valued = std::find(valued.begin(), valued.end(), arg) != valued.end();
-    const bool is_flag = std::find(flags.begin(), flags.end(), arg) != flags.end();
-    if (!is_valued && !is_flag) {
-      return "unknown option '" + arg + "'";
-    }
-    if (out.has(arg)) {
-      return "option " + arg + " given twice";
-    }
-    if (is_flag) {
-      if (inline_value) {
-        return "option " + arg + " takes no value";
-      }
-      out.values[arg] = "";
-      continue;
-    }
-    if (!inline_value) {
-      if (k + 1 >= argc) {
-        return "option " + arg + " needs a value";
-      }
-      value = argv[++k];
-    }
-    out.values[arg] = value;
-  }
-  return std::nullopt;
-}
-
-/// A strictly positive finite number, or an error message.
-std::optional<std::string> parse_positive(const std::string& key, const std::string& text, double& out) {
-  errno = 0;
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE || !std::isfinite(x)) {
-    return key + " must be a number, got '" + text + "'";
-  }
-  if (!(x > 0.0)) {
-    return key + " must be positive, got '" + text + "'";
-  }
-  out = x;
-  return std::nullopt;
-}
-
-/// Applies --period/--band (and --duration when allowed) to a scenario; returns an error message.
-std::optional<std::string> apply_common(const Options& opts, Scenario& s) {
-  if (opts.has("--period")) {
-    if (auto err = parse_positive("--period", opts.values.at("--period"), s.period_s)) return err;
-    if (s.period_s > 1.0) return "--period must be at most 1 s, got '" + opts.values.at("--period") + "'";
-  }
-  if (opts.has("--band")) {
-    if (auto err = parse_positive("--band", opts.values.at("--band"), s.band_m)) return err;
-  }
-  if (opts.has("--duration")) {
-    if (auto err = parse_positive("--duration", opts.values.at("--duration"), s.duration_s)) return err;
-    if (s.duration_s > 86400.0) return "--duration must be at most 86400 s, got '" + opts.values.at("--duration") + "'";
-  }
-  if (s.duration_s < s.period_s) {
-    return "--duration must be at least one control period";
-  }
-  return std::nullopt;
-}
-
-std::optional<std::string> parse_count(const std::string& key, const std::string& text, long max, long& out);
-
-int write_run(const RunResult& run, const std::filesystem::path& dir, std::string& error) {
-  if (!write_file_atomically(dir / "timeseries.csv", timeseries_csv(run), error) ||
-      !write_file_atomically(dir / "metrics.json", run_metrics_json(run) + "\n", error)) {
-    return 1;
-  }
-  return 0;
-}
 
 int command_run(int argc, char** argv) {
   Options opts;
@@ -341,21 +253,6 @@ int command_paper(int argc, char** argv) {
   return 0;
 }
 
-/// A positive whole number, or an error message.
-std::optional<std::string> parse_count(const std::string& key, const std::string& text, long max, long& out) {
-  errno = 0;
-  char* end = nullptr;
-  const long x = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE) {
-    return key + " must be a whole number, got '" + text + "'";
-  }
-  if (x < 0 || x > max) {
-    return key + " must be between 0 and " + std::to_string(max) + ", got '" + text + "'";
-  }
-  out = x;
-  return std::nullopt;
-}
-
 int command_sweep(int argc, char** argv) {
   Options opts;
   if (auto err = parse_options(argc, argv, 2, {"--case", "--method", "--runs", "--seed", "--threads", "--out"},
@@ -462,6 +359,8 @@ int usv_sim_main(int argc, char** argv) {
   if (command == "paper") return command_paper(argc, argv);
   if (command == "tune-pid") return command_tune(argc, argv);
   if (command == "sweep") return command_sweep(argc, argv);
+  if (command == "lockstep") return command_lockstep(argc, argv);
+  if (command == "firmware-config") return command_firmware_config(argc, argv);
   return usage_error("unknown command '" + command + "'", kMainUsage);
 }
 

@@ -4,6 +4,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "model/vessel_types.hpp"
 #include "scenario.hpp"
@@ -37,6 +39,8 @@ class FormationMethod {
   virtual std::string extra_metrics_json(const std::array<std::string, kVesselCount>& /*vessel_names*/) const {
     return "";
   }
+  /// Method-specific files (name, content) written beside timeseries.csv; default: none.
+  virtual std::vector<std::pair<std::string, std::string>> extra_files() const { return {}; }
 };
 
 /// Names accepted by make_method, in the order `usv-sim paper` runs them.

@@ -99,6 +99,7 @@ RunResult run_simulation(const Scenario& scenario, FormationMethod& method) {
   std::array<std::string, kVesselCount> names;
   for (int i = 0; i < kVesselCount; ++i) names[i] = kVesselNames[i];
   result.method_metrics_json = method.extra_metrics_json(names);
+  result.extra_files = method.extra_files();
 
   std::vector<double> times;
   times.reserve(result.records.size());

@@ -33,6 +33,7 @@ struct RunResult {
   std::optional<double> diverged_at_s;
   int substeps_per_period = 0;
   std::string method_metrics_json;       ///< FormationMethod::extra_metrics_json() at the end of the run
+  std::vector<std::pair<std::string, std::string>> extra_files;  ///< FormationMethod::extra_files()
 };
 
 /// Runs `scenario` with `method`: control at period h, the plant integrated with RK4 at

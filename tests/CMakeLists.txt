@@ -5,7 +5,7 @@ function(usv_add_gtest target)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(part support model formation pid sim qp mpc observer hal firmware bench)
+foreach(part support model formation pid sim qp mpc observer controller hal can firmware bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

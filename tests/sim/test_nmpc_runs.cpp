@@ -40,9 +40,8 @@ TEST_P(NmpcCase, HoldsTheFormationWithEveryInputInsideItsLimits) {
     EXPECT_TRUE(m.converged) << kVesselNames[i];
     EXPECT_EQ(method.stats(i).not_optimal, 0) << kVesselNames[i];
     EXPECT_EQ(method.stats(i).fallbacks_after_5s, 0) << kVesselNames[i];
-    // Issue targets: 0.030 m for leaders, 0.060 m for followers. Case 2's follower1 measures
-    // 0.066 m (docs/mpc.md), so the follower guard here is 0.070 m until that gap is closed.
-    EXPECT_LT(m.msse_m, i == 0 ? 0.030 : 0.070) << kVesselNames[i];
+    // Acceptance of issue 4: at most 0.030 m for leaders and 0.060 m for followers.
+    EXPECT_LE(m.msse_m, i == 0 ? 0.030 : 0.060) << kVesselNames[i];
   }
 }
 

@@ -1,0 +1,55 @@
+#pragma once
+/// What one vessel's formation controller needs to know, whichever vessel it runs on.
+#include <Eigen/Core>
+
+#include "formation/desired_state.hpp"
+#include "formation/leader_path.hpp"
+#include "mpc/qih_mpc.hpp"
+
+namespace usv::ctl {
+
+/// Where Method 1 departs from the article's literal method (docs/mpc.md).
+enum class ControllerVariant {
+  kOurs,     ///< linearized at the current state, feasible transition references, leader's current prediction
+  kArticle,  ///< the article's literal choices: linearized at the desired point, TD-smoothed assumed heading
+};
+
+struct FormationControlSettings {
+  VesselParams vessel;
+  ControllerVariant variant = ControllerVariant::kOurs;
+  Eigen::Matrix<double, kStateDim, 1> q_diagonal = Eigen::Matrix<double, kStateDim, 1>::Ones();
+  double period_s = 0.1;
+  LeaderPath leader_path;             ///< the leader's mission; followers use it for the nominal velocity
+  double td_speed_factor_radps = 1.0;
+  double td_trigger_m = 0.1;
+};
+
+/// Np = Nc of Table 2, used by the article's variant.
+inline constexpr int kArticleHorizon = 7;
+/// Np = Nc of our variant (docs/mpc.md): with 0.7 s a vessel that starts pointing away from its
+/// slot swings its heading in a limit cycle under the torque limits; 2 s lets it plan the turn.
+inline constexpr int kOursHorizon = 20;
+
+/// Our observer gains are this multiple of Table 2's (docs/mpc.md: the estimation error of the
+/// fast surge disturbance falls 3x, leader MSSE halves).
+inline constexpr double kOursObserverGainScale = 3.0;
+
+/// Our bound on the desired drift angle (docs/mpc.md); the article has none.
+inline constexpr double kOursMaxDriftRad = 0.5;
+
+inline DesiredStateSettings desired_settings_of(const FormationControlSettings& s) {
+  DesiredStateSettings d;
+  if (s.variant == ControllerVariant::kOurs) d.max_drift_rad = kOursMaxDriftRad;
+  return d;
+}
+
+inline mpc::MpcSettings mpc_settings_of(const FormationControlSettings& s) {
+  mpc::MpcSettings m;
+  m.q_diagonal = s.q_diagonal;
+  m.period_s = s.period_s;
+  m.linearization = s.variant == ControllerVariant::kOurs ? mpc::Linearization::kCurrentState
+                                                          : mpc::Linearization::kDesired;
+  return m;
+}
+
+}  // namespace usv::ctl

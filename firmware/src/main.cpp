@@ -1,0 +1,145 @@
+// usv-fw: one vessel's controller on a CAN interface (docs/firmware.md).
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "can/pgn.hpp"
+#include "firmware_config.hpp"
+#include "hal/loop_timer.hpp"
+#include "hal/monotonic_clock.hpp"
+#include "hal/realtime.hpp"
+#include "hal/socketcan_bus.hpp"
+#include "vessel_app.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+
+void on_signal(int) { g_stop = 1; }
+
+const char* const kUsage =
+    "usage: usv-fw --can IFACE --vessel {0|1|2} --config FILE [--cycles N] [--quiet]\n"
+    "\n"
+    "Runs one vessel's formation controller (vessel 0 leads) in a fixed-rate loop on the CAN\n"
+    "interface IFACE (SocketCAN, e.g. can0 or vcan0): sensor frames in, force commands, the\n"
+    "leader's trajectory broadcast and status frames out (docs/can.md, docs/firmware.md).\n"
+    "\n"
+    "  --can IFACE      CAN interface name\n"
+    "  --vessel N       0 leader, 1 or 2 follower; must match the configuration's 'vessel'\n"
+    "  --config FILE    configuration file (examples in firmware/config/)\n"
+    "  --cycles N       stop after N cycles (default: run until SIGINT/SIGTERM)\n"
+    "  --quiet          no start-up messages except errors\n"
+    "  --help           this text\n"
+    "\n"
+    "SIGINT/SIGTERM: zero commands are sent, then exit 0. Bad arguments or configuration: exit 2.\n";
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "usv-fw: %s\n%s", message.c_str(), kUsage);
+  return 2;
+}
+
+bool parse_count(const char* text, long min, long max, long& out) {
+  char* end = nullptr;
+  const long v = std::strtol(text, &end, 10);
+  if (end == text || *end != '\0' || v < min || v > max) return false;
+  out = v;
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string iface, config_path;
+  long vessel = -1, cycles = 0;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--help" || arg == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (arg == "--quiet") {
+      quiet = true;
+    } else if (arg == "--can" || arg == "--vessel" || arg == "--config" || arg == "--cycles") {
+      if (!has_value) return usage_error("option " + arg + " needs a value");
+      const char* value = argv[++i];
+      if (arg == "--can") {
+        iface = value;
+      } else if (arg == "--config") {
+        config_path = value;
+      } else if (arg == "--vessel") {
+        if (!parse_count(value, 0, usv::fw::kMaxVessel, vessel)) {
+          return usage_error(std::string("--vessel: expected 0, 1 or 2, got '") + value + "'");
+        }
+      } else if (!parse_count(value, 1, 1000000000L, cycles)) {
+        return usage_error(std::string("--cycles: expected a positive integer, got '") + value + "'");
+      }
+    } else {
+      return usage_error("unknown argument '" + arg + "'");
+    }
+  }
+  if (iface.empty()) return usage_error("missing --can IFACE");
+  if (vessel < 0) return usage_error("missing --vessel N");
+  if (config_path.empty()) return usage_error("missing --config FILE");
+
+  std::string error;
+  const std::optional<usv::fw::FirmwareConfig> config = usv::fw::load_firmware_config(config_path, error);
+  if (!config) {
+    std::fprintf(stderr, "usv-fw: %s\n", error.c_str());
+    return 2;
+  }
+  if (config->vessel != vessel) {
+    std::fprintf(stderr, "usv-fw: %s: key 'vessel' is %d but --vessel is %ld\n", config_path.c_str(), config->vessel,
+                 vessel);
+    return 2;
+  }
+
+  usv::hal::SocketCanOptions can_options;
+  const std::uint32_t wanted[] = {usv::can::kPgnPositionRapid, usv::can::kPgnAttitude, usv::can::kPgnRateOfTurn,
+                                  usv::can::kPgnSpeedComponents, usv::can::kPgnRollRate,
+                                  usv::can::kPgnLeaderTrajectory};
+  for (std::uint32_t pgn : wanted) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
+  usv::hal::SocketCanBus bus;
+  if (!bus.open(iface, can_options, error)) {
+    std::fprintf(stderr, "usv-fw: %s\n", error.c_str());
+    return 2;
+  }
+
+  usv::hal::MonotonicClock clock;
+  std::unique_ptr<usv::fw::VesselApp> app = usv::fw::VesselApp::create(*config, bus, clock);
+
+  usv::hal::RealtimeOptions rt;
+  rt.lock_memory = config->realtime.lock_memory;
+  rt.fifo_priority = config->realtime.fifo_priority;
+  rt.cpu = config->realtime.cpu;
+  const usv::hal::RealtimeReport report = usv::hal::setup_realtime(rt);
+  usv::hal::print_realtime_report(report, stderr);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (!quiet) {
+    std::fprintf(stderr, "usv-fw: vessel %ld (%s) on %s, period %.3f s, horizon %d\n", vessel,
+                 config->is_leader() ? "leader" : "follower", iface.c_str(), config->control.period_s,
+                 app->horizon());
+  }
+
+  usv::hal::LoopTimer timer(clock, static_cast<std::int64_t>(config->control.period_s * 1e9 + 0.5));
+  usv::hal::LoopWake wake;
+  bool reported_down = false;
+  for (long n = 0; g_stop == 0 && (cycles == 0 || n < cycles); ++n) {
+    if (!timer.wait_next(wake)) break;
+    const bool down = !bus.is_open() && !bus.try_reopen();
+    if (down && !reported_down) std::fprintf(stderr, "usv-fw: CAN interface %s is down; failsafe, retrying\n", iface.c_str());
+    reported_down = down;
+    app->step(static_cast<std::uint32_t>(timer.stats().overruns), down);
+  }
+  app->send_zero_commands();
+  if (!quiet) {
+    const usv::fw::LoopCounters& c = app->counters();
+    std::fprintf(stderr, "usv-fw: stopped after %u cycles, %llu overruns, %u failsafe entries, zero commands sent\n",
+                 c.cycles, static_cast<unsigned long long>(timer.stats().overruns), c.failsafe_entries);
+  }
+  return 0;
+}

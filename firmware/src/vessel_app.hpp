@@ -1,0 +1,33 @@
+#pragma once
+/// The vessel application: the loop of the horizon the configured variant uses.
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "firmware_config.hpp"
+#include "hal/can_bus.hpp"
+#include "hal/clock.hpp"
+#include "vessel_loop.hpp"
+
+namespace usv::fw {
+
+class VesselApp {
+ public:
+  /// Start-up only: builds the controller (sizes fixed at compile time).
+  static std::unique_ptr<VesselApp> create(const FirmwareConfig& config, hal::CanBus& bus, const hal::Clock& clock);
+
+  /// One loop cycle (no heap).
+  const CycleReport& step(std::uint32_t overrun_count = 0, bool bus_down = false);
+  void send_zero_commands();
+  const LoopCounters& counters() const;
+  const CycleReport& last() const;
+  const SensorInputs& sensors() const;
+  int horizon() const { return ours_ ? ctl::kOursHorizon : ctl::kArticleHorizon; }
+
+ private:
+  VesselApp() = default;
+  std::optional<VesselLoop<ctl::kOursHorizon>> ours_;
+  std::optional<VesselLoop<ctl::kArticleHorizon>> article_;
+};
+
+}  // namespace usv::fw

@@ -1,0 +1,35 @@
+#pragma once
+// The PGNs of our bus, their transport (single / fast-packet) and default priorities (docs/can.md).
+#include <cstddef>
+#include <cstdint>
+
+namespace usv::can {
+
+// Standard NMEA 2000 PGNs.
+inline constexpr std::uint32_t kPgnPositionRapid = 129025;
+inline constexpr std::uint32_t kPgnAttitude = 127257;
+inline constexpr std::uint32_t kPgnRateOfTurn = 127251;
+inline constexpr std::uint32_t kPgnSpeedComponents = 130578;
+inline constexpr std::uint32_t kPgnRudder = 127245;
+inline constexpr std::uint32_t kPgnThrusterControl = 128006;
+
+// Proprietary PGNs of ours: single-frame broadcast 0xFF10..0xFF12, fast-packet broadcast 0x1FF10.
+inline constexpr std::uint32_t kPgnRollRate = 0xFF10;           // 65296
+inline constexpr std::uint32_t kPgnForceCommand = 0xFF11;       // 65297
+inline constexpr std::uint32_t kPgnControllerStatus = 0xFF12;   // 65298
+inline constexpr std::uint32_t kPgnLeaderTrajectory = 0x1FF10;  // 130832
+
+// Proprietary header: manufacturer 2046, reserved bits 11-12 = 1, industry 4 (marine) -> FE 9F.
+inline constexpr std::uint16_t kManufacturerCode = 2046;
+inline constexpr std::uint8_t kIndustryMarine = 4;
+inline constexpr std::uint16_t kProprietaryHeader =
+    static_cast<std::uint16_t>(kManufacturerCode | (3u << 11) | (unsigned{kIndustryMarine} << 13));
+
+inline constexpr std::size_t kFastPacketMaxBytes = 223;
+
+// True for the fast-packet PGNs of our table and the proprietary fast-packet ranges.
+bool is_fast_packet(std::uint32_t pgn);
+// Default priority of a PGN on our bus (sensors 2-3, commands 2, status 6, trajectory 3); 6 if unknown.
+std::uint8_t default_priority(std::uint32_t pgn);
+
+}  // namespace usv::can

@@ -1,0 +1,136 @@
+// usv-sim lockstep and usv-sim firmware-config (docs/firmware.md).
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "cli_lockstep.hpp"
+#include "firmware_configs.hpp"
+#include "lockstep_method.hpp"
+#include "result_files.hpp"
+
+namespace usv::sim {
+
+namespace {
+
+constexpr const char* kLockstepUsage =
+    "usage: usv-sim lockstep {--case {1|2|3} | --scenario FILE} [--out DIR] [--fault SPEC]... [--seed S]\n"
+    "                        [--duration S] [--band M] [--quiet]\n"
+    "\n"
+    "  Runs the firmware's loop of all three vessels against the simulated plants through an\n"
+    "  in-memory CAN bus on a simulated clock (deterministic). Writes timeseries.csv, metrics.json\n"
+    "  and status.csv (every status frame) to DIR (default results/lockstep).\n"
+    "  --fault SPEC   inject a fault (repeatable); times in s, VESSEL 0..2 (default all):\n"
+    "                   drop:PERCENT[:START:DURATION]       drop frames\n"
+    "                   corrupt:PERCENT[:START:DURATION]    flip one bit in frames to the vessels\n"
+    "                   duplicate-fast:PERCENT[:START:DURATION]  duplicate fast-packet frames\n"
+    "                   gnss-outage:START:DURATION[:VESSEL]      no position frames\n"
+    "                   attitude-outage:START:DURATION[:VESSEL]  no attitude frames\n"
+    "                   leader-outage:START:DURATION        the leader's broadcast is lost\n"
+    "                   unknown-source:START:DURATION       wild sensor frames from address 126\n"
+    "                   nan:START:DURATION[:VESSEL]         position and attitude not available\n"
+    "  --seed S       random seed of the bus faults (default 1)\n"
+    "  --duration S   run length (default: the case's)\n"
+    "  --band M       convergence band in metres (default 0.5)\n"
+    "  --quiet        do not print the table\n";
+
+constexpr const char* kFirmwareConfigUsage =
+    "usage: usv-sim firmware-config --case {1|2|3} --vessel {0|1|2} [--variant {ours|article}]\n"
+    "\n"
+    "  Prints the usv-fw configuration of one vessel of a case (the files in firmware/config/).\n";
+
+}  // namespace
+
+int command_lockstep(int argc, char** argv) {
+  // --fault may repeat: take its values out before the common parser (which refuses repeats).
+  std::vector<std::string> fault_specs;
+  std::vector<char*> rest = {argv[0], argv[1]};
+  for (int k = 2; k < argc; ++k) {
+    if (std::strcmp(argv[k], "--fault") == 0) {
+      if (k + 1 >= argc) return usage_error("option --fault needs a value", kLockstepUsage);
+      fault_specs.emplace_back(argv[++k]);
+    } else if (std::strncmp(argv[k], "--fault=", 8) == 0) {
+      fault_specs.emplace_back(argv[k] + 8);
+    } else {
+      rest.push_back(argv[k]);
+    }
+  }
+  Options opts;
+  if (auto err = parse_options(static_cast<int>(rest.size()), rest.data(), 2,
+                               {"--case", "--scenario", "--out", "--seed", "--duration", "--band"},
+                               {"--help", "-h", "--quiet"}, opts)) {
+    return usage_error(*err, kLockstepUsage);
+  }
+  if (opts.has("--help") || opts.has("-h")) {
+    std::fputs(kLockstepUsage, stdout);
+    return 0;
+  }
+  Scenario scenario;
+  if (auto err = scenario_from_options(opts, scenario)) return usage_error(*err, kLockstepUsage);
+  if (auto err = apply_common(opts, scenario)) return usage_error(*err, kLockstepUsage);
+  LockstepOptions options;
+  for (const std::string& spec : fault_specs) {
+    std::string error;
+    const std::optional<LockstepFault> f = parse_fault(spec, error);
+    if (!f) return usage_error(error, kLockstepUsage);
+    options.faults.push_back(*f);
+  }
+  if (opts.has("--seed")) {
+    long seed = 0;
+    if (auto err = parse_count("--seed", opts.values.at("--seed"), 2147483647L, seed)) {
+      return usage_error(*err, kLockstepUsage);
+    }
+    options.seed = static_cast<std::uint64_t>(seed);
+  }
+  const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/lockstep";
+  std::string error;
+  if (!prepare_output_dir(out_dir, error)) return usage_error(error, kLockstepUsage);
+  LockstepMethod method(options);
+  const RunResult run = run_simulation(scenario, method);
+  if (write_run(run, out_dir, error) != 0) {
+    std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
+    return 1;
+  }
+  if (!opts.has("--quiet")) {
+    std::fputs(metrics_table_text(run).c_str(), stdout);
+    for (int i = 0; i < kVesselCount; ++i) {
+      const LockstepVesselStats& st = method.stats(i);
+      std::printf("%-10s failsafe entries %ld (%ld cycles), commands missing %ld, non-finite commands %ld\n",
+                  kVesselNames[i], st.failsafe_entries, st.failsafe_cycles, st.commands_missing,
+                  st.non_finite_commands);
+    }
+    std::printf("wrote %s, %s and %s\n", (out_dir / "timeseries.csv").c_str(), (out_dir / "metrics.json").c_str(),
+                (out_dir / "status.csv").c_str());
+  }
+  return run.diverged ? 1 : 0;
+}
+
+int command_firmware_config(int argc, char** argv) {
+  Options opts;
+  if (auto err = parse_options(argc, argv, 2, {"--case", "--vessel", "--variant"}, {"--help", "-h"}, opts)) {
+    return usage_error(*err, kFirmwareConfigUsage);
+  }
+  if (opts.has("--help") || opts.has("-h")) {
+    std::fputs(kFirmwareConfigUsage, stdout);
+    return 0;
+  }
+  Scenario scenario;
+  if (auto err = scenario_from_options(opts, scenario)) return usage_error(*err, kFirmwareConfigUsage);
+  if (!opts.has("--vessel")) return usage_error("missing --vessel", kFirmwareConfigUsage);
+  const std::string v = opts.values.at("--vessel");
+  if (v != "0" && v != "1" && v != "2") return usage_error("--vessel must be 0, 1 or 2, got '" + v + "'", kFirmwareConfigUsage);
+  bool article = false;
+  if (opts.has("--variant")) {
+    const std::string variant = opts.values.at("--variant");
+    if (variant != "ours" && variant != "article") {
+      return usage_error("unknown variant '" + variant + "' (expected ours or article)", kFirmwareConfigUsage);
+    }
+    article = variant == "article";
+  }
+  std::fputs(firmware_config_text(scenario, v[0] - '0', article).c_str(), stdout);
+  return 0;
+}
+
+}  // namespace usv::sim

@@ -1,0 +1,67 @@
+#include "firmware_configs.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace usv::sim {
+
+namespace {
+
+/// The shortest text that reads back as exactly x.
+std::string number(double x) {
+  char buf[64];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+std::string path_lines(const LeaderPath& p) {
+  switch (p.kind) {
+    case PathKind::kLine:
+      return "path = line\npath.origin_m = " + number(p.origin_m.x()) + ", " + number(p.origin_m.y()) +
+             "\npath.velocity_mps = " + number(p.velocity_mps.x()) + ", " + number(p.velocity_mps.y()) + "\n";
+    case PathKind::kCircle:
+      return "path = circle\npath.centre_m = " + number(p.origin_m.x()) + ", " + number(p.origin_m.y()) +
+             "\npath.radius_m = " + number(p.radius_m) + "\npath.omega_radps = " + number(p.omega_radps) +
+             "\npath.phase_rad = " + number(p.phase_rad) + "\n";
+    case PathKind::kSine:
+      return "path = sine\npath.origin_m = " + number(p.origin_m.x()) + ", " + number(p.origin_m.y()) +
+             "\npath.speed_x_mps = " + number(p.velocity_mps.x()) + "\npath.amplitude_m = " + number(p.amplitude_m) +
+             "\npath.omega_radps = " + number(p.omega_radps) + "\npath.phase_rad = " + number(p.phase_rad) + "\n";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string firmware_config_text(const Scenario& s, int vessel, bool article_variant) {
+  std::string t = "# usv-fw configuration (docs/firmware.md): case " + std::to_string(s.case_id) + " (" + s.title +
+                  "), " + kVesselNames[vessel] + "\n# written by: usv-sim firmware-config --case " +
+                  std::to_string(s.case_id) + " --vessel " + std::to_string(vessel) + "\n";
+  t += "vessel = " + std::to_string(vessel) + "\n";
+  if (vessel > 0) {
+    const Eigen::Vector2d& l = s.offsets_body_m[vessel - 1];
+    t += "offset_m = " + number(l.x()) + ", " + number(l.y()) + "          # L_j, leader's body frame (x fwd, y stbd)\n";
+  }
+  t += "\n# the leader's mission path (every vessel knows it)\n" + path_lines(s.leader_path);
+  t += "\n# controller\nvariant = " + std::string(article_variant ? "article" : "ours") + "\nperiod_s = " +
+       number(s.period_s) + "\nq_diagonal = ";
+  for (int k = 0; k < kStateDim; ++k) t += (k ? ", " : "") + number(s.q_diagonal[k]);
+  t += "\ntd_speed_factor_radps = " + number(s.td_speed_factor_radps) + "\ntd_trigger_m = " + number(s.td_trigger_m) +
+       "\nobserver = on\n";
+  t += "\n# CAN (static NMEA 2000 addresses, docs/can.md)\ncan.controller_address = " +
+       std::to_string(controller_address(vessel)) + "\ncan.sensor_address = " + std::to_string(sensor_address(vessel)) +
+       "\n";
+  if (vessel > 0) t += "can.leader_address = " + std::to_string(controller_address(0)) + "\n";
+  t += "\n# sensor freshness and failsafe\ntimeout.position_s = 0.35\ntimeout.attitude_s = 0.35\n"
+       "timeout.rate_of_turn_s = 0.35\ntimeout.speed_s = 0.35\ntimeout.roll_rate_s = 0.35\n";
+  if (vessel > 0) t += "timeout.leader_s = 1.0\n";
+  t += "failsafe.hold_s = 1.0\n\n# local north/east origin\norigin.latitude_deg = " + number(kOriginLatitudeDeg) +
+       "\norigin.longitude_deg = " + number(kOriginLongitudeDeg) + "\n";
+  t += "\n# actuators: generalized forces only (rudder_thruster adds 127245 and 128006)\nallocation = none\n";
+  return t;
+}
+
+}  // namespace usv::sim

@@ -1,0 +1,82 @@
+#pragma once
+/// The lock-step harness (docs/firmware.md): the firmware's loop cycle of every vessel against the
+/// simulator's plants through the in-memory CAN network on a simulated clock, so the whole chain
+/// plant -> sensor frames -> bus -> decode -> control -> command frames -> bus -> plant runs
+/// deterministically. Driven by run_simulation like any method.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "formation_method.hpp"
+#include "hal/memory_can_network.hpp"
+#include "hal/simulated_clock.hpp"
+#include "lockstep_faults.hpp"
+#include "vessel_app.hpp"
+
+namespace usv::sim {
+
+struct LockstepOptions {
+  std::vector<LockstepFault> faults;
+  std::uint64_t seed = 1;  ///< the network's fault random sequence
+};
+
+/// One decoded status frame, as the status history records it.
+struct StatusRecord {
+  double t_s = 0.0;
+  int vessel = 0;
+  can::ControllerStatus status;
+};
+
+/// Per-vessel totals of a lock-step run.
+struct LockstepVesselStats {
+  long cycles = 0;
+  long failsafe_cycles = 0;       ///< status frames in failsafe mode
+  long failsafe_entries = 0;      ///< tracking -> failsafe transitions seen in the status frames
+  std::array<long, can::kFailsafeReasonCount> reason_cycles{};  ///< status frames per reason
+  long solves = 0, not_optimal = 0, fallbacks = 0, fallbacks_after_5s = 0, iterations_total = 0;
+  int iterations_max = 0;
+  long commands_received = 0;     ///< force commands the plant decoded
+  long commands_missing = 0;      ///< cycles without a command: the actuator held the previous one
+  long non_finite_commands = 0;   ///< commands with a field absent or not finite (must stay 0)
+};
+
+class LockstepMethod final : public FormationMethod {
+ public:
+  explicit LockstepMethod(const LockstepOptions& options = {});
+  ~LockstepMethod() override;
+  std::string name() const override { return "lockstep"; }
+  bool has_disturbance_estimate() const override { return true; }
+  void reset(const Scenario& scenario) override;
+  void step(double t_s, const std::array<State, kVesselCount>& states,
+            const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) override;
+  std::string extra_metrics_json(const std::array<std::string, kVesselCount>& vessel_names) const override;
+  std::vector<std::pair<std::string, std::string>> extra_files() const override;
+
+  const std::vector<StatusRecord>& status_history() const { return history_; }
+  const LockstepVesselStats& stats(int vessel) const { return stats_[static_cast<std::size_t>(vessel)]; }
+  /// Frames the harness could not encode (a plant value beyond a field's range).
+  long sensor_encode_failures() const { return sensor_encode_failures_; }
+
+ private:
+  bool active(const LockstepFault& f, double t_s, int vessel) const;
+  void publish_sensors(double t_s, const std::array<State, kVesselCount>& states);
+  void collect_plant_frames(double t_s);
+  void add_network_faults();
+
+  LockstepOptions options_;
+  Scenario scenario_;
+  hal::SimulatedClock clock_;
+  std::unique_ptr<hal::MemoryCanNetwork> network_;
+  std::array<std::unique_ptr<fw::VesselApp>, kVesselCount> apps_;
+  std::array<Input, kVesselCount> held_tau_{};
+  std::array<bool, kVesselCount> got_command_{};
+  std::array<can::ControllerMode, kVesselCount> last_mode_{};
+  std::array<LockstepVesselStats, kVesselCount> stats_{};
+  std::vector<StatusRecord> history_;
+  std::uint8_t sid_ = 0;
+  std::uint8_t fast_sequence_ = 0;
+  long sensor_encode_failures_ = 0;
+};
+
+}  // namespace usv::sim

@@ -1,0 +1,11 @@
+usv_add_gtest(test_can
+  test_identifier.cpp
+  test_sensor_codec.cpp
+  test_command_codec.cpp
+  test_status_codec.cpp
+  test_trajectory_codec.cpp
+  test_fast_packet.cpp
+  test_reassembler.cpp
+  test_geodetic.cpp
+  test_can_alloc.cpp)
+target_link_libraries(test_can PRIVATE usv_can usv_alloc_counter)

@@ -1,0 +1,2 @@
+usv_add_gtest(test_controller test_leader_broadcast.cpp)
+target_link_libraries(test_controller PRIVATE usv_control)

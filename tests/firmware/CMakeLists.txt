@@ -1,0 +1,7 @@
+usv_add_gtest(test_firmware test_firmware_config.cpp test_failsafe_monitor.cpp test_sensor_inputs.cpp
+              test_vessel_loop.cpp)
+target_link_libraries(test_firmware PRIVATE usv_firmware usv_sim usv_hal_sim usv_alloc_counter)
+target_compile_definitions(test_firmware PRIVATE USV_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
+
+usv_add_gtest(test_lockstep test_lockstep.cpp)
+target_link_libraries(test_lockstep PRIVATE usv_sim)

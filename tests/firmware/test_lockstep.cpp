@@ -1,0 +1,135 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "formation_method.hpp"
+#include "lockstep_method.hpp"
+#include "simulation.hpp"
+
+namespace usv::sim {
+namespace {
+
+using can::ControllerMode;
+using can::FailsafeReason;
+
+std::unique_ptr<FormationMethod> offline_nmpc() { return make_method("nmpc"); }
+
+class LockstepCase : public ::testing::TestWithParam<int> {};
+
+// The whole chain through the bus reproduces the offline run of the same case.
+TEST_P(LockstepCase, ReproducesTheOfflineRunWithoutFailsafe) {
+  const Scenario scenario = *paper_case(GetParam());
+  std::unique_ptr<FormationMethod> offline = offline_nmpc();
+  const RunResult reference = run_simulation(scenario, *offline);
+  LockstepMethod lockstep;
+  const RunResult run = run_simulation(scenario, lockstep);
+  ASSERT_FALSE(run.diverged);
+  for (int i = 0; i < kVesselCount; ++i) {
+    EXPECT_NEAR(run.metrics[i].msse_m, reference.metrics[i].msse_m, 0.01) << kVesselNames[i];
+    EXPECT_TRUE(run.metrics[i].converged) << kVesselNames[i];
+    const LockstepVesselStats& st = lockstep.stats(i);
+    EXPECT_EQ(st.failsafe_entries, 0) << kVesselNames[i];
+    EXPECT_EQ(st.non_finite_commands, 0) << kVesselNames[i];
+    EXPECT_EQ(st.commands_missing, 0) << kVesselNames[i];
+    EXPECT_EQ(st.not_optimal, 0) << kVesselNames[i];
+    EXPECT_EQ(st.cycles, static_cast<long>(run.records.size())) << kVesselNames[i];
+  }
+  EXPECT_EQ(lockstep.sensor_encode_failures(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperCases, LockstepCase, ::testing::Values(1, 2, 3));
+
+struct FaultCase {
+  const char* spec;
+  std::set<FailsafeReason> reasons;  ///< documented reasons (docs/firmware.md); empty: no failsafe at all
+  std::set<int> vessels;             ///< vessels that must report one of them
+};
+
+void PrintTo(const FaultCase& c, std::ostream* os) { *os << c.spec; }
+
+class LockstepFaultCase : public ::testing::TestWithParam<FaultCase> {};
+
+TEST_P(LockstepFaultCase, LeadsToTheDocumentedReasonAndBackToTracking) {
+  const FaultCase& fc = GetParam();
+  std::string error;
+  const std::optional<LockstepFault> fault = parse_fault(fc.spec, error);
+  ASSERT_TRUE(fault) << error;
+  Scenario scenario = *paper_case(1);
+  scenario.duration_s = 80.0;
+  LockstepOptions options;
+  options.faults = {*fault};
+  LockstepMethod lockstep(options);
+  const RunResult run = run_simulation(scenario, lockstep);
+  ASSERT_FALSE(run.diverged);
+
+  std::array<std::set<FailsafeReason>, kVesselCount> seen;
+  for (const StatusRecord& r : lockstep.status_history()) {
+    if (r.status.mode == ControllerMode::kFailsafe) seen[static_cast<std::size_t>(r.vessel)].insert(r.status.reason);
+  }
+  for (int i = 0; i < kVesselCount; ++i) {
+    EXPECT_EQ(lockstep.stats(i).non_finite_commands, 0) << kVesselNames[i];
+    for (FailsafeReason reason : seen[static_cast<std::size_t>(i)]) {
+      // A leader in failsafe stops broadcasting: its followers then report the leader as stale.
+      const bool leader_down = i > 0 && fc.vessels.count(0) && reason == FailsafeReason::kLeaderStale;
+      EXPECT_TRUE(fc.reasons.count(reason) || leader_down) << kVesselNames[i] << " reported " << can::to_string(reason);
+    }
+    if (fc.vessels.count(i)) {
+      EXPECT_FALSE(seen[static_cast<std::size_t>(i)].empty()) << kVesselNames[i] << " never entered failsafe";
+    }
+  }
+  // Converged again within 20 s of the fault's end, and tracking from there on.
+  const double back_by_s = fault->end_s() + 20.0;
+  for (const StepRecord& rec : run.records) {
+    if (rec.t_s < back_by_s) continue;
+    for (int i = 0; i < kVesselCount; ++i) {
+      ASSERT_LT(rec.error_m[static_cast<std::size_t>(i)], scenario.band_m) << kVesselNames[i] << " at " << rec.t_s;
+    }
+  }
+  for (const StatusRecord& r : lockstep.status_history()) {
+    if (r.t_s >= back_by_s) {
+      ASSERT_EQ(r.status.mode, ControllerMode::kTracking) << kVesselNames[r.vessel] << " at " << r.t_s;
+    }
+  }
+}
+
+using R = FailsafeReason;
+INSTANTIATE_TEST_SUITE_P(
+    Faults, LockstepFaultCase,
+    ::testing::Values(
+        FaultCase{"gnss-outage:30:2", {R::kPositionStale}, {0, 1, 2}},
+        FaultCase{"gnss-outage:30:2:1", {R::kPositionStale}, {1}},
+        FaultCase{"attitude-outage:30:2", {R::kAttitudeStale}, {0, 1, 2}},
+        FaultCase{"leader-outage:30:3", {R::kLeaderStale}, {1, 2}},
+        FaultCase{"nan:30:2", {R::kSensorNotFinite}, {0, 1, 2}},
+        FaultCase{"corrupt:20:30:2",
+                  {R::kSensorOutOfRange, R::kSensorNotFinite, R::kLeaderInvalid, R::kLeaderStale, R::kPositionStale,
+                   R::kAttitudeStale, R::kRateOfTurnStale, R::kSpeedStale, R::kRollRateStale},
+                  {0, 1, 2}},
+        FaultCase{"drop:2:30:10",
+                  {R::kLeaderStale, R::kPositionStale, R::kAttitudeStale, R::kRateOfTurnStale, R::kSpeedStale,
+                   R::kRollRateStale},
+                  {}},
+        FaultCase{"unknown-source:30:5", {}, {}}, FaultCase{"duplicate-fast:50:30:5", {}, {}}));
+
+TEST(LockstepFaults, SpecsParseAndBadOnesAreRefused) {
+  std::string error;
+  const auto f = parse_fault("gnss-outage:30:2:1", error);
+  ASSERT_TRUE(f) << error;
+  EXPECT_EQ(f->kind, FaultKind::kGnssOutage);
+  EXPECT_DOUBLE_EQ(f->start_s, 30.0);
+  EXPECT_DOUBLE_EQ(f->end_s(), 32.0);
+  EXPECT_EQ(f->vessel, 1);
+  const auto d = parse_fault("drop:5", error);
+  ASSERT_TRUE(d) << error;
+  EXPECT_DOUBLE_EQ(d->percent, 5.0);
+  EXPECT_EQ(d->vessel, -1);
+  for (const char* bad : {"gnss-outage", "drop:0", "drop:101", "drop:5:1", "leader-outage:1:2:1", "nan:1:-2",
+                          "gnss-outage:1:2:3", "fire:1:2", "drop:x"}) {
+    EXPECT_FALSE(parse_fault(bad, error)) << bad;
+    EXPECT_FALSE(error.empty());
+  }
+}
+
+}  // namespace
+}  // namespace usv::sim

@@ -1,0 +1,108 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "alloc_counter.hpp"
+#include "can/codec.hpp"
+#include "can/pgn.hpp"
+#include "firmware_configs.hpp"
+#include "hal/memory_can_network.hpp"
+#include "hal/simulated_clock.hpp"
+#include "model/vessel_model.hpp"
+#include "scenario.hpp"
+#include "sensor_frames.hpp"
+#include "vessel_app.hpp"
+
+namespace usv::fw {
+namespace {
+
+/// Three vessel loops and a plant endpoint on the in-memory bus, stepped by hand.
+struct Bench {
+  hal::SimulatedClock clock;
+  std::unique_ptr<hal::MemoryCanNetwork> network = std::make_unique<hal::MemoryCanNetwork>(clock, 4);
+  std::array<std::unique_ptr<VesselApp>, 3> apps;
+  sim::Scenario scenario = *sim::paper_case(1);
+  std::array<State, 3> states = scenario.initial_states;
+  std::array<Input, 3> tau{};
+  std::uint8_t sid = 0;
+
+  Bench() {
+    for (int i = 0; i < 3; ++i) {
+      std::string error;
+      const auto config = parse_firmware_config(sim::firmware_config_text(scenario, i), "bench", error);
+      apps[static_cast<std::size_t>(i)] = VesselApp::create(*config, network->endpoint(static_cast<std::size_t>(i + 1)), clock);
+    }
+  }
+
+  /// One period: sensors out, three loop cycles, commands back, plant integrated.
+  void cycle() {
+    hal::CanBus& plant = network->endpoint(0);
+    for (int i = 0; i < 3; ++i) {
+      hal::CanFrame frames[sim::kMaxSensorFrames];
+      int failures = 0;
+      const int n = sim::sensor_frames(states[static_cast<std::size_t>(i)], sim::sensor_address(i), sid,
+                                       sim::kOriginLatitudeDeg, sim::kOriginLongitudeDeg, sim::SensorSelection{},
+                                       static_cast<std::uint8_t>(sid & 7u), frames, failures);
+      for (int k = 0; k < n; ++k) plant.send(frames[k]);
+    }
+    ++sid;
+    for (auto& app : apps) app->step();
+    hal::ReceivedFrame rx;
+    while (plant.receive(rx) == hal::CanStatus::kOk) {
+      const can::Identifier id = can::unpack_identifier(rx.frame.id);
+      can::ForceCommand cmd;
+      if (id.pgn != can::kPgnForceCommand || can::decode(rx.frame.data.data(), rx.frame.length, cmd) != can::CodecStatus::kOk) continue;
+      tau[static_cast<std::size_t>(id.source - sim::controller_address(0))] = Input(*cmd.tau_u_n, *cmd.tau_p_nm, *cmd.tau_r_nm);
+    }
+    for (int i = 0; i < 3; ++i) {
+      for (int q = 0; q < 10; ++q) {
+        states[static_cast<std::size_t>(i)] =
+            rk4_step(scenario.vessel, states[static_cast<std::size_t>(i)], tau[static_cast<std::size_t>(i)], DisturbanceSource{}, 0.0, 0.01);
+      }
+    }
+    clock.advance_ns(100000000);
+  }
+};
+
+TEST(VesselLoop, RunsWithoutHeapAllocationAfterStartUp) {
+  auto bench = std::make_unique<Bench>();
+  for (int k = 0; k < 20; ++k) bench->cycle();  // start-up and the first solves
+  usv::test::AllocationCounter counter;
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  Eigen::internal::set_is_malloc_allowed(false);
+#endif
+  for (int k = 0; k < 1000; ++k) bench->cycle();
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  Eigen::internal::set_is_malloc_allowed(true);
+#endif
+  EXPECT_EQ(counter.allocations(), 0u);
+  for (const auto& app : bench->apps) {
+    EXPECT_EQ(app->last().mode, can::ControllerMode::kTracking);
+    EXPECT_EQ(app->counters().failsafe_entries, 0u);
+    EXPECT_EQ(app->counters().decode_errors, 0u);
+  }
+}
+
+TEST(VesselLoop, ASilentSensorPutsTheVesselInFailsafeWithZeroCommandsAndItResumes) {
+  auto bench = std::make_unique<Bench>();
+  for (int k = 0; k < 50; ++k) bench->cycle();
+  // The plant stops publishing: every vessel's sensors go stale after 0.35 s.
+  for (int k = 0; k < 10; ++k) {
+    for (auto& app : bench->apps) app->step();
+    bench->clock.advance_ns(100000000);
+  }
+  for (const auto& app : bench->apps) {
+    EXPECT_EQ(app->last().mode, can::ControllerMode::kFailsafe);
+    EXPECT_EQ(app->last().reason, can::FailsafeReason::kPositionStale);
+    EXPECT_EQ(app->last().tau, Input::Zero());
+  }
+  for (int k = 0; k < 30; ++k) bench->cycle();  // fresh data back longer than the 1 s hold
+  for (const auto& app : bench->apps) {
+    EXPECT_EQ(app->last().mode, can::ControllerMode::kTracking);
+    EXPECT_EQ(app->counters().failsafe_entries, 1u);
+  }
+}
+
+}  // namespace
+}  // namespace usv::fw
