@@ -18,7 +18,9 @@ option(USV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 include(cmake/Warnings.cmake)
 
 if(USV_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # vptr: the vessel-side libraries are built without RTTI, which UBSan's vptr check needs.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -30,7 +32,11 @@ add_subdirectory(firmware)
 add_subdirectory(sim_host)
 
 if(USV_BUILD_TESTS)
-  find_package(GTest REQUIRED)
+  if(CMAKE_CROSSCOMPILING)
+    include(cmake/CrossGTest.cmake)
+  else()
+    find_package(GTest REQUIRED)
+  endif()
   enable_testing()
   include(GoogleTest)
   add_subdirectory(tests)

@@ -1,17 +1,22 @@
 #!/usr/bin/env bash
 # One entry point for users and CI. See README.md.
 #   ./run.sh demo   install what is missing, build, run the article's three cases: tables and plots
-#   ./run.sh test   install what is missing, build, run the whole test suite (release and asan)
-#   ./run.sh build PRESET   configure and build one preset (debug, release, asan)
+#   ./run.sh test   install what is missing, build, run the test suite (release and asan; CI)
+#   ./run.sh test-cross  aarch64 and armhf cross builds, their tests under qemu user emulation
+#   ./run.sh test-hil    hardware-in-the-loop on SocketCAN in a qemu VM (docs/hil.md)
+#   ./run.sh build PRESET   configure and build one preset (debug, release, asan, aarch64, armhf)
+#   ./run.sh build-aarch64  cross-build a stripped usv-fw for 64-bit ARM: build/aarch64/bin/usv-fw
+#   ./run.sh bench  build the benchmarks (release), time, count instructions: results/bench.json
 set -euo pipefail
 cd "$(dirname "$0")"
 
 BUILD_PACKAGES=(cmake make g++ libeigen3-dev libgtest-dev libbenchmark-dev)
 DEMO_PACKAGES=(python3-matplotlib)
+CROSS_PACKAGES=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user googletest)
 JOBS="$(nproc 2>/dev/null || echo 2)"
 
 usage() {
-  sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,/^set /{/^#/p}' "$0" | sed 's/^# \{0,1\}//'
 }
 
 # Installs the Debian packages of the arguments that are not installed yet (apt-get update first).
@@ -35,11 +40,13 @@ ensure_packages() {
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
+# build_preset CONFIGURE_PRESET [BUILD_PRESET]: the build preset defaults to the configure preset.
 build_preset() {
   local preset="$1"
-  echo "run.sh: configuring and building preset '$preset'"
+  local build="${2:-$1}"
+  echo "run.sh: configuring and building preset '$build'"
   cmake --preset "$preset" >"build-$preset.log" 2>&1 || { cat "build-$preset.log"; exit 1; }
-  cmake --build --preset "$preset" -j"$JOBS" >>"build-$preset.log" 2>&1 || { tail -n 60 "build-$preset.log"; exit 1; }
+  cmake --build --preset "$build" -j"$JOBS" >>"build-$preset.log" 2>&1 || { tail -n 60 "build-$preset.log"; exit 1; }
   mkdir -p build && mv -f "build-$preset.log" "build/$preset.log"
 }
 
@@ -53,16 +60,53 @@ case "$cmd" in
     cat results/tables.md
     ;;
   test)
+    # The suite CI runs: release and asan, every test but the hil label (which needs a VM run of
+    # minutes and npm's registry, `./run.sh test-hil`); the cross suites are `./run.sh test-cross`.
     ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}"
     build_preset release
-    ctest --preset release -j"$JOBS"
+    ctest --preset release -j"$JOBS" -LE hil
     build_preset asan
-    ctest --preset asan -j"$JOBS"
+    ctest --preset asan -j"$JOBS" -LE hil
+    ;;
+  test-cross)
+    # Cross builds under qemu (docs/cross.md): aarch64 (label cross, compared with release; the
+    # 100 s case and lock-step simulations, minutes each under qemu, only natively), and armhf's
+    # control, QP, MPC, CAN and HAL tests.
+    ensure_packages "${BUILD_PACKAGES[@]}" "${CROSS_PACKAGES[@]}"
+    [ -x build/release/bin/usv-trace-case3 ] || build_preset release
+    build_preset aarch64
+    ctest --preset aarch64-quick -j"$JOBS"
+    build_preset armhf
+    ctest --preset armhf -j"$JOBS"
+    ;;
+  test-hil)
+    # HIL in a VM (docs/hil.md, tests/hil): qemu and friends, and the pinned canboatjs decoder
+    # (npm ci needs npm's registry). The hil tests report SKIPPED when qemu cannot be installed.
+    ensure_packages "${BUILD_PACKAGES[@]}"
+    ensure_packages qemu-system-x86 busybox-static cpio can-utils iproute2 xz-utils ||
+      echo "run.sh: the HIL packages could not be installed: the hil tests will be skipped"
+    (cd tests/hil && npm ci --no-audit --no-fund --loglevel=error) ||
+      echo "run.sh: npm ci in tests/hil failed: the hil_canboat test will fail"
+    build_preset release
+    ctest --preset release -L hil --output-on-failure
     ;;
   build)
-    [ $# -ge 2 ] || { echo "run.sh: build needs a preset (debug, release, asan)" >&2; usage >&2; exit 2; }
+    [ $# -ge 2 ] || { echo "run.sh: build needs a preset (debug, release, asan, aarch64, armhf)" >&2; usage >&2; exit 2; }
     ensure_packages "${BUILD_PACKAGES[@]}"
+    case "$2" in aarch64|armhf) ensure_packages "${CROSS_PACKAGES[@]}" ;; esac
     build_preset "$2"
+    ;;
+  build-aarch64)
+    ensure_packages "${BUILD_PACKAGES[@]}" "${CROSS_PACKAGES[@]}"
+    build_preset aarch64 aarch64-fw
+    aarch64-linux-gnu-strip build/aarch64/bin/usv-fw
+    file build/aarch64/bin/usv-fw
+    ;;
+  bench)
+    # Timing, instruction counts and memory (docs/benchmarks.md); BENCH_BUILD_DIR overrides the
+    # build tree (default build/release), BENCH_QUICK=1 shortens every run (a smoke test).
+    ensure_packages "${BUILD_PACKAGES[@]}" valgrind python3
+    tests/bench/run_bench.sh
     ;;
   -h|--help|help)
     usage

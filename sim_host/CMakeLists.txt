@@ -1,11 +1,13 @@
 # The host simulator: plant integration, scenarios, disturbances, metrics, result files, usv-sim.
 add_library(usv_sim STATIC
   scenario.cpp disturbance.cpp metrics.cpp simulation.cpp formation_method.cpp pid_method.cpp nmpc_method.cpp
+  nmpc_formation_article.cpp nmpc_formation_ours.cpp nmpc_formation_fine.cpp
   article_reference.cpp result_files.cpp plotting.cpp pid_tuning.cpp sweep.cpp scenario_file.cpp cli.cpp
-  cli_common.cpp cli_lockstep.cpp firmware_configs.cpp lockstep_faults.cpp lockstep_method.cpp sensor_frames.cpp)
+  cli_common.cpp cli_lockstep.cpp firmware_configs.cpp lockstep_faults.cpp lockstep_method.cpp hil_runner.cpp
+  hil_cli.cpp)
 target_include_directories(usv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-target_link_libraries(usv_sim PUBLIC usv_control usv_firmware usv_can usv_hal_sim Threads::Threads PRIVATE usv_qp_io usv_warnings)
+target_link_libraries(usv_sim PUBLIC usv_control usv_firmware usv_can usv_hal_sim Threads::Threads PRIVATE usv_hal_linux usv_qp_io usv_warnings)
 target_compile_definitions(usv_sim PRIVATE USV_SOURCE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_results.py")
 
 add_executable(usv-sim usv_sim_main.cpp)

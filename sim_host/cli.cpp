@@ -15,6 +15,7 @@
 #include "cli_common.hpp"
 #include "cli_lockstep.hpp"
 #include "formation_method.hpp"
+#include "hil_runner.hpp"
 #include "pid_tuning.hpp"
 #include "plotting.hpp"
 #include "result_files.hpp"
@@ -36,6 +37,7 @@ constexpr const char* kMainUsage =
     "  tune-pid  search the PID baseline's gains (docs/pid.md)\n"
     "  lockstep  the firmware of every vessel against the plants over an in-memory CAN bus\n"
     "  firmware-config  print one vessel's usv-fw configuration for a case\n"
+    "  hil     hardware-in-the-loop: the plants in real time on a SocketCAN interface (docs/hil.md)\n"
     "  help    show this text\n"
     "\n"
     "Run 'usv-sim <command> --help' for the options of a command.\n";
@@ -361,6 +363,7 @@ int usv_sim_main(int argc, char** argv) {
   if (command == "sweep") return command_sweep(argc, argv);
   if (command == "lockstep") return command_lockstep(argc, argv);
   if (command == "firmware-config") return command_firmware_config(argc, argv);
+  if (command == "hil") return command_hil(argc, argv);
   return usage_error("unknown command '" + command + "'", kMainUsage);
 }
 

@@ -1,143 +1,30 @@
 #include "nmpc_method.hpp"
 
-#include <cmath>
-#include <algorithm>
 #include <cstdio>
 
-#include "qp_io.hpp"
-
 namespace usv::sim {
-
-namespace {
-
-/// The controller settings of a simulated case.
-ctl::FormationControlSettings control_settings_of(const Scenario& scenario, NmpcVariant variant) {
-  ctl::FormationControlSettings s;
-  s.vessel = scenario.vessel;
-  s.variant = variant;
-  s.q_diagonal = scenario.q_diagonal;
-  s.period_s = scenario.period_s;
-  s.leader_path = scenario.leader_path;
-  s.td_speed_factor_radps = scenario.td_speed_factor_radps;
-  s.td_trigger_m = scenario.td_trigger_m;
-  return s;
-}
-
-}  // namespace
-
-template <int Np>
-void NmpcFormation<Np>::reset(const Scenario& scenario) {
-  if (options_.qp_dump != nullptr) {
-    qp_io::write_qp_text_header(*options_.qp_dump);
-  }
-  const ctl::FormationControlSettings settings = control_settings_of(scenario, options_.variant);
-  leader_.emplace(settings);
-  leader_->reset(scenario.initial_states[0]);
-  for (int j = 0; j < kFollowerCount; ++j) {
-    followers_[j].emplace(settings, scenario.offsets_body_m[j]);
-    followers_[j]->reset();
-  }
-  for (int i = 0; i < kVesselCount; ++i) {
-    observers_[i].emplace(scenario.vessel, options_.observer_gains);
-    observers_[i]->reset(scenario.initial_states[i]);
-    stats_[i] = NmpcStats{};
-  }
-  started_ = false;
-  last_step_s_ = 0.0;
-}
-
-template <int Np>
-void NmpcFormation<Np>::after_substep(const std::array<State, kVesselCount>& /*states*/,
-                                      const std::array<Input, kVesselCount>& /*applied*/, double /*dt_s*/) {
-  // The observer runs at the control instants only, on the measurements the vessel has there,
-  // exactly as the firmware runs it (step()).
-}
-
-template <int Np>
-template <class Mpc>
-void NmpcFormation<Np>::record(int vessel, double t_s, const Mpc& mpc, const mpc::MpcStepReport& report) {
-  if (options_.qp_dump != nullptr) {
-    *options_.qp_dump << "# t_s " << t_s << " vessel " << kVesselNames[vessel] << " status "
-                      << qp::to_string(report.qp_status) << "\n";
-    qp_io::write_qp_text(*options_.qp_dump, qp_io::to_record(mpc.last_problem()));
-  }
-  NmpcStats& st = stats_[vessel];
-  ++st.steps;
-  st.terminal_inside += report.terminal_inside ? 1 : 0;
-  st.not_optimal += report.qp_status == qp::QpStatus::optimal ? 0 : 1;
-  st.fallbacks += report.fallback ? 1 : 0;
-  st.fallbacks_after_5s += (report.fallback && t_s > 5.0) ? 1 : 0;
-  st.iterations_total += report.qp_iterations;
-  st.iterations_max = std::max(st.iterations_max, report.qp_iterations);
-}
-
-template <int Np>
-void NmpcFormation<Np>::step(double t_s, const std::array<State, kVesselCount>& states,
-                             const std::array<Input, kVesselCount>& applied,
-                             std::array<VesselCommand, kVesselCount>& out) {
-  std::array<Disturbance, kVesselCount> d_hat;
-  for (int i = 0; i < kVesselCount; ++i) {
-    if (started_) observers_[i]->update(states[i], applied[i], t_s - last_step_s_);
-    d_hat[i] = options_.use_observer ? observers_[i]->estimate() : Disturbance::Zero();
-  }
-  started_ = true;
-  last_step_s_ = t_s;
-  const mpc::MpcStepReport leader_report = leader_->step(t_s, states[0], applied[0], d_hat[0]);
-  record(0, t_s, leader_->mpc(), leader_report);
-  out[0].tau = leader_report.tau;
-  out[0].desired = leader_->desired();
-  out[0].estimate = d_hat[0];
-  for (int j = 0; j < kFollowerCount; ++j) {
-    const int i = j + 1;
-    ctl::FollowerController<Np>& follower = *followers_[j];
-    const mpc::MpcStepReport report = follower.step(t_s, states[i], applied[i], d_hat[i], leader_->broadcast());
-    record(i, t_s, follower.mpc(), report);
-    out[i].tau = report.tau;
-    out[i].desired = follower.desired();
-    out[i].estimate = d_hat[i];
-  }
-}
-
-template <int Np>
-std::string NmpcFormation<Np>::extra_metrics_json(const std::array<std::string, kVesselCount>& names) const {
-  std::string terminal = ", \"terminal_region_fraction\": {";
-  std::string qp = ", \"qp\": {";
-  char buf[320];
-  for (int i = 0; i < kVesselCount; ++i) {
-    const NmpcStats& st = stats_[i];
-    const double steps = st.steps > 0 ? static_cast<double>(st.steps) : 1.0;
-    std::snprintf(buf, sizeof buf, "%s\"%s\": %.6g", i == 0 ? "" : ", ", names[i].c_str(), st.terminal_inside / steps);
-    terminal += buf;
-    std::snprintf(buf, sizeof buf,
-                  "%s\"%s\": {\"solves\": %ld, \"not_optimal\": %ld, \"fallbacks\": %ld, \"fallbacks_after_5s\": %ld, "
-                  "\"max_iterations\": %d, \"mean_iterations\": %.6g}",
-                  i == 0 ? "" : ", ", names[i].c_str(), st.steps, st.not_optimal, st.fallbacks, st.fallbacks_after_5s,
-                  st.iterations_max, static_cast<double>(st.iterations_total) / steps);
-    qp += buf;
-  }
-  std::snprintf(buf, sizeof buf, ", \"variant\": \"%s\", \"observer\": %s",
-                options_.variant == NmpcVariant::kOurs ? "ours" : "article", options_.use_observer ? "true" : "false");
-  return terminal + "}" + qp + "}" + buf;
-}
-
-template class NmpcFormation<kArticleHorizon>;
-template class NmpcFormation<kOursHorizon>;
 
 void NmpcMethod::reset(const Scenario& scenario) {
   short_.reset();
   long_.reset();
-  if (options_.variant == NmpcVariant::kOurs) {
-    long_.emplace(options_);
-    long_->reset(scenario);
-  } else {
+  fine_.reset();
+  if (options_.variant == NmpcVariant::kArticle) {
     short_.emplace(options_);
     short_->reset(scenario);
+  } else if (scenario.period_s < ctl::kFinePeriodS) {
+    fine_.emplace(options_);
+    fine_->reset(scenario);
+  } else {
+    long_.emplace(options_);
+    long_->reset(scenario);
   }
 }
 
 void NmpcMethod::step(double t_s, const std::array<State, kVesselCount>& states,
                       const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) {
-  if (long_) {
+  if (fine_) {
+    fine_->step(t_s, states, applied, out);
+  } else if (long_) {
     long_->step(t_s, states, applied, out);
   } else {
     short_->step(t_s, states, applied, out);
@@ -146,7 +33,9 @@ void NmpcMethod::step(double t_s, const std::array<State, kVesselCount>& states,
 
 void NmpcMethod::after_substep(const std::array<State, kVesselCount>& states,
                                const std::array<Input, kVesselCount>& applied, double dt_s) {
-  if (long_) {
+  if (fine_) {
+    fine_->after_substep(states, applied, dt_s);
+  } else if (long_) {
     long_->after_substep(states, applied, dt_s);
   } else {
     short_->after_substep(states, applied, dt_s);
@@ -154,13 +43,17 @@ void NmpcMethod::after_substep(const std::array<State, kVesselCount>& states,
 }
 
 std::string NmpcMethod::extra_metrics_json(const std::array<std::string, kVesselCount>& names) const {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, ", \"horizon\": %d", horizon());
-  return (long_ ? long_->extra_metrics_json(names) : short_->extra_metrics_json(names)) + buf;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, ", \"horizon\": %d, \"control_horizon\": %d", horizon(),
+                fine_ ? ctl::kFineControlHorizon : horizon());
+  const std::string body = fine_   ? fine_->extra_metrics_json(names)
+                           : long_ ? long_->extra_metrics_json(names)
+                                   : short_->extra_metrics_json(names);
+  return body + buf;
 }
 
 const NmpcStats& NmpcMethod::stats(int vessel) const {
-  return long_ ? long_->stats(vessel) : short_->stats(vessel);
+  return fine_ ? fine_->stats(vessel) : (long_ ? long_->stats(vessel) : short_->stats(vessel));
 }
 
 }  // namespace usv::sim

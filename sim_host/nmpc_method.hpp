@@ -37,9 +37,9 @@ struct NmpcStats {
   long iterations_total = 0;
   int iterations_max = 0;
 };
-/// Method 1 with horizon Np = Nc: each vessel's controller (control/controller) with its observer;
+/// Method 1 with Np prediction steps and Nc control moves: each vessel's controller (control/controller) with its observer;
 /// the followers read the leader's broadcast exactly as the firmware does, without quantization.
-template <int Np>
+template <int Np, int Nc = Np>
 class NmpcFormation {
  public:
   explicit NmpcFormation(const NmpcOptions& options) : options_(options) {}
@@ -58,8 +58,8 @@ class NmpcFormation {
   void record(int vessel, double t_s, const Mpc& mpc, const mpc::MpcStepReport& report);
 
   NmpcOptions options_;
-  std::optional<ctl::LeaderController<Np>> leader_;
-  std::array<std::optional<ctl::FollowerController<Np>>, kFollowerCount> followers_;
+  std::optional<ctl::LeaderController<Np, Nc>> leader_;
+  std::array<std::optional<ctl::FollowerController<Np, Nc>>, kFollowerCount> followers_;
   std::array<std::optional<DisturbanceObserver>, kVesselCount> observers_;
   std::array<NmpcStats, kVesselCount> stats_{};
   bool started_ = false;
@@ -81,12 +81,13 @@ class NmpcMethod final : public FormationMethod {
   /// Counters of vessel i since reset().
   const NmpcStats& stats(int vessel) const;
   /// The horizon Np = Nc chosen at reset().
-  int horizon() const { return long_ ? kOursHorizon : kArticleHorizon; }
+  int horizon() const { return fine_ ? ctl::kFineHorizon : (long_ ? kOursHorizon : kArticleHorizon); }
 
  private:
   NmpcOptions options_;
   std::optional<NmpcFormation<kArticleHorizon>> short_;
   std::optional<NmpcFormation<kOursHorizon>> long_;
+  std::optional<NmpcFormation<ctl::kFineHorizon, ctl::kFineControlHorizon>> fine_;
 };
 
 }  // namespace usv::sim

@@ -1,28 +1,12 @@
 #pragma once
-/// What a vessel's GNSS and IMU put on the bus for a plant state (docs/can.md): the simulator's
-/// side of the lock-step and hardware-in-the-loop runs.
-#include <cstdint>
-
-#include "can/codec.hpp"
-#include "model/vessel_types.hpp"
+/// The sensor frames of a plant state: moved to firmware/src/plant_frames.hpp (used by
+/// `usv-fw --bench-loop` too); the simulator keeps its names.
+#include "plant_frames.hpp"
 
 namespace usv::sim {
 
-/// Which sensor messages to send this time (outages leave some out).
-struct SensorSelection {
-  bool position = true;
-  bool attitude = true;
-  bool rate_of_turn = true;
-  bool speed = true;
-  bool roll_rate = true;
-  bool not_available = false;  ///< position and attitude fields sent as not-available
-};
-
-/// Frames for one vessel's sensors; returns how many of `out` were filled (at most kMaxSensorFrames);
-/// a value the codec cannot represent is counted in encode_failures and its message left out.
-inline constexpr int kMaxSensorFrames = 8;
-int sensor_frames(const State& chi, std::uint8_t source, std::uint8_t sid, double origin_latitude_deg,
-                  double origin_longitude_deg, const SensorSelection& select, std::uint8_t fast_sequence,
-                  hal::CanFrame (&out)[kMaxSensorFrames], int& encode_failures);
+using fw::kMaxSensorFrames;
+using fw::sensor_frames;
+using fw::SensorSelection;
 
 }  // namespace usv::sim

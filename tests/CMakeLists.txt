@@ -1,11 +1,33 @@
-# usv_add_gtest(<target> <sources>...): one GoogleTest executable, registered with CTest.
+# Cross builds (toolchain/, docs/cross.md): every test carries the label `cross`, test programs
+# run under CMAKE_CROSSCOMPILING_EMULATOR (qemu), and a test that starts one of our programs by
+# path puts USV_TEST_LAUNCHER ("" natively, "qemu-<arch> -L <sysroot> " when cross) in front.
+set(USV_TEST_LAUNCHER "")
+if(CMAKE_CROSSCOMPILING)
+  set_property(DIRECTORY PROPERTY LABELS cross)
+  if(CMAKE_CROSSCOMPILING_EMULATOR)
+    list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " USV_TEST_LAUNCHER)
+    string(APPEND USV_TEST_LAUNCHER " ")
+  endif()
+endif()
+
+# usv_add_gtest(<target> <sources>...): one GoogleTest executable, registered with CTest, its
+# tests labelled with the folder they come from (model, qp, mpc, ...).
 function(usv_add_gtest target)
   add_executable(${target} ${ARGN})
   target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main usv_warnings)
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  get_filename_component(part ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120
+                       PROPERTIES TIMEOUT 600 LABELS ${part})
 endfunction()
 
-foreach(part support model formation pid sim qp mpc observer controller hal can firmware bench)
+# Google Benchmark is not built for the target: usv-bench is host-only (docs/cross.md).
+set(USV_TEST_PARTS support model formation pid sim qp mpc observer controller hal can firmware bench cross hil)
+# The sanitizer preset skips them too: timings under ASan mean nothing, and they are heavy to compile.
+option(USV_BUILD_BENCH "Build usv-bench and its drivers" ON)
+if(CMAKE_CROSSCOMPILING OR NOT USV_BUILD_BENCH)
+  list(REMOVE_ITEM USV_TEST_PARTS bench)
+endif()
+foreach(part ${USV_TEST_PARTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

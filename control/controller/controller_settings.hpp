@@ -30,6 +30,12 @@ inline constexpr int kArticleHorizon = 7;
 /// slot swings its heading in a limit cycle under the torque limits; 2 s lets it plan the turn.
 inline constexpr int kOursHorizon = 20;
 
+/// Our variant at control periods below kFinePeriodS: the same 2 s prediction (Np = 40 at
+/// h = 0.05 s) with 20 control moves, so the QP keeps its size (docs/mpc.md, horizon).
+inline constexpr int kFineHorizon = 40;
+inline constexpr int kFineControlHorizon = 20;
+inline constexpr double kFinePeriodS = 0.075;
+
 /// Our observer gains are this multiple of Table 2's (docs/mpc.md: the estimation error of the
 /// fast surge disturbance falls 3x, leader MSSE halves).
 inline constexpr double kOursObserverGainScale = 3.0;

@@ -11,10 +11,11 @@
 
 namespace usv::ctl {
 
-template <int Np>
+/// Np prediction steps, Nc control moves (Nc <= Np; beyond Nc the input is held).
+template <int Np, int Nc = Np>
 class FollowerController {
  public:
-  using Mpc = mpc::QihMpc<Np, Np>;
+  using Mpc = mpc::QihMpc<Np, Nc>;
 
   FollowerController(const FormationControlSettings& settings, const Eigen::Vector2d& offset_body_m)
       : settings_(settings),
@@ -50,6 +51,8 @@ class FollowerController {
   }
 
   const State& desired() const { return ref_.chi[0]; }
+  /// The whole desired trajectory the MPC tracked at the last step (benchmarks replay it).
+  const typename Mpc::Reference& reference() const { return ref_; }
   const Mpc& mpc() const { return mpc_; }
 
  private:

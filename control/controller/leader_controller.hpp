@@ -14,10 +14,11 @@
 
 namespace usv::ctl {
 
-template <int Np>
+/// Np prediction steps, Nc control moves (Nc <= Np; beyond Nc the input is held).
+template <int Np, int Nc = Np>
 class LeaderController {
  public:
-  using Mpc = mpc::QihMpc<Np, Np>;
+  using Mpc = mpc::QihMpc<Np, Nc>;
   static constexpr int kStride = broadcast_stride(Np);
   static_assert(Np % kStride == 0, "the broadcast points must land on horizon steps");
 
@@ -127,6 +128,8 @@ class LeaderController {
   const LeaderBroadcast& broadcast() const { return broadcast_; }
   /// The desired state tracked at the last step.
   const State& desired() const { return ref_.chi[0]; }
+  /// The whole desired trajectory the MPC tracked at the last step (benchmarks replay it).
+  const typename Mpc::Reference& reference() const { return ref_; }
   const Mpc& mpc() const { return mpc_; }
 
  private:

@@ -57,8 +57,14 @@ struct MpcStepReport {
   MatrixEquationStatus lyapunov_status = MatrixEquationStatus::kNotConverged;
 };
 
+/// Benchmarks only (tests/bench/bench_mpc.cpp): calls the private stages of QihMpc::step() one
+/// at a time to time them. Declared here, defined by the benchmark; nothing in control/ uses it.
+template <class Mpc>
+struct QihMpcStageAccess;
+
 template <int Np, int Nc>
 class QihMpc {
+  friend struct QihMpcStageAccess<QihMpc>;
   static_assert(Nc >= 1 && Nc <= Np, "control horizon must be within the prediction horizon");
 
  public:

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string>
 
+#include "bench_loop.hpp"
 #include "can/pgn.hpp"
 #include "firmware_config.hpp"
 #include "hal/loop_timer.hpp"
@@ -21,6 +22,7 @@ void on_signal(int) { g_stop = 1; }
 
 const char* const kUsage =
     "usage: usv-fw --can IFACE --vessel {0|1|2} --config FILE [--cycles N] [--quiet]\n"
+    "       usv-fw --bench-loop [--period S] [--seconds S] [--fifo PRIO] [--json]\n"
     "\n"
     "Runs one vessel's formation controller (vessel 0 leads) in a fixed-rate loop on the CAN\n"
     "interface IFACE (SocketCAN, e.g. can0 or vcan0): sensor frames in, force commands, the\n"
@@ -32,6 +34,11 @@ const char* const kUsage =
     "  --cycles N       stop after N cycles (default: run until SIGINT/SIGTERM)\n"
     "  --quiet          no start-up messages except errors\n"
     "  --help           this text\n"
+    "\n"
+    "--bench-loop runs the loop cycle of all three vessels of case 3 (compiled-in configurations,\n"
+    "in-memory bus, simulated plants) every --period S (default 0.1) for --seconds S (default 10)\n"
+    "on the real clock and prints the wake-up latency and compute-time distributions and the\n"
+    "overruns (docs/benchmarks.md); --fifo PRIO runs it under SCHED_FIFO, --json prints JSON.\n"
     "\n"
     "SIGINT/SIGTERM: zero commands are sent, then exit 0. Bad arguments or configuration: exit 2.\n";
 
@@ -48,9 +55,43 @@ bool parse_count(const char* text, long min, long max, long& out) {
   return true;
 }
 
+bool parse_seconds(const char* text, double min, double max, double& out) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(v >= min && v <= max)) return false;
+  out = v;
+  return true;
+}
+
+/// usv-fw --bench-loop [--period S] [--seconds S] [--fifo PRIO] [--json]
+int bench_loop_main(int argc, char** argv) {
+  usv::fw::BenchLoopOptions options;
+  long fifo = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--bench-loop") continue;
+    if (arg == "--json") {
+      options.json = true;
+    } else if ((arg == "--period" || arg == "--seconds" || arg == "--fifo") && i + 1 < argc) {
+      const char* value = argv[++i];
+      const bool ok = arg == "--period"    ? parse_seconds(value, 1e-4, 10.0, options.period_s)
+                      : arg == "--seconds" ? parse_seconds(value, 1e-3, 86400.0, options.seconds)
+                                           : parse_count(value, 0, 99, fifo);
+      if (!ok) return usage_error(arg + ": bad value '" + value + "'");
+    } else {
+      return usage_error("--bench-loop: unknown or incomplete argument '" + arg + "'");
+    }
+  }
+  options.fifo_priority = static_cast<int>(fifo);
+  return usv::fw::run_bench_loop(options, stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--bench-loop") == 0) return bench_loop_main(argc, argv);
+  }
   std::string iface, config_path;
   long vessel = -1, cycles = 0;
   bool quiet = false;
@@ -132,6 +173,7 @@ int main(int argc, char** argv) {
     if (!timer.wait_next(wake)) break;
     const bool down = !bus.is_open() && !bus.try_reopen();
     if (down && !reported_down) std::fprintf(stderr, "usv-fw: CAN interface %s is down; failsafe, retrying\n", iface.c_str());
+    if (!down && reported_down) std::fprintf(stderr, "usv-fw: CAN interface %s is back\n", iface.c_str());
     reported_down = down;
     app->step(static_cast<std::uint32_t>(timer.stats().overruns), down);
   }
@@ -140,6 +182,15 @@ int main(int argc, char** argv) {
     const usv::fw::LoopCounters& c = app->counters();
     std::fprintf(stderr, "usv-fw: stopped after %u cycles, %llu overruns, %u failsafe entries, zero commands sent\n",
                  c.cycles, static_cast<unsigned long long>(timer.stats().overruns), c.failsafe_entries);
+    // One line of counters for logs and the HIL test (docs/hil.md): loop and SocketCAN driver.
+    const usv::hal::SocketCanCounters& b = bus.counters();
+    std::fprintf(stderr,
+                 "usv-fw: counters cycles=%u frames_received=%u frames_ignored=%u decode_errors=%u send_busy=%u "
+                 "send_errors=%u failsafe_entries=%u bus_sent=%u bus_received=%u bus_tx_busy=%u bus_tx_errors=%u "
+                 "bus_rx_errors=%u bus_reopen_attempts=%u max_latency_ns=%lld\n",
+                 c.cycles, c.frames_received, c.frames_ignored, c.decode_errors, c.send_busy, c.send_errors,
+                 c.failsafe_entries, b.sent, b.received, b.tx_busy, b.tx_errors, b.rx_errors, b.reopen_attempts,
+                 static_cast<long long>(timer.stats().max_latency_ns));
   }
   return 0;
 }

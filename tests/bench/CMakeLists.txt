@@ -1,11 +1,26 @@
-# usv-bench: one Google Benchmark executable for the whole project. Add new benchmark sources
-# to USV_BENCH_SOURCES (bench_qp.cpp first); benchmark_main provides main().
+# usv-bench: one Google Benchmark executable for the whole project (docs/benchmarks.md);
+# benchmark_main provides main(). usv-bench-driver: the deterministic instruction counts
+# (callgrind) and the memory figures of ./run.sh bench.
 find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+
+# The closed-loop run of case 3 the MPC and formation benchmarks replay.
+add_library(usv_bench_harness STATIC bench_harness.cpp)
+target_include_directories(usv_bench_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(usv_bench_harness PUBLIC usv_sim usv_control PRIVATE usv_warnings)
 
 set(USV_BENCH_SOURCES
   bench_qp.cpp
+  bench_mpc.cpp
+  bench_horizon.cpp  # QihMpc<Np, Np> for five horizons: slow to compile, kept apart
+  bench_can.cpp
 )
 
 add_executable(usv-bench ${USV_BENCH_SOURCES})
-target_link_libraries(usv-bench PRIVATE benchmark::benchmark_main usv_qp_io usv_control usv_warnings)
+target_link_libraries(usv-bench PRIVATE benchmark::benchmark_main usv_qp_io usv_control usv_bench_harness usv_fw_rig
+                                        usv_can usv_warnings)
 target_compile_definitions(usv-bench PRIVATE USV_QP_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data/qp")
+
+add_executable(usv-bench-driver bench_driver.cpp)
+target_link_libraries(usv-bench-driver PRIVATE usv_bench_harness usv_fw_rig usv_alloc_counter Threads::Threads
+                                               usv_warnings)

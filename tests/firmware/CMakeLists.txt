@@ -5,3 +5,9 @@ target_compile_definitions(test_firmware PRIVATE USV_FIRMWARE_CONFIG_DIR="${PROJ
 
 usv_add_gtest(test_lockstep test_lockstep.cpp)
 target_link_libraries(test_lockstep PRIVATE usv_sim)
+
+usv_add_gtest(test_usv_fw_cli test_usv_fw_cli.cpp)
+target_link_libraries(test_usv_fw_cli PRIVATE usv_test_support)
+target_compile_definitions(test_usv_fw_cli PRIVATE USV_FW_BINARY="${USV_TEST_LAUNCHER}$<TARGET_FILE:usv-fw>"
+                                                   USV_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
+add_dependencies(test_usv_fw_cli usv-fw)

@@ -13,5 +13,5 @@ target_compile_definitions(usv_qp_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 usv_add_gtest(usv_qp_io_tests test_qp_reference.cpp test_qp_io.cpp test_qp_tool.cpp)
 target_link_libraries(usv_qp_io_tests PRIVATE usv_qp_io usv_control)
 target_compile_definitions(usv_qp_io_tests PRIVATE USV_QP_DATA_DIR="${USV_QP_DATA_DIR}"
-                                                   USV_QP_TOOL="$<TARGET_FILE:usv-qp>")
+                                                   USV_QP_TOOL="${USV_TEST_LAUNCHER}$<TARGET_FILE:usv-qp>")
 add_dependencies(usv_qp_io_tests usv-qp)

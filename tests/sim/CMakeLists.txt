@@ -4,8 +4,9 @@ target_link_libraries(test_sim PRIVATE usv_sim usv_alloc_counter)
 target_compile_definitions(test_sim PRIVATE USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 
 usv_add_gtest(test_cli test_cli.cpp)
-target_compile_definitions(test_cli PRIVATE USV_SIM_BINARY="$<TARGET_FILE:usv-sim>"
-                                            USV_QP_BINARY="$<TARGET_FILE:usv-qp>")
+target_link_libraries(test_cli PRIVATE usv_test_support)
+target_compile_definitions(test_cli PRIVATE USV_SIM_BINARY="${USV_TEST_LAUNCHER}$<TARGET_FILE:usv-sim>"
+                                            USV_QP_BINARY="${USV_TEST_LAUNCHER}$<TARGET_FILE:usv-qp>")
 add_dependencies(test_cli usv-sim usv-qp)
 
 # control/ is pure computation: no hal/ and no operating-system header may be included there.

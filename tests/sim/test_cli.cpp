@@ -9,38 +9,14 @@
 #include <sstream>
 #include <string>
 
+#include "subprocess.hpp"
+
 namespace {
 
-struct Outcome {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using usv::test::Outcome;
+using usv::test::read_all;
 
-std::string read_all(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Outcome run_sim(const std::string& args) {
-  // Unique per process: CTest runs the cases of this file in parallel.
-  const auto dir = std::filesystem::temp_directory_path();
-  const std::string tag = std::to_string(getpid());
-  const auto out_file = dir / ("usv_cli_test_stdout_" + tag + ".txt");
-  const auto err_file = dir / ("usv_cli_test_stderr_" + tag + ".txt");
-  const std::string cmd = std::string(USV_SIM_BINARY) + " " + args + " >" + out_file.string() + " 2>" +
-                          err_file.string();
-  const int raw = std::system(cmd.c_str());
-  Outcome o;
-  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  o.out = read_all(out_file);
-  o.err = read_all(err_file);
-  std::filesystem::remove(out_file);
-  std::filesystem::remove(err_file);
-  return o;
-}
+Outcome run_sim(const std::string& args) { return usv::test::run_command(std::string(USV_SIM_BINARY) + " " + args); }
 
 std::filesystem::path fresh_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()));

@@ -3,3 +3,7 @@
 add_library(usv_alloc_counter STATIC alloc_counter.cpp)
 target_include_directories(usv_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(usv_alloc_counter PRIVATE usv_warnings)
+
+# usv_test_support: header-only helpers (subprocess.hpp for CLI tests).
+add_library(usv_test_support INTERFACE)
+target_include_directories(usv_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,4 +1,4 @@
-#include "sensor_frames.hpp"
+#include "plant_frames.hpp"
 
 #include <cmath>
 
@@ -6,7 +6,7 @@
 #include "can/pgn.hpp"
 #include "common/angles.hpp"
 
-namespace usv::sim {
+namespace usv::fw {
 
 namespace {
 can::Identifier id_of(std::uint32_t pgn, std::uint8_t source) {
@@ -70,4 +70,4 @@ int sensor_frames(const State& chi, std::uint8_t source, std::uint8_t sid, doubl
   return n;
 }
 
-}  // namespace usv::sim
+}  // namespace usv::fw

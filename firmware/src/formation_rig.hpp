@@ -1,0 +1,58 @@
+#pragma once
+/// Three vessel applications and a simulated plant on one in-memory CAN bus, over any clock: the
+/// workload of `usv-fw --bench-loop` (real clock) and of usv-bench's firmware formation cycle
+/// (simulated clock). The plant is the 4-DOF model integrated with RK4 (no disturbance), its
+/// sensors are encoded with the firmware's codec (plant_frames.hpp); the configurations are the
+/// case 3 files of firmware/config/case3/, compiled in. Nothing here comes from sim_host/.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "firmware_config.hpp"
+#include "hal/clock.hpp"
+#include "hal/memory_can_network.hpp"
+#include "model/vessel_types.hpp"
+#include "vessel_app.hpp"
+
+namespace usv::fw {
+
+class FormationRig {
+ public:
+  static constexpr int kVessels = 3;
+  static constexpr int kSubsteps = 10;  ///< RK4 substeps per control period
+
+  /// Start-up (allocates): the three configurations, the bus, the applications, case 3's initial
+  /// states. nullptr and a one-line error if a configuration does not parse.
+  static std::unique_ptr<FormationRig> create(const hal::Clock& clock, std::string& error);
+
+  /// The plant's sensor frames for every vessel, sent now (no heap).
+  void publish_sensors();
+  /// One loop cycle of vessel i at the clock's time (no heap).
+  const CycleReport& step_vessel(int i, std::uint32_t overruns = 0) {
+    return apps_[static_cast<std::size_t>(i)]->step(overruns);
+  }
+  /// Reads the force commands off the bus and holds them (no heap); returns how many arrived.
+  int collect_commands();
+  /// Integrates every vessel over dt_s with its held command (no heap).
+  void advance_plant(double dt_s);
+
+  double period_s() const { return period_s_; }
+  const State& state(int i) const { return states_[static_cast<std::size_t>(i)]; }
+  const VesselApp& app(int i) const { return *apps_[static_cast<std::size_t>(i)]; }
+  const hal::MemoryCanNetwork& network() const { return *network_; }
+
+ private:
+  explicit FormationRig(const hal::Clock& clock);
+
+  std::unique_ptr<hal::MemoryCanNetwork> network_;
+  std::array<FirmwareConfig, kVessels> configs_{};
+  std::array<std::unique_ptr<VesselApp>, kVessels> apps_;
+  std::array<State, kVessels> states_{};
+  std::array<Input, kVessels> tau_{};
+  double period_s_ = 0.1;
+  std::uint8_t sid_ = 0;
+  std::uint8_t fast_sequence_ = 0;
+};
+
+}  // namespace usv::fw

@@ -1,0 +1,93 @@
+// usv-sim hil (docs/hil.md).
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "hil_runner.hpp"
+#include "result_files.hpp"
+
+namespace usv::sim {
+
+namespace {
+
+constexpr const char* kHilUsage =
+    "usage: usv-sim hil --can IFACE {--case {1|2|3} | --scenario FILE} [--duration S] [--out DIR]\n"
+    "                   [--band M] [--command-timeout S] [--wait-leader S] [--quiet]\n"
+    "\n"
+    "  Hardware-in-the-loop on a SocketCAN interface (docs/hil.md): integrates the three plants in\n"
+    "  real time (RK4 substeps as offline), publishes each vessel's sensor frames at 10 Hz and applies\n"
+    "  the latest force command of each vessel's usv-fw (controller address 0x10 + i). Start it\n"
+    "  first, then the followers' usv-fw, then the leader's: simulation time 0 is the leader's\n"
+    "  first cycle. Writes timeseries.csv, metrics.json (with the frame counts), status.csv (every\n"
+    "  status frame) and hil_truth.csv (every published sensor field with its wall-clock time) to\n"
+    "  DIR (default results/hil).\n"
+    "  --can IFACE          CAN interface (e.g. vcan0, can0)\n"
+    "  --duration S         run length (default: the case's)\n"
+    "  --command-timeout S  a command older than this is replaced by zero (default 0.5)\n"
+    "  --wait-leader S      give up when the leader has sent no status frame after S (default 60)\n"
+    "  --quiet              do not print the table\n"
+    "  Exit status: 0 done, 1 diverged or write error, 2 bad arguments or CAN interface missing/down.\n";
+
+}  // namespace
+
+int command_hil(int argc, char** argv) {
+  Options opts;
+  if (auto err = parse_options(argc, argv, 2,
+                               {"--can", "--case", "--scenario", "--out", "--duration", "--band", "--command-timeout",
+                                "--wait-leader"},
+                               {"--help", "-h", "--quiet"}, opts)) {
+    return usage_error(*err, kHilUsage);
+  }
+  if (opts.has("--help") || opts.has("-h")) {
+    std::fputs(kHilUsage, stdout);
+    return 0;
+  }
+  if (!opts.has("--can")) return usage_error("missing --can IFACE", kHilUsage);
+  Scenario scenario;
+  if (auto err = scenario_from_options(opts, scenario)) return usage_error(*err, kHilUsage);
+  if (auto err = apply_common(opts, scenario)) return usage_error(*err, kHilUsage);
+  HilOptions options;
+  options.interface_name = opts.values.at("--can");
+  options.quiet = opts.has("--quiet");
+  if (opts.has("--command-timeout")) {
+    if (auto err = parse_positive("--command-timeout", opts.values.at("--command-timeout"), options.command_timeout_s)) {
+      return usage_error(*err, kHilUsage);
+    }
+  }
+  if (opts.has("--wait-leader")) {
+    if (auto err = parse_positive("--wait-leader", opts.values.at("--wait-leader"), options.wait_leader_s)) {
+      return usage_error(*err, kHilUsage);
+    }
+  }
+  const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/hil";
+  std::string error;
+  if (!prepare_output_dir(out_dir, error)) return usage_error(error, kHilUsage);
+
+  RunResult run;
+  HilCounters counters;
+  std::vector<HilTruthRow> truth;
+  std::vector<StatusRecord> status;
+  if (!run_hil(scenario, options, run, counters, truth, status, error)) {
+    std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
+    return 2;
+  }
+  run.extra_files = {{"status.csv", hil_status_csv(status)}, {"hil_truth.csv", hil_truth_csv(truth)}};
+  if (write_run(run, out_dir, error) != 0) {
+    std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
+    return 1;
+  }
+  if (!options.quiet) {
+    std::fputs(metrics_table_text(run).c_str(), stdout);
+    std::printf("frames sent %ld (busy %ld, errors %ld, down %ld), received %ld, rejected %ld, ignored %ld; "
+                "overruns %ld, missed ticks %ld, max latency %.4f s\n",
+                counters.frames_sent, counters.send_busy, counters.send_errors, counters.send_down,
+                counters.frames_received, counters.frames_rejected, counters.frames_ignored, counters.overruns,
+                counters.missed_ticks, counters.max_latency_s);
+    std::printf("wrote %s\n", out_dir.c_str());
+  }
+  return run.diverged ? 1 : 0;
+}
+
+}  // namespace usv::sim

@@ -1,0 +1,466 @@
+#include "hil_runner.hpp"
+
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <limits>
+
+#include "can/codec.hpp"
+#include "can/geodetic.hpp"
+#include "can/pgn.hpp"
+#include "common/angles.hpp"
+#include "disturbance.hpp"
+#include "firmware_configs.hpp"
+#include "hal/loop_timer.hpp"
+#include "hal/monotonic_clock.hpp"
+#include "hal/socketcan_bus.hpp"
+#include "model/vessel_model.hpp"
+#include "sensor_frames.hpp"
+
+namespace usv::sim {
+
+namespace {
+
+volatile std::sig_atomic_t g_hil_stop = 0;
+void on_hil_signal(int) { g_hil_stop = 1; }
+
+constexpr double kDivergedErrorM = 1000.0;
+/// Frames drained per plant tick at most (the bus carries about 60 frames per 0.1 s).
+constexpr int kMaxFramesPerTick = 256;
+/// While the interface is down, reopen attempts every this many ticks.
+constexpr long kReopenEveryTicks = 10;
+
+double realtime_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+int vessel_of_controller(std::uint8_t source) {
+  for (int i = 0; i < kVesselCount; ++i) {
+    if (source == controller_address(i)) return i;
+  }
+  return -1;
+}
+
+struct LatestCommand {
+  Input tau = Input::Zero();
+  std::int64_t rx_ns = 0;
+  bool have = false;
+};
+
+/// The loop's state, shared by the waiting phase and the real-time phase.
+class HilLoop {
+ public:
+  HilLoop(const Scenario& scenario, const HilOptions& options, hal::SocketCanBus& bus, hal::MonotonicClock& clock,
+          HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status)
+      : scenario_(scenario), options_(options), bus_(bus), clock_(clock), c_(counters), truth_(truth),
+        status_(status) {
+    const double h = scenario.period_s;
+    substeps_ = static_cast<int>(std::ceil(h / scenario.max_substep_s - 1e-9));
+    dt_s_ = h / substeps_;
+    dt_ns_ = static_cast<std::int64_t>(std::llround(dt_s_ * 1e9));
+    h_ns_ = dt_ns_ * substeps_;
+    lead_ns_ = static_cast<std::int64_t>(std::llround(options.publish_lead_s * 1e9));
+    timeout_ns_ = static_cast<std::int64_t>(std::llround(options.command_timeout_s * 1e9));
+    states_ = scenario.initial_states;
+    next_pub_tick_.fill(0);
+    last_pub_tick_.fill(std::numeric_limits<long>::min() / 2);
+    sid_.fill(0);
+    fast_seq_.fill(0);
+    timed_out_.fill(false);
+  }
+
+  int substeps() const { return substeps_; }
+  std::int64_t dt_ns() const { return dt_ns_; }
+  std::int64_t h_ns() const { return h_ns_; }
+  std::int64_t lead_ns() const { return lead_ns_; }
+  std::int64_t leader_wake_ns() const { return leader_wake_ns_; }
+
+  /// Publishes vessel i's sensors for the current state (simulation time t_s).
+  void publish(int i, double t_s) {
+    const State& chi = states_[static_cast<std::size_t>(i)];
+    hal::CanFrame frames[kMaxSensorFrames];
+    int failures = 0;
+    const std::uint8_t sid = sid_[static_cast<std::size_t>(i)];
+    const std::uint8_t source = sensor_address(i);
+    const double wall = realtime_s();
+    const int n = sensor_frames(chi, source, sid, kOriginLatitudeDeg, kOriginLongitudeDeg, SensorSelection{},
+                                fast_seq_[static_cast<std::size_t>(i)], frames, failures);
+    for (int k = 0; k < n; ++k) send(frames[k]);
+    c_.sensor_encode_failures += failures;
+    ++c_.vessels[static_cast<std::size_t>(i)].sensor_messages;
+    if (failures == 0) {
+      double lat = 0.0, lon = 0.0;
+      can::local_to_geodetic(can::GeoOrigin{kOriginLatitudeDeg, kOriginLongitudeDeg}, chi[kX], chi[kY], lat, lon);
+      const auto row = [&](std::uint32_t pgn, int s, const char* field, double value) {
+        truth_.push_back(HilTruthRow{t_s, wall, source, pgn, s, field, value});
+      };
+      row(can::kPgnPositionRapid, -1, "latitude_deg", lat);
+      row(can::kPgnPositionRapid, -1, "longitude_deg", lon);
+      row(can::kPgnAttitude, sid, "yaw_rad", wrap_angle_rad(chi[kPsi]));
+      row(can::kPgnAttitude, sid, "roll_rad", chi[kPhi]);
+      row(can::kPgnRateOfTurn, sid, "rate_radps", chi[kR] * std::cos(chi[kPhi]));
+      row(can::kPgnRollRate, sid, "roll_rate_radps", chi[kP]);
+      row(can::kPgnSpeedComponents, fast_seq_[static_cast<std::size_t>(i)], "water_longitudinal_mps", chi[kU]);
+      row(can::kPgnSpeedComponents, fast_seq_[static_cast<std::size_t>(i)], "water_transverse_mps", chi[kV]);
+      row(can::kPgnSpeedComponents, fast_seq_[static_cast<std::size_t>(i)], "ground_longitudinal_mps", chi[kU]);
+      row(can::kPgnSpeedComponents, fast_seq_[static_cast<std::size_t>(i)], "ground_transverse_mps", chi[kV]);
+    }
+    sid_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>((sid + 1) % 250);
+    fast_seq_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>((fast_seq_[static_cast<std::size_t>(i)] + 1) & 7u);
+  }
+
+  /// Drains the receive queue (bounded); t_s < 0 while waiting for the leader.
+  void drain(double t_s) {
+    if (!bus_.is_open()) {
+      ++c_.bus_down_ticks;
+      if (down_ticks_++ % kReopenEveryTicks != 0 || !bus_.try_reopen()) return;
+      ++c_.reopens;
+      down_ticks_ = 0;
+    }
+    hal::ReceivedFrame rx;
+    for (int n = 0; n < kMaxFramesPerTick; ++n) {
+      if (bus_.receive(rx) != hal::CanStatus::kOk) break;
+      handle(rx, t_s);
+    }
+  }
+
+  /// The force command each vessel's plant applies now (zero after the timeout).
+  void update_applied(bool control_instant) {
+    const std::int64_t now = clock_.now_ns();
+    for (int i = 0; i < kVesselCount; ++i) {
+      const LatestCommand& cmd = latest_[static_cast<std::size_t>(i)];
+      const bool fresh = cmd.have && now - cmd.rx_ns <= timeout_ns_;
+      applied_[static_cast<std::size_t>(i)] = fresh ? cmd.tau : Input::Zero();
+      HilVesselCounters& vc = c_.vessels[static_cast<std::size_t>(i)];
+      if (control_instant) {
+        if (!fresh) ++vc.timeout_instants;
+        if (!fresh && !timed_out_[static_cast<std::size_t>(i)]) ++vc.timeout_entries;
+        timed_out_[static_cast<std::size_t>(i)] = !fresh;
+      }
+    }
+  }
+
+  bool leader_seen() const { return leader_wake_ns_ != 0; }
+
+  /// Aligns every vessel's publication with its own loop once the epoch is known.
+  void set_epoch(std::int64_t epoch_ns) { epoch_ns_ = epoch_ns; }
+
+  void publish_due(long tick) {
+    const double t_s = static_cast<double>(tick) * dt_s_;
+    for (int i = 0; i < kVesselCount; ++i) {
+      if (tick < next_pub_tick_[static_cast<std::size_t>(i)]) continue;
+      publish(i, t_s);
+      last_pub_tick_[static_cast<std::size_t>(i)] = tick;
+      next_pub_tick_[static_cast<std::size_t>(i)] = tick + substeps_;
+    }
+  }
+
+  void integrate(long tick, const DisturbanceSource& disturbance) {
+    const double t = static_cast<double>(tick) * dt_s_;
+    for (int i = 0; i < kVesselCount; ++i) {
+      states_[static_cast<std::size_t>(i)] = rk4_step(scenario_.vessel, states_[static_cast<std::size_t>(i)],
+                                                      applied_[static_cast<std::size_t>(i)], disturbance, t, dt_s_);
+    }
+  }
+
+  void set_tick(long tick) { tick_ = tick; }
+  const std::array<State, kVesselCount>& states() const { return states_; }
+  const std::array<Input, kVesselCount>& applied() const { return applied_; }
+
+ private:
+  void send(const hal::CanFrame& frame) {
+    switch (bus_.send(frame)) {
+      case hal::CanStatus::kOk: ++c_.frames_sent; break;
+      case hal::CanStatus::kBusy: ++c_.send_busy; break;
+      case hal::CanStatus::kDown: ++c_.send_down; break;
+      default: ++c_.send_errors; break;
+    }
+  }
+
+  void handle(const hal::ReceivedFrame& rx, double t_s) {
+    ++c_.frames_received;
+    const can::Identifier id = can::unpack_identifier(rx.frame.id);
+    const int vessel = vessel_of_controller(id.source);
+    if (vessel < 0) {
+      ++c_.frames_ignored;
+      return;
+    }
+    HilVesselCounters& vc = c_.vessels[static_cast<std::size_t>(vessel)];
+    if (id.pgn == can::kPgnForceCommand) {
+      can::ForceCommand cmd;
+      const bool ok = can::decode(rx.frame.data.data(), rx.frame.length, cmd) == can::CodecStatus::kOk &&
+                      cmd.tau_u_n && cmd.tau_p_nm && cmd.tau_r_nm && std::isfinite(*cmd.tau_u_n) &&
+                      std::isfinite(*cmd.tau_p_nm) && std::isfinite(*cmd.tau_r_nm);
+      if (!ok) {
+        ++vc.commands_rejected;
+        ++c_.frames_rejected;
+        return;
+      }
+      ++vc.commands_accepted;
+      LatestCommand& latest = latest_[static_cast<std::size_t>(vessel)];
+      latest.tau = Input(*cmd.tau_u_n, *cmd.tau_p_nm, *cmd.tau_r_nm);
+      latest.rx_ns = rx.receive_time_ns;
+      latest.have = true;
+      return;
+    }
+    if (id.pgn == can::kPgnControllerStatus) {
+      StatusRecord rec;
+      rec.t_s = t_s;
+      rec.vessel = vessel;
+      if (can::decode(rx.frame.data.data(), rx.frame.length, rec.status) != can::CodecStatus::kOk) {
+        ++vc.status_rejected;
+        ++c_.frames_rejected;
+        return;
+      }
+      if (status_.size() < status_.capacity()) status_.push_back(rec);
+      ++vc.status_frames;
+      if (rec.status.mode == can::ControllerMode::kFailsafe) {
+        ++vc.failsafe_status_frames;
+        if (last_mode_[static_cast<std::size_t>(vessel)] != can::ControllerMode::kFailsafe) ++vc.failsafe_entries;
+      }
+      last_mode_[static_cast<std::size_t>(vessel)] = rec.status.mode;
+      const auto reason = static_cast<std::size_t>(rec.status.reason);
+      if (reason < vc.reason_frames.size()) ++vc.reason_frames[reason];
+      // The cycle started step_time before the status frame: that is the vessel's wake-up.
+      const std::int64_t step_ns =
+          static_cast<std::int64_t>(std::llround(rec.status.step_time_s.value_or(0.0) * 1e9));
+      const std::int64_t wake_ns = rx.receive_time_ns - step_ns;
+      if (vessel == 0 && leader_wake_ns_ == 0) leader_wake_ns_ = wake_ns;
+      if (epoch_ns_ != 0) {
+        // Next publication: lead_ns before the vessel's next wake-up, at the tick at or before it,
+        // never twice within half a period.
+        const std::int64_t target = wake_ns + h_ns_ - lead_ns_ - epoch_ns_;
+        long tick = target >= 0 ? static_cast<long>(target / dt_ns_) : 0;
+        const long earliest = last_pub_tick_[static_cast<std::size_t>(vessel)] + substeps_ / 2;
+        if (tick < earliest) tick = earliest;
+        if (tick < tick_ + 1) tick = tick_ + 1;
+        next_pub_tick_[static_cast<std::size_t>(vessel)] = tick;
+      }
+      return;
+    }
+    ++c_.frames_ignored;
+  }
+
+  const Scenario& scenario_;
+  const HilOptions& options_;
+  hal::SocketCanBus& bus_;
+  hal::MonotonicClock& clock_;
+  HilCounters& c_;
+  std::vector<HilTruthRow>& truth_;
+  std::vector<StatusRecord>& status_;
+  int substeps_ = 1;
+  double dt_s_ = 0.01;
+  std::int64_t dt_ns_ = 0, h_ns_ = 0, lead_ns_ = 0, timeout_ns_ = 0;
+  std::int64_t leader_wake_ns_ = 0, epoch_ns_ = 0;
+  long tick_ = 0;
+  long down_ticks_ = 0;
+  std::array<State, kVesselCount> states_;
+  std::array<Input, kVesselCount> applied_{};
+  std::array<LatestCommand, kVesselCount> latest_{};
+  std::array<long, kVesselCount> next_pub_tick_{};
+  std::array<long, kVesselCount> last_pub_tick_{};
+  std::array<std::uint8_t, kVesselCount> sid_{};
+  std::array<std::uint8_t, kVesselCount> fast_seq_{};
+  std::array<bool, kVesselCount> timed_out_{};
+  std::array<can::ControllerMode, kVesselCount> last_mode_{};
+};
+
+}  // namespace
+
+bool run_hil(const Scenario& scenario, const HilOptions& options, RunResult& result, HilCounters& c,
+             std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error) {
+  hal::SocketCanOptions can_options;
+  can_options.pgns[0] = can::kPgnForceCommand;
+  can_options.pgns[1] = can::kPgnControllerStatus;
+  can_options.pgn_count = 2;
+  hal::SocketCanBus bus;
+  if (!bus.open(options.interface_name, can_options, error)) return false;
+
+  g_hil_stop = 0;
+  std::signal(SIGINT, on_hil_signal);
+  std::signal(SIGTERM, on_hil_signal);
+
+  hal::MonotonicClock clock;
+  const long steps = std::lround(scenario.duration_s / scenario.period_s);
+  truth.clear();
+  status.clear();
+  // Reserved up front (sensor messages at 10 Hz, ten truth rows each; status frames at 10 Hz):
+  // with the waiting phase and some slack.
+  const std::size_t publications = static_cast<std::size_t>(steps + 1 + 10 * options.wait_leader_s) * kVesselCount * 2;
+  truth.reserve(publications * 10);
+  status.reserve(publications);
+  HilLoop loop(scenario, options, bus, clock, c, truth, status);
+
+  result = RunResult{};
+  result.scenario = scenario;
+  result.method = "hil";
+  result.has_estimate = false;
+  result.substeps_per_period = loop.substeps();
+  result.records.reserve(static_cast<std::size_t>(steps) + 1);
+
+  // Waiting phase: the plants rest at their initial states, published every period, until the
+  // leader's first status frame tells when its loop (and mission clock) started.
+  const std::int64_t start_ns = clock.now_ns();
+  const std::int64_t wait_ns = static_cast<std::int64_t>(options.wait_leader_s * 1e9);
+  std::int64_t next_pub_ns = start_ns;
+  while (!loop.leader_seen()) {
+    if (g_hil_stop != 0) {
+      error = "interrupted while waiting for the leader";
+      return false;
+    }
+    const std::int64_t now = clock.now_ns();
+    if (now - start_ns > wait_ns) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "no status frame from the leader's controller (address 0x%02X) within %.0f s",
+                    controller_address(0), options.wait_leader_s);
+      error = buf;
+      return false;
+    }
+    if (now >= next_pub_ns) {
+      for (int i = 0; i < kVesselCount; ++i) loop.publish(i, 0.0);
+      next_pub_ns += loop.h_ns();
+    }
+    loop.drain(-1.0);
+    clock.sleep_until_ns(now + 1000000);
+  }
+  // Simulation time 0 is lead_ns before the leader's first wake-up: its mission clock and the
+  // plants' clock then agree, and its sensors arrive just before each of its cycles.
+  const std::int64_t epoch_ns = loop.leader_wake_ns() - loop.lead_ns();
+  c.leader_wait_s = 1e-9 * static_cast<double>(epoch_ns - start_ns);
+  loop.set_epoch(epoch_ns);
+
+  const DisturbanceSource disturbance = disturbance_source(scenario.disturbance);
+  hal::LoopTimer timer(clock, loop.dt_ns());
+  timer.start_at(epoch_ns);
+  const long total_ticks = steps * loop.substeps();
+  hal::LoopWake wake;
+  long tick = 0;
+  bool done = false;
+  while (!done && g_hil_stop == 0 && timer.wait_next(wake)) {
+    // Late wake-ups run the ticks they missed back to back, so simulation time keeps up with CLOCK_MONOTONIC.
+    for (std::int64_t r = 0; r <= wake.missed && !done; ++r, ++tick) {
+      loop.set_tick(tick);
+      const double t = static_cast<double>(tick) * (1e-9 * static_cast<double>(loop.dt_ns()));
+      loop.drain(t);
+      const bool control_instant = tick % loop.substeps() == 0;
+      loop.update_applied(control_instant);
+      if (control_instant) {
+        StepRecord rec;
+        rec.t_s = t;
+        rec.state = loop.states();
+        rec.disturbance = disturbance.at(t);
+        formation_errors(scenario, t, rec.state, rec.metric_reference_m, rec.error_m);
+        for (int i = 0; i < kVesselCount; ++i) {
+          rec.desired[static_cast<std::size_t>(i)] = rec.state[static_cast<std::size_t>(i)];  // not on the bus
+          rec.tau[static_cast<std::size_t>(i)] = loop.applied()[static_cast<std::size_t>(i)];
+          rec.estimate[static_cast<std::size_t>(i)] = Disturbance::Zero();
+        }
+        result.records.push_back(rec);
+        bool blown_up = false;
+        for (double e : rec.error_m) blown_up = blown_up || !(e < kDivergedErrorM);
+        if (blown_up || tick >= total_ticks) {
+          result.diverged = blown_up;
+          if (blown_up) result.diverged_at_s = t;
+          done = true;
+          break;
+        }
+      }
+      loop.publish_due(tick);
+      loop.integrate(tick, disturbance);
+      for (const State& s : loop.states()) {
+        if (!s.allFinite()) {
+          result.diverged = true;
+          result.diverged_at_s = t;
+          done = true;
+        }
+      }
+    }
+  }
+  const hal::LoopTimerStats& ts = timer.stats();
+  c.ticks = tick;
+  c.overruns = static_cast<long>(ts.overruns);
+  c.missed_ticks = static_cast<long>(ts.missed_deadlines);
+  c.max_latency_s = 1e-9 * static_cast<double>(ts.max_latency_ns);
+  c.mean_latency_s = ts.cycles > 0 ? 1e-9 * static_cast<double>(ts.total_latency_ns) / static_cast<double>(ts.cycles) : 0.0;
+  c.wall_duration_s = 1e-9 * static_cast<double>(clock.now_ns() - epoch_ns);
+
+  std::vector<double> times;
+  times.reserve(result.records.size());
+  for (const StepRecord& rec : result.records) times.push_back(rec.t_s);
+  for (int i = 0; i < kVesselCount; ++i) {
+    std::vector<double> errors;
+    errors.reserve(result.records.size());
+    for (const StepRecord& rec : result.records) errors.push_back(rec.error_m[static_cast<std::size_t>(i)]);
+    result.metrics[static_cast<std::size_t>(i)] = compute_metrics(times, errors, scenario.band_m);
+  }
+  result.method_metrics_json = hil_metrics_json(options, c);
+  return true;
+}
+
+std::string hil_metrics_json(const HilOptions& options, const HilCounters& c) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                ", \"hil\": {\"interface\": \"%s\", \"command_timeout_s\": %.6g, \"publish_lead_s\": %.6g, "
+                "\"frames_sent\": %ld, \"send_busy\": %ld, \"send_errors\": %ld, \"send_down\": %ld, "
+                "\"frames_received\": %ld, \"frames_rejected\": %ld, \"frames_ignored\": %ld, "
+                "\"sensor_encode_failures\": %ld, \"bus_down_ticks\": %ld, \"reopens\": %ld, \"ticks\": %ld, "
+                "\"overruns\": %ld, \"missed_ticks\": %ld, \"max_latency_s\": %.6f, \"mean_latency_s\": %.6f, "
+                "\"leader_wait_s\": %.3f, \"wall_duration_s\": %.3f, \"vessels\": {",
+                options.interface_name.c_str(), options.command_timeout_s, options.publish_lead_s, c.frames_sent,
+                c.send_busy, c.send_errors, c.send_down, c.frames_received, c.frames_rejected, c.frames_ignored,
+                c.sensor_encode_failures, c.bus_down_ticks, c.reopens, c.ticks, c.overruns, c.missed_ticks,
+                c.max_latency_s, c.mean_latency_s, c.leader_wait_s, c.wall_duration_s);
+  std::string out = buf;
+  for (int i = 0; i < kVesselCount; ++i) {
+    const HilVesselCounters& v = c.vessels[static_cast<std::size_t>(i)];
+    std::string reasons = "{";
+    for (std::size_t r = 1; r < v.reason_frames.size(); ++r) {
+      if (v.reason_frames[r] == 0) continue;
+      std::snprintf(buf, sizeof buf, "%s\"%s\": %ld", reasons.size() > 1 ? ", " : "",
+                    can::to_string(static_cast<can::FailsafeReason>(r)), v.reason_frames[r]);
+      reasons += buf;
+    }
+    reasons += "}";
+    std::snprintf(buf, sizeof buf,
+                  "%s\"%s\": {\"commands_accepted\": %ld, \"commands_rejected\": %ld, \"status_frames\": %ld, "
+                  "\"status_rejected\": %ld, \"failsafe_entries\": %ld, \"failsafe_status_frames\": %ld, "
+                  "\"failsafe_reason_frames\": %s, \"timeout_instants\": %ld, \"timeout_entries\": %ld, "
+                  "\"sensor_publications\": %ld}",
+                  i == 0 ? "" : ", ", kVesselNames[static_cast<std::size_t>(i)], v.commands_accepted,
+                  v.commands_rejected, v.status_frames, v.status_rejected, v.failsafe_entries,
+                  v.failsafe_status_frames, reasons.c_str(), v.timeout_instants, v.timeout_entries,
+                  v.sensor_messages);
+    out += buf;
+  }
+  return out + "}}";
+}
+
+std::string hil_truth_csv(const std::vector<HilTruthRow>& truth) {
+  std::string csv = "t_s,wall_s,source,pgn,sid,field,value\n";
+  csv.reserve(truth.size() * 64 + 64);
+  char buf[192];
+  for (const HilTruthRow& r : truth) {
+    std::snprintf(buf, sizeof buf, "%.3f,%.6f,%u,%u,%d,%s,%.10g\n", r.t_s, r.wall_s, r.source, r.pgn, r.sid, r.field,
+                  r.value);
+    csv += buf;
+  }
+  return csv;
+}
+
+std::string hil_status_csv(const std::vector<StatusRecord>& status) {
+  std::string csv = "t_s,vessel,mode,reason,solver_status,solver_iterations,fallback,step_time_s\n";
+  char buf[256];
+  for (const StatusRecord& r : status) {
+    std::snprintf(buf, sizeof buf, "%.3f,%s,%s,%s,%u,%u,%d,%.6f\n", r.t_s,
+                  kVesselNames[static_cast<std::size_t>(r.vessel)], can::to_string(r.status.mode),
+                  can::to_string(r.status.reason), r.status.solver_status, r.status.solver_iterations,
+                  r.status.fallback ? 1 : 0, r.status.step_time_s.value_or(-1.0));
+    csv += buf;
+  }
+  return csv;
+}
+
+}  // namespace usv::sim

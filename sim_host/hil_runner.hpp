@@ -1,0 +1,71 @@
+#pragma once
+/// Hardware-in-the-loop (docs/hil.md): the three plants integrated in real time on
+/// CLOCK_MONOTONIC, their sensor frames published on a SocketCAN interface, the force commands of
+/// the three usv-fw processes read from it. The result is a RunResult like an offline run's.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lockstep_method.hpp"
+#include "simulation.hpp"
+
+namespace usv::sim {
+
+struct HilOptions {
+  std::string interface_name;
+  double command_timeout_s = 0.5;   ///< a vessel's command older than this is replaced by zero
+  double wait_leader_s = 60.0;      ///< how long to wait for the leader's first status frame
+  double publish_lead_s = 0.01;     ///< sensors go out this long before a vessel's expected wake-up
+  bool quiet = false;
+};
+
+/// One field of one published sensor message, as sent (the truth for the independent decoder).
+struct HilTruthRow {
+  double t_s = 0.0;        ///< simulation time of the state the message carries
+  double wall_s = 0.0;     ///< CLOCK_REALTIME just before the message's first frame was written
+  std::uint8_t source = 0;
+  std::uint32_t pgn = 0;
+  int sid = -1;            ///< -1: the message has no SID
+  const char* field = "";
+  double value = 0.0;
+};
+
+struct HilVesselCounters {
+  long commands_accepted = 0;
+  long commands_rejected = 0;      ///< wrong length, bad header, field not available or not finite
+  long status_frames = 0;
+  long status_rejected = 0;
+  long failsafe_entries = 0;
+  long failsafe_status_frames = 0;
+  std::array<long, can::kFailsafeReasonCount> reason_frames{};
+  long timeout_instants = 0;       ///< control instants at which the command had timed out (zero applied)
+  long timeout_entries = 0;
+  long sensor_messages = 0;
+};
+
+struct HilCounters {
+  long frames_sent = 0, send_busy = 0, send_errors = 0, send_down = 0;
+  long frames_received = 0, frames_rejected = 0, frames_ignored = 0;
+  long sensor_encode_failures = 0;
+  long bus_down_ticks = 0, reopens = 0;
+  long ticks = 0, overruns = 0, missed_ticks = 0;
+  double max_latency_s = 0.0, mean_latency_s = 0.0;
+  double leader_wait_s = 0.0;      ///< from start-up to the leader's first status frame
+  double wall_duration_s = 0.0;
+  std::array<HilVesselCounters, kVesselCount> vessels;
+};
+
+/// Runs the HIL loop; false with a one-line error (interface missing or down, no leader, ...).
+bool run_hil(const Scenario& scenario, const HilOptions& options, RunResult& result, HilCounters& counters,
+             std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error);
+
+/// The counters as the ", \"hil\": {...}" tail of metrics.json.
+std::string hil_metrics_json(const HilOptions& options, const HilCounters& counters);
+std::string hil_truth_csv(const std::vector<HilTruthRow>& truth);
+std::string hil_status_csv(const std::vector<StatusRecord>& status);
+
+/// usv-sim hil (registered in cli.cpp).
+int command_hil(int argc, char** argv);
+
+}  // namespace usv::sim

@@ -1,0 +1,150 @@
+#pragma once
+/// Workloads shared by usv-bench and usv-bench-driver: the closed-loop run of case 3 with Method 1
+/// (usv-sim's NmpcMethod, ours), replayed through the real controllers so that every MPC call of
+/// every vessel (state, previous input, reference, disturbance estimate) is recorded. Replaying
+/// the recorded calls in order through a fresh QihMpc reproduces the original run exactly (same
+/// warm starts), so a benchmark times the work the controller really did, step by step.
+#include <array>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "controller/follower_controller.hpp"
+#include "controller/leader_controller.hpp"
+#include "disturbance.hpp"
+#include "formation_method.hpp"
+#include "model/vessel_model.hpp"
+#include "nmpc_method.hpp"
+#include "observer/disturbance_observer.hpp"
+#include "scenario.hpp"
+#include "simulation.hpp"
+
+namespace usv::bench {
+
+/// One call of QihMpc<Np, Np>::step.
+template <int Np>
+struct MpcCall {
+  State chi = State::Zero();
+  Input tau_prev = Input::Zero();
+  mpc::MpcReference<Np> ref{};
+  Disturbance d_hat = Disturbance::Zero();
+  Input tau = Input::Zero();  ///< what the original run applied (a replay must reproduce it)
+};
+
+/// The closed-loop run of case 3 at the control instants.
+struct FormationRun {
+  sim::Scenario scenario;
+  std::vector<double> t_s;
+  std::vector<std::array<State, sim::kVesselCount>> states;
+  std::vector<std::array<Input, sim::kVesselCount>> applied;  ///< the argument `applied` of step()
+};
+
+inline sim::NmpcOptions nmpc_options() {
+  sim::NmpcOptions o;
+  o.variant = sim::NmpcVariant::kOurs;
+  o.observer_gains.lambda1 *= sim::kOursObserverGainScale;
+  o.observer_gains.lambda2 *= sim::kOursObserverGainScale;
+  return o;
+}
+
+/// Case 3 with Method 1 as `usv-sim run --case 3 --method nmpc` runs it (Np = 20); computed once.
+const FormationRun& formation_run();
+
+/// The three controllers and observers exactly as sim::NmpcFormation<Np>::step drives them.
+template <int Np>
+struct FormationControllers {
+  std::optional<ctl::LeaderController<Np>> leader;
+  std::array<std::optional<ctl::FollowerController<Np>>, sim::kFollowerCount> followers;
+  std::array<std::optional<DisturbanceObserver>, sim::kVesselCount> observers;
+  bool started = false;
+  double last_t_s = 0.0;
+
+  explicit FormationControllers(const sim::Scenario& s) {
+    const sim::NmpcOptions o = nmpc_options();
+    ctl::FormationControlSettings c;
+    c.vessel = s.vessel;
+    c.variant = o.variant;
+    c.q_diagonal = s.q_diagonal;
+    c.period_s = s.period_s;
+    c.leader_path = s.leader_path;
+    c.td_speed_factor_radps = s.td_speed_factor_radps;
+    c.td_trigger_m = s.td_trigger_m;
+    leader.emplace(c);
+    leader->reset(s.initial_states[0]);
+    for (int j = 0; j < sim::kFollowerCount; ++j) {
+      followers[static_cast<std::size_t>(j)].emplace(c, s.offsets_body_m[static_cast<std::size_t>(j)]);
+      followers[static_cast<std::size_t>(j)]->reset();
+    }
+    for (int i = 0; i < sim::kVesselCount; ++i) {
+      observers[static_cast<std::size_t>(i)].emplace(s.vessel, o.observer_gains);
+      observers[static_cast<std::size_t>(i)]->reset(s.initial_states[static_cast<std::size_t>(i)]);
+    }
+  }
+
+  /// One formation step; calls[i] receives vessel i's MPC call.
+  void step(double t_s, const std::array<State, sim::kVesselCount>& x, const std::array<Input, sim::kVesselCount>& u,
+            std::array<MpcCall<Np>, sim::kVesselCount>& calls) {
+    for (int i = 0; i < sim::kVesselCount; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      if (started) observers[k]->update(x[k], u[k], t_s - last_t_s);
+      calls[k].chi = x[k];
+      calls[k].tau_prev = u[k];
+      calls[k].d_hat = observers[k]->estimate();
+    }
+    started = true;
+    last_t_s = t_s;
+    calls[0].tau = leader->step(t_s, x[0], u[0], calls[0].d_hat).tau;
+    calls[0].ref = leader->reference();
+    for (int j = 0; j < sim::kFollowerCount; ++j) {
+      const auto k = static_cast<std::size_t>(j + 1);
+      ctl::FollowerController<Np>& f = *followers[static_cast<std::size_t>(j)];
+      calls[k].tau = f.step(t_s, x[k], u[k], calls[k].d_hat, leader->broadcast()).tau;
+      calls[k].ref = f.reference();
+    }
+  }
+};
+
+/// Every MPC call of vessel i in the closed-loop run of case 3 (Np = kOursHorizon); computed once.
+const std::array<std::vector<MpcCall<ctl::kOursHorizon>>, sim::kVesselCount>& formation_calls();
+
+/// The leader alone on case 3's path with horizon Np (any Np: no broadcast), starting on the
+/// path at its desired state: path -> references (build_reference) -> QihMpc<Np, Np> -> RK4 plant
+/// with the article's disturbance, observer estimate fed back. Records every MPC call.
+template <int Np>
+std::vector<MpcCall<Np>> leader_calls(int steps) {
+  const sim::Scenario s = *sim::paper_case(3);
+  const sim::NmpcOptions o = nmpc_options();
+  ctl::FormationControlSettings c;
+  c.vessel = s.vessel;
+  c.q_diagonal = s.q_diagonal;
+  c.period_s = s.period_s;
+  c.leader_path = s.leader_path;
+  const double h = s.period_s;
+  DesiredStateGenerator generator(s.vessel, ctl::desired_settings_of(c));
+  auto mpc = std::make_unique<mpc::QihMpc<Np, Np>>(s.vessel, ctl::mpc_settings_of(c));
+  DisturbanceObserver observer(s.vessel, o.observer_gains);
+  const DisturbanceSource disturbance = sim::disturbance_source(s.disturbance);
+  std::vector<MpcCall<Np>> calls;
+  calls.reserve(static_cast<std::size_t>(steps));
+  State x = generator.reset(evaluate_path(s.leader_path, 0.0), Disturbance::Zero(), 0.0).chi;
+  observer.reset(x);
+  Input u = Input::Zero();
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * h;
+    if (k > 0) observer.update(x, u, h);
+    MpcCall<Np> call;
+    call.chi = x;
+    call.tau_prev = u;
+    call.d_hat = observer.estimate();
+    std::array<PathKinematics, Np + 1> path;
+    for (int q = 0; q <= Np; ++q) path[static_cast<std::size_t>(q)] = evaluate_path(s.leader_path, t + q * h);
+    ctl::build_reference<Np>(generator, k == 0, path, call.d_hat, x[kPsi], h, call.ref);
+    call.tau = mpc->step(call.chi, call.tau_prev, call.ref, call.d_hat).tau;
+    calls.push_back(call);
+    u = call.tau;
+    for (int q = 0; q < 10; ++q) x = rk4_step(s.vessel, x, u, disturbance, t + q * 0.1 * h, 0.1 * h);
+  }
+  return calls;
+}
+
+}  // namespace usv::bench

@@ -1,0 +1,19 @@
+# Hardware-in-the-loop on real SocketCAN inside a QEMU virtual machine (docs/hil.md), label hil.
+# Release builds only: the VM emulates the CPU (TCG), so a sanitizer build would not keep real time,
+# and one VM run per `./run.sh test` is enough. hil_vm_boot runs the VM (a 40 s formation run and a
+# 30 s run with the SocketCAN error checks); the three checks read its results and report SKIPPED
+# when it was skipped (no qemu, no kernel package).
+if(USV_SANITIZE OR CMAKE_CROSSCOMPILING)
+  return()
+endif()
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(hil_out ${CMAKE_BINARY_DIR}/hil)
+set(hil_check ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_hil.py)
+add_test(NAME hil_vm_boot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vm.sh $<TARGET_FILE_DIR:usv-sim> ${hil_out})
+add_test(NAME hil_formation COMMAND ${hil_check} formation --results ${hil_out} --offline ${hil_out}/offline)
+add_test(NAME hil_socketcan_errors COMMAND ${hil_check} errors --results ${hil_out})
+add_test(NAME hil_canboat COMMAND ${hil_check} canboat --results ${hil_out}
+         --analyzer ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/.bin/analyzerjs)
+set_tests_properties(hil_vm_boot PROPERTIES LABELS hil TIMEOUT 400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+set_tests_properties(hil_formation hil_socketcan_errors hil_canboat PROPERTIES
+                     LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77 DEPENDS hil_vm_boot)

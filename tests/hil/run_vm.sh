@@ -1,0 +1,21 @@
+#!/bin/bash
+# CTest hil_vm_boot (docs/hil.md): the offline MPC reference run, then the HIL virtual machine.
+#   run_vm.sh BIN_DIR OUT_DIR
+# Exit 0, 1 on failure, 77 (skipped) only when qemu or Debian's kernel package cannot be had.
+set -uo pipefail
+bin=$1 out=$2
+here=$(cd "$(dirname "$0")" && pwd)
+rm -rf "$out/main" "$out/errors" "$out/offline" "$out/timings.txt"
+mkdir -p "$out"
+if ! command -v qemu-system-x86_64 >/dev/null; then
+  echo "SKIP: qemu-system-x86_64 is not installed and could not be installed (Debian package qemu-system-x86);"
+  echo "      the HIL tests need it (./run.sh test installs it)."
+  exit 77
+fi
+"$bin/usv-sim" run --case 3 --method nmpc --duration 40 --out "$out/offline" --quiet || { echo "offline run failed"; exit 1; }
+# The kernel package is kept in the build tree between runs (work/kernel).
+"$here/../../toolchain/hil-vm.sh" --bin "$bin" --out "$out" --work "$out/work" --duration 40 --error-duration 30
+rc=$?
+[ $rc -eq 77 ] && { echo "SKIP: see the message above (hil-vm.sh)"; exit 77; }
+[ $rc -eq 0 ] || { echo "hil-vm.sh failed ($rc); console log: $out/console.log"; tail -n 40 "$out/console.log" 2>/dev/null; exit 1; }
+exit 0
