@@ -19,12 +19,12 @@ State at_rest(double x_m, double y_m) {
 
 }  // namespace
 
-FormationRig::FormationRig(const hal::Clock& clock)
+FormationRig::FormationRig(Token, const hal::Clock& clock)
     : network_(std::make_unique<hal::MemoryCanNetwork>(clock, kVessels + 1)) {}
 
 std::unique_ptr<FormationRig> FormationRig::create(const hal::Clock& clock, std::string& error) {
   // The clock must outlive the rig (the network and the applications read it).
-  std::unique_ptr<FormationRig> rig(new FormationRig(clock));
+  auto rig = std::make_unique<FormationRig>(Token{}, clock);
   for (int i = 0; i < kVessels; ++i) {
     const std::optional<FirmwareConfig> config =
         parse_firmware_config(kRigConfigs[i], std::string("firmware/config/case3/vessel") + std::to_string(i) + ".conf",

@@ -26,6 +26,13 @@ class FormationRig {
   /// states. nullptr and a one-line error if a configuration does not parse.
   static std::unique_ptr<FormationRig> create(const hal::Clock& clock, std::string& error);
 
+  /// Only create() can make the token: a rig always has its three applications.
+  class Token {
+    friend class FormationRig;
+    Token() = default;
+  };
+  FormationRig(Token, const hal::Clock& clock);
+
   /// The plant's sensor frames for every vessel, sent now (no heap).
   void publish_sensors();
   /// One loop cycle of vessel i at the clock's time (no heap).
@@ -43,8 +50,6 @@ class FormationRig {
   const hal::MemoryCanNetwork& network() const { return *network_; }
 
  private:
-  explicit FormationRig(const hal::Clock& clock);
-
   std::unique_ptr<hal::MemoryCanNetwork> network_;
   std::array<FirmwareConfig, kVessels> configs_{};
   std::array<std::unique_ptr<VesselApp>, kVessels> apps_;

@@ -4,7 +4,7 @@ namespace usv::fw {
 
 std::unique_ptr<VesselApp> VesselApp::create(const FirmwareConfig& config, hal::CanBus& bus,
                                              const hal::Clock& clock) {
-  std::unique_ptr<VesselApp> app(new VesselApp());
+  auto app = std::make_unique<VesselApp>(Token{});
   if (config.control.variant == ctl::ControllerVariant::kOurs) {
     app->ours_.emplace(config, bus, clock);
   } else {

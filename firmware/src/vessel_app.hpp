@@ -16,6 +16,13 @@ class VesselApp {
   /// Start-up only: builds the controller (sizes fixed at compile time).
   static std::unique_ptr<VesselApp> create(const FirmwareConfig& config, hal::CanBus& bus, const hal::Clock& clock);
 
+  /// Only create() can make the token: an application always has its controller.
+  class Token {
+    friend class VesselApp;
+    Token() = default;
+  };
+  explicit VesselApp(Token) {}
+
   /// One loop cycle (no heap).
   const CycleReport& step(std::uint32_t overrun_count = 0, bool bus_down = false);
   void send_zero_commands();
@@ -25,7 +32,6 @@ class VesselApp {
   int horizon() const { return ours_ ? ctl::kOursHorizon : ctl::kArticleHorizon; }
 
  private:
-  VesselApp() = default;
   std::optional<VesselLoop<ctl::kOursHorizon>> ours_;
   std::optional<VesselLoop<ctl::kArticleHorizon>> article_;
 };

@@ -115,7 +115,7 @@ CodecStatus FastPacketReassembler::push(const hal::CanFrame& frame, std::int64_t
     return CodecStatus::kBadLength;
   }
   if (slot != nullptr) {
-    // The same frame 0 again right after itself is a duplicate; otherwise a new message restarts.
+    // The same frame 0 again right after itself is a duplicate; otherwise a fresh message restarts.
     bool same = slot->next_index == 1 && slot->length == length;
     for (std::size_t at = 2; same && at < frame.length && at - 2 < slot->received; ++at) {
       same = slot->data[at - 2] == frame.data[at];
@@ -127,7 +127,7 @@ CodecStatus FastPacketReassembler::push(const hal::CanFrame& frame, std::int64_t
     ++counters_.restarts;
     return start(*slot, frame, time_ns, done);
   }
-  // A sender has one message per PGN in flight: a new sequence abandons its previous message.
+  // A sender has one message per PGN in flight: a fresh sequence abandons its previous message.
   for (Slot& s : slots_) {
     if (s.active && s.pgn == id.pgn && s.source == id.source) {
       s.active = false;
