@@ -12,8 +12,15 @@ const std::set<std::string>& leader_path_keys() {
 }
 
 bool read_leader_path(KeyValueFile& f, LeaderPath& path) {
-  std::string kind;
-  if (!f.choice("path", true, {"line", "circle", "sine"}, kind)) return false;
+  if (!f.has("path")) {
+    f.fail("path", "");
+    return false;
+  }
+  const std::string kind = f.text("path");
+  if (kind != "line" && kind != "circle" && kind != "sine") {
+    f.fail("path", "expected line, circle or sine, got '" + kind + "'");
+    return false;
+  }
   if (kind == "line") {
     std::vector<double> origin, vel;
     if (!f.numbers("path.origin_m", 2, true, false, origin) || !f.numbers("path.velocity_mps", 2, true, false, vel)) {

@@ -80,7 +80,7 @@ TEST(FirmwareConfig, BadValuesNameTheFileLineAndKey) {
       {"can.sensor_address", "can.sensor_address = 17", "must differ from can.controller_address"},
       {"timeout.position_s", "timeout.position_s = nan", "key 'timeout.position_s'"},
       {"variant", "variant = mine", "key 'variant': expected one of article, ours"},
-      {"path", "path = spiral", "key 'path': expected one of circle, line, sine"},
+      {"path", "path = spiral", "key 'path': expected line, circle or sine, got 'spiral'"},
       {"q_diagonal", "q_diagonal = 1, 2", "key 'q_diagonal': expected 8 comma-separated numbers"},
   };
   for (const auto& c : cases) {
