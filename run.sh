@@ -81,12 +81,12 @@ case "$cmd" in
     ;;
   test-hil)
     # HIL in a VM (docs/hil.md, tests/hil): qemu and friends, and the pinned canboatjs decoder
-    # (npm ci needs npm's registry). The hil tests report SKIPPED when qemu cannot be installed.
+    # (npm ci from the vendored offline cache). The hil tests report SKIPPED when qemu cannot be installed.
     ensure_packages "${BUILD_PACKAGES[@]}"
     ensure_packages qemu-system-x86 busybox-static cpio can-utils iproute2 xz-utils ||
       echo "run.sh: the HIL packages could not be installed: the hil tests will be skipped"
-    (cd tests/hil && npm ci --no-audit --no-fund --loglevel=error) ||
-      echo "run.sh: npm ci in tests/hil failed: the hil_canboat test will fail"
+    tests/hil/install_decoder.sh ||
+      echo "run.sh: the canboatjs decoder could not be installed: the hil_canboat test will fail"
     build_preset release
     ctest --preset release -L hil --output-on-failure
     ;;

@@ -67,6 +67,7 @@ void NmpcFormation<Np, Nc>::record(int vessel, double t_s, const Mpc& mpc, const
   NmpcStats& st = stats_[vessel];
   ++st.steps;
   st.terminal_inside += report.terminal_inside ? 1 : 0;
+  st.terminal_recomputed += report.terminal_recomputed ? 1 : 0;
   st.not_optimal += report.qp_status == qp::QpStatus::optimal ? 0 : 1;
   st.fallbacks += report.fallback ? 1 : 0;
   st.fallbacks_after_5s += (report.fallback && t_s > 5.0) ? 1 : 0;
@@ -105,12 +106,15 @@ template <int Np, int Nc>
 std::string NmpcFormation<Np, Nc>::extra_metrics_json(const std::array<std::string, kVesselCount>& names) const {
   std::string terminal = ", \"terminal_region_fraction\": {";
   std::string qp = ", \"qp\": {";
+  std::string recomputed = ", \"terminal_recomputed_fraction\": {";
   char buf[320];
   for (int i = 0; i < kVesselCount; ++i) {
     const NmpcStats& st = stats_[i];
     const double steps = st.steps > 0 ? static_cast<double>(st.steps) : 1.0;
     std::snprintf(buf, sizeof buf, "%s\"%s\": %.6g", i == 0 ? "" : ", ", names[i].c_str(), st.terminal_inside / steps);
     terminal += buf;
+    std::snprintf(buf, sizeof buf, "%s\"%s\": %.6g", i == 0 ? "" : ", ", names[i].c_str(), st.terminal_recomputed / steps);
+    recomputed += buf;
     std::snprintf(buf, sizeof buf,
                   "%s\"%s\": {\"solves\": %ld, \"not_optimal\": %ld, \"fallbacks\": %ld, \"fallbacks_after_5s\": %ld, "
                   "\"max_iterations\": %d, \"mean_iterations\": %.6g}",
@@ -120,6 +124,6 @@ std::string NmpcFormation<Np, Nc>::extra_metrics_json(const std::array<std::stri
   }
   std::snprintf(buf, sizeof buf, ", \"variant\": \"%s\", \"observer\": %s",
                 options_.variant == NmpcVariant::kOurs ? "ours" : "article", options_.use_observer ? "true" : "false");
-  return terminal + "}" + qp + "}" + buf;
+  return terminal + "}" + recomputed + "}" + qp + "}" + buf;
 }
 }  // namespace usv::sim

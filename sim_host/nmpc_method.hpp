@@ -31,6 +31,7 @@ using ctl::kOursHorizon;
 struct NmpcStats {
   long steps = 0;
   long terminal_inside = 0;
+  long terminal_recomputed = 0;
   long not_optimal = 0;
   long fallbacks = 0;
   long fallbacks_after_5s = 0;

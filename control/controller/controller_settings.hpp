@@ -43,6 +43,10 @@ inline constexpr double kOursObserverGainScale = 3.0;
 /// Our bound on the desired drift angle (docs/mpc.md); the article has none.
 inline constexpr double kOursMaxDriftRad = 0.5;
 
+/// Our variant reuses the terminal ingredients while the terminal linearization point stays
+/// this close to where they were computed (docs/mpc.md, terminal ingredients).
+inline constexpr mpc::TerminalReuse kOursTerminalReuse{true, 0.01, 0.002, 0.002, 0.0};
+
 inline DesiredStateSettings desired_settings_of(const FormationControlSettings& s) {
   DesiredStateSettings d;
   if (s.variant == ControllerVariant::kOurs) d.max_drift_rad = kOursMaxDriftRad;
@@ -55,6 +59,7 @@ inline mpc::MpcSettings mpc_settings_of(const FormationControlSettings& s) {
   m.period_s = s.period_s;
   m.linearization = s.variant == ControllerVariant::kOurs ? mpc::Linearization::kCurrentState
                                                           : mpc::Linearization::kDesired;
+  if (s.variant == ControllerVariant::kOurs) m.terminal_reuse = kOursTerminalReuse;
   return m;
 }
 

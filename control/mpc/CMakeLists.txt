@@ -1,1 +1,3 @@
-# Header-only templates (sizes are compile-time); nothing to add to usv_control's sources yet.
+# QihMpc is a template on the horizon (qih_mpc.hpp); its size-free part, the terminal
+# ingredients (DARE, Lyapunov, level), is compiled once here.
+target_sources(usv_control PRIVATE terminal_ingredients.cpp)

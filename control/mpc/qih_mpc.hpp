@@ -2,7 +2,6 @@
 /// The quasi-infinite-horizon MPC of paper.md section 4 for one vessel: linearized prediction,
 /// incremental inputs, LQR terminal controller with Lyapunov terminal weight and terminal level,
 /// condensed QP solved by our active-set solver, warm start, fallback. Fixed-size, no heap.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -10,31 +9,13 @@
 #include "common/angles.hpp"
 #include "formation/input_limits.hpp"
 #include "model/vessel_model.hpp"
-#include "mpc/riccati.hpp"
+#include "mpc/condensing.hpp"
+#include "mpc/heading_rotation.hpp"
+#include "mpc/mpc_settings.hpp"
+#include "mpc/terminal_ingredients.hpp"
 #include "qp/qp_solver.hpp"
 
 namespace usv::mpc {
-
-inline constexpr int kXiDim = kStateDim + kInputDim;  ///< xi = [chi_err; tau_err(k-1)], 11
-
-/// Where the prediction model is linearized.
-enum class Linearization {
-  kCurrentState,  ///< ours: at the measured state and previous input (absolute-state LTV prediction)
-  kDesired,       ///< the article's: at the desired point chi_d(k), tau_d(k)
-};
-
-/// Settings of the controller (Table 2 and our choices; docs/mpc.md).
-struct MpcSettings {
-  Eigen::Matrix<double, kStateDim, 1> q_diagonal = Eigen::Matrix<double, kStateDim, 1>::Ones();  ///< Q
-  Input r_diagonal = Input::Ones();           ///< R
-  double mu = 1.0;                            ///< Lyapunov weight factor of Eq. 14
-  double period_s = 0.1;                      ///< h
-  InputLimits limits;                         ///< Table 2 bounds
-  Linearization linearization = Linearization::kCurrentState;
-  double min_terminal_speed_mps = 0.2;        ///< surge floor of the terminal linearization point
-  double max_linearization_roll_rad = 0.0;    ///< roll used in Jacobians is clamped to this
-  qp::QpSettings qp;
-};
 
 /// Desired states and inputs over the horizon, s = k .. k+Np.
 template <int Np>
@@ -55,6 +36,7 @@ struct MpcStepReport {
   double terminal_level = 0.0;             ///< a
   MatrixEquationStatus dare_status = MatrixEquationStatus::kNotConverged;
   MatrixEquationStatus lyapunov_status = MatrixEquationStatus::kNotConverged;
+  bool terminal_recomputed = false;        ///< DARE and Lyapunov were solved at this step (not reused)
 };
 
 /// Benchmarks only (tests/bench/bench_mpc.cpp): calls the private stages of QihMpc::step() one
@@ -76,14 +58,18 @@ class QihMpc {
   using StateMatrix = Eigen::Matrix<double, kStateDim, kStateDim>;
   using XiMatrix = Eigen::Matrix<double, kXiDim, kXiDim>;
   using Sensitivity = Eigen::Matrix<double, kStateDim, kDecision>;  ///< dx(s)/dU, 8 x 3Nc
+  using StepResponses = std::array<InputJacobian, Np + 1>;
 
   QihMpc(const VesselParams& params, const MpcSettings& settings)
       : params_(params), settings_(settings), input_jacobian_(vessel_input_jacobian(params)) {
     working_set_.clear();
   }
 
-  /// Forgets the previous solution (no warm start at the next step).
-  void reset() { working_set_.clear(); }
+  /// Forgets the previous solution (no warm start, no reused terminal ingredients at the next step).
+  void reset() {
+    working_set_.clear();
+    terminal_cached_ = false;
+  }
 
   /// One control step from the measured state chi, the input applied until now and the desired
   /// trajectory; d_hat is held constant over the horizon (Eq. 17).
@@ -141,13 +127,21 @@ class QihMpc {
   const Eigen::Matrix<double, kXiDim, kInputDim>& augmented_b() const { return m_t_; }
   /// Condensed predictions: x(s) = free(s) + sensitivity(s) U, s = 0 .. Np.
   const std::array<State, Np + 1>& free_response() const { return free_; }
-  const std::array<Sensitivity, Np + 1>& sensitivity() const { return sens_; }
+  Sensitivity sensitivity(int s) const {
+    Sensitivity out = Sensitivity::Zero();
+    for (int i = 0; i < Nc && i < s; ++i) out.template middleCols<kInputDim>(kInputDim * i) = step_[at(s - i)];
+    return out;
+  }
+  /// Step responses S_n = sum_{j<n} A^j B, n = 0 .. Np (condensing.hpp).
+  const StepResponses& step_responses() const { return step_; }
   /// Prediction model x(s+1) = A x(s) + B tau(s) + c(s).
   const StateMatrix& model_a() const { return a_; }
   const InputJacobian& model_b() const { return b_; }
   const std::array<State, Np + 1>& model_c() const { return c_; }
 
  private:
+  static std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
   /// Cumulative-sum selector: tau(s) = tau(k-1) + selector(s) U.
   static Eigen::Matrix<double, kInputDim, kDecision> selector(int s) {
     Eigen::Matrix<double, kInputDim, kDecision> t = Eigen::Matrix<double, kInputDim, kDecision>::Zero();
@@ -165,46 +159,51 @@ class QihMpc {
   }
 
   void terminal_ingredients(const Reference& ref, MpcStepReport& report) {
-    const double h = settings_.period_s;
     State lin = linearization_point(ref.chi[0]);
     lin[kU] = std::max(lin[kU], settings_.min_terminal_speed_mps);
-    const StateMatrix ad = StateMatrix::Identity() + h * vessel_state_jacobian(params_, lin);
-    const InputJacobian bd = h * input_jacobian_;
-    phi_t_.setZero();
-    phi_t_.template topLeftCorner<kStateDim, kStateDim>() = ad;
-    phi_t_.template topRightCorner<kStateDim, kInputDim>() = bd;
-    phi_t_.template bottomRightCorner<kInputDim, kInputDim>().setIdentity();
-    m_t_.template topRows<kStateDim>() = bd;
-    m_t_.template bottomRows<kInputDim>().setIdentity();
-    XiMatrix q_bar = XiMatrix::Zero();
-    q_bar.diagonal().template head<kStateDim>() = settings_.q_diagonal;
-    q_bar.diagonal().template tail<kInputDim>().setOnes();
-    const Eigen::Matrix<double, kInputDim, kInputDim> r = settings_.r_diagonal.asDiagonal();
-    XiMatrix riccati;
-    report.dare_status = solve_dare<kXiDim, kInputDim>(phi_t_, m_t_, q_bar, r, riccati, gain_);
-    const XiMatrix closed = phi_t_ + m_t_ * gain_;
-    const XiMatrix q_mu = settings_.mu * (q_bar + gain_.transpose() * r * gain_);
-    report.lyapunov_status = solve_discrete_lyapunov<kXiDim>(closed, q_mu, terminal_weight_);
-    if (report.lyapunov_status != MatrixEquationStatus::kConverged) {
-      terminal_weight_ = riccati;  // the DARE solution is the mu = 1 weight
+    // Positions enter no Jacobian; the heading only through the rotation when x and y weigh alike.
+    const bool rotate = settings_.q_diagonal[kX] == settings_.q_diagonal[kY];
+    const HeadingRotation t = rotate ? HeadingRotation::of(lin[kPsi]) : HeadingRotation{};
+    State key = lin;
+    key[kX] = 0.0;
+    key[kY] = 0.0;
+    if (rotate) key[kPsi] = 0.0;
+    report.terminal_recomputed = !terminal_reusable(key);
+    if (report.terminal_recomputed) {
+      terminal_ = compute_terminal_ingredients(params_, settings_, key);
+      cached_key_ = key;
+      terminal_cached_ = true;
     }
+    report.dare_status = terminal_.dare_status;
+    report.lyapunov_status = terminal_.lyapunov_status;
+    phi_t_ = terminal_.phi;
+    rotate_rows_xy(phi_t_, t);
+    rotate_cols_xy(phi_t_, t);
+    m_t_ = terminal_.m;
+    rotate_rows_xy(m_t_, t);
+    gain_ = terminal_.gain;
+    rotate_cols_xy(gain_, t);
+    terminal_weight_ = terminal_.weight;
+    rotate_rows_xy(terminal_weight_, t);
+    rotate_cols_xy(terminal_weight_, t);
     // Level a: the terminal law keeps increments and absolute inputs inside their bounds on Omega.
-    const Eigen::LLT<XiMatrix> llt(terminal_weight_);
-    const XiMatrix p_inv = llt.solve(XiMatrix::Identity());
-    Eigen::Matrix<double, 2 * kInputDim, kXiDim> rows;
     Eigen::Matrix<double, 2 * kInputDim, 1> bounds;
     const Input& tau_ref = ref.tau[Np - 1];
     for (int i = 0; i < kInputDim; ++i) {
-      rows.row(i) = gain_.row(i);
       bounds[i] = settings_.limits.dtau_max[i];
-      rows.row(kInputDim + i) = gain_.row(i);
-      rows(kInputDim + i, kStateDim + i) += 1.0;
       bounds[kInputDim + i] =
           std::min(settings_.limits.tau_max[i] - tau_ref[i], tau_ref[i] - settings_.limits.tau_min[i]);
     }
-    terminal_level_ = llt.info() == Eigen::Success
-                          ? ellipsoid_level_inside_polytope<kXiDim, 2 * kInputDim>(p_inv, rows, bounds)
-                          : 0.0;
+    terminal_level_ =
+        terminal_.weight_positive ? ellipsoid_level_from_spreads<2 * kInputDim>(terminal_.spreads, bounds) : 0.0;
+  }
+
+  bool terminal_reusable(const State& key) const {
+    const TerminalReuse& tol = settings_.terminal_reuse;
+    if (!terminal_cached_ || !tol.enabled) return false;
+    const State d = (key - cached_key_).cwiseAbs();
+    return d[kU] <= tol.speed_mps && d[kV] <= tol.speed_mps && d[kP] <= tol.rate_radps && d[kR] <= tol.rate_radps &&
+           d[kPhi] <= tol.roll_rad && d[kPsi] <= tol.heading_rad;
   }
 
   void prediction_model(const State& chi, const Input& tau_prev, const Reference& ref, const Disturbance& d_hat) {
@@ -225,36 +224,13 @@ class QihMpc {
   }
 
   void condense(const State& chi, const Input& tau_prev, const Reference& ref) {
-    const Eigen::Matrix<double, kStateDim, kStateDim> q = settings_.q_diagonal.asDiagonal();
+    ::usv::mpc::step_responses<Np>(a_, b_, step_);
     free_[0] = chi;
-    sens_[0].setZero();
-    for (int s = 0; s < Np; ++s) {
-      free_[s + 1] = a_ * free_[s] + b_ * tau_prev + c_[s];
-      sens_[s + 1].noalias() = a_ * sens_[s];
-      // B selector(s): B added to every increment block applied by step s (no dense product).
-      const int last = s < Nc - 1 ? s : Nc - 1;
-      for (int i = 0; i <= last; ++i) {
-        sens_[s + 1].template middleCols<kInputDim>(kInputDim * i) += b_;
-      }
-    }
-    Eigen::Matrix<double, kDecision, kDecision> hess = Eigen::Matrix<double, kDecision, kDecision>::Zero();
-    Decision grad = Decision::Zero();
-    for (int s = 1; s < Np; ++s) {
-      hess.noalias() += sens_[s].transpose() * q * sens_[s];
-      grad.noalias() += sens_[s].transpose() * (q * (free_[s] - ref.chi[s]));
-    }
-    Eigen::Matrix<double, kXiDim, kDecision> xi_sens;
-    xi_sens << sens_[Np], selector(Np - 1);
-    Eigen::Matrix<double, kXiDim, 1> xi_free;
-    xi_free << free_[Np] - ref.chi[Np], tau_prev - ref.tau[Np - 1];
-    hess.noalias() += xi_sens.transpose() * terminal_weight_ * xi_sens;
-    grad.noalias() += xi_sens.transpose() * (terminal_weight_ * xi_free);
-    for (int i = 0; i < Nc; ++i) {
-      for (int j = 0; j < kInputDim; ++j) hess(kInputDim * i + j, kInputDim * i + j) += settings_.r_diagonal[j];
-    }
-    // J = 1/2 U'HU + g'U + const with H = 2 (...), g = 2 (...).
-    problem_.H = hess + hess.transpose();
-    problem_.g = 2.0 * grad;
+    for (int s = 0; s < Np; ++s) free_[at(s + 1)] = a_ * free_[at(s)] + b_ * tau_prev + c_[at(s)];
+    std::array<State, Np + 1> free_error;
+    for (int s = 0; s <= Np; ++s) free_error[at(s)] = free_[at(s)] - ref.chi[at(s)];
+    condensed_cost<Np, Nc>(step_, settings_.q_diagonal, settings_.r_diagonal, terminal_weight_, free_error,
+                           tau_prev - ref.tau[Np - 1], problem_.H, problem_.g);
     const InputLimits& lim = settings_.limits;
     for (int i = 0; i < Nc; ++i) {
       problem_.lb.template segment<kInputDim>(kInputDim * i) = -lim.dtau_max;
@@ -291,10 +267,14 @@ class QihMpc {
 
   void predict(const Input& tau_prev, const Decision& u, const Reference& ref) {
     for (int s = 0; s <= Np; ++s) {
-      predicted_states_[s] = free_[s] + sens_[s] * u;
+      State x = free_[at(s)];
+      for (int i = 0; i < Nc && i < s; ++i) x.noalias() += step_[at(s - i)] * u.template segment<kInputDim>(kInputDim * i);
+      predicted_states_[at(s)] = x;
     }
+    Input tau = tau_prev;
     for (int s = 0; s < Np; ++s) {
-      predicted_inputs_[s] = tau_prev + selector(s) * u;
+      if (s < Nc) tau += u.template segment<kInputDim>(kInputDim * s);
+      predicted_inputs_[at(s)] = tau;
     }
     const Eigen::Matrix<double, kXiDim, 1> xi = terminal_state(ref);
     predicted_inputs_[Np] =
@@ -309,12 +289,16 @@ class QihMpc {
   InputJacobian b_ = InputJacobian::Zero();                   ///< prediction B, 8 x 3
   std::array<State, Np + 1> c_{};                             ///< prediction affine terms, 8 each
   std::array<State, Np + 1> free_{};                          ///< free response, 8 each
-  std::array<Sensitivity, Np + 1> sens_{};                    ///< dx(s)/dU, 8 x 3Nc each
+  StepResponses step_{};                                      ///< S_n, 8 x 3 each
   XiMatrix phi_t_ = XiMatrix::Identity();                     ///< Phi_t, 11 x 11
   Eigen::Matrix<double, kXiDim, kInputDim> m_t_ = Eigen::Matrix<double, kXiDim, kInputDim>::Zero();  ///< M_t, 11 x 3
   Eigen::Matrix<double, kInputDim, kXiDim> gain_ = Eigen::Matrix<double, kInputDim, kXiDim>::Zero();  ///< K, 3 x 11
   XiMatrix terminal_weight_ = XiMatrix::Identity();           ///< P, 11 x 11
   double terminal_level_ = 0.0;                               ///< a
+  // Terminal ingredients at psi = 0 (or at the heading, when not rotation-invariant), for reuse.
+  bool terminal_cached_ = false;
+  State cached_key_ = State::Zero();
+  TerminalIngredients terminal_;
   Problem problem_;
   Solver solver_;
   typename Solver::WorkingSet working_set_;

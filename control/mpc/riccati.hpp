@@ -3,6 +3,7 @@
 /// the discrete algebraic Riccati equation, the discrete Lyapunov equation, and the level of
 /// the terminal region. Fixed-size, allocation-free, every loop bounded.
 #include <Eigen/Core>
+#include <algorithm>
 #include <Eigen/LU>
 
 namespace usv::mpc {
@@ -77,24 +78,39 @@ MatrixEquationStatus solve_discrete_lyapunov(const Eigen::Matrix<double, Nx, Nx>
   return MatrixEquationStatus::kNotConverged;
 }
 
-/// Largest a such that every c_i' xi <= b_i holds on {xi : xi' P xi <= a}:
-/// a = min_i b_i^2 / (c_i' P^-1 c_i) over the rows c_i of `rows` (b_i >= 0; a row with b_i <= 0
-/// gives a = 0). P must be positive definite; p_inverse is P^-1.
-template <int Nx, int Rows>
-double ellipsoid_level_inside_polytope(const Eigen::Matrix<double, Nx, Nx>& p_inverse,
-                                       const Eigen::Matrix<double, Rows, Nx>& rows,
-                                       const Eigen::Matrix<double, Rows, 1>& bounds) {
+/// Largest a such that every c_i' xi <= b_i holds on {xi : xi' P xi <= a}, from the spreads
+/// c_i' P^-1 c_i of the rows: a = min_i b_i^2 / spread_i (b_i >= 0; a row with b_i <= 0 gives a = 0).
+template <int Rows>
+double ellipsoid_level_from_spreads(const Eigen::Matrix<double, Rows, 1>& spreads,
+                                    const Eigen::Matrix<double, Rows, 1>& bounds) {
   double level = __builtin_huge_val();
   for (int i = 0; i < Rows; ++i) {
     if (!(bounds[i] > 0.0)) {
       return 0.0;
     }
-    const double spread = rows.row(i) * p_inverse * rows.row(i).transpose();
-    if (spread > 0.0) {
-      level = std::min(level, bounds[i] * bounds[i] / spread);
+    if (spreads[i] > 0.0) {
+      level = std::min(level, bounds[i] * bounds[i] / spreads[i]);
     }
   }
   return level;
+}
+
+/// c_i' P^-1 c_i for the rows c_i of `rows`; p_inverse is P^-1.
+template <int Nx, int Rows>
+Eigen::Matrix<double, Rows, 1> ellipsoid_spreads(const Eigen::Matrix<double, Nx, Nx>& p_inverse,
+                                                 const Eigen::Matrix<double, Rows, Nx>& rows) {
+  Eigen::Matrix<double, Rows, 1> spreads;
+  for (int i = 0; i < Rows; ++i) spreads[i] = rows.row(i) * p_inverse * rows.row(i).transpose();
+  return spreads;
+}
+
+/// Largest a such that every c_i' xi <= b_i holds on {xi : xi' P xi <= a} over the rows c_i of
+/// `rows`. P must be positive definite; p_inverse is P^-1.
+template <int Nx, int Rows>
+double ellipsoid_level_inside_polytope(const Eigen::Matrix<double, Nx, Nx>& p_inverse,
+                                       const Eigen::Matrix<double, Rows, Nx>& rows,
+                                       const Eigen::Matrix<double, Rows, 1>& bounds) {
+  return ellipsoid_level_from_spreads<Rows>(ellipsoid_spreads<Nx, Rows>(p_inverse, rows), bounds);
 }
 
 }  // namespace usv::mpc

@@ -14,6 +14,11 @@
 /// diagonal D_W) and updates that factor in O(|W|^2) per added or removed constraint.
 /// Rows of A that are cumulative sums (row = earlier row + unit vector, as in the condensed
 /// MPC) are detected once per distinct A and give G in O((N + M)^2) instead of O(M N^2).
+///
+/// Shortcut: a Cholesky factor of H (N^3 / 6, a third of the sweep) gives the unconstrained
+/// minimizer first. When it satisfies every bound and row it is the solution of the strictly
+/// convex QP (zero multipliers, empty working set, whatever the warm start) and the sweep and
+/// the Gram matrix are skipped; this is the common case of a tracking MPC.
 #include "qp/qp_types.hpp"
 
 #include <cmath>
@@ -84,7 +89,7 @@ inline bool all_finite(const double* p, int n) {
 }  // namespace detail
 
 /// The QP workspace and solver for N variables and M general rows (see qp_types.hpp).
-/// Size: about 8 ((N + M)^2 + 3 N^2 + M N) bytes; keep it static or as a long-lived member.
+/// Size: about 8 ((N + M)^2 + 4 N^2 + M N) bytes; keep it static or as a long-lived member.
 /// Not thread-safe: one object per concurrent solve.
 template <int N, int M>
 class QpSolver {
@@ -152,6 +157,7 @@ class QpSolver {
   double& gram(int i, int j) { return gram_[at(i) * kG + at(j)]; }
   double* gram_row(int i) { return &gram_[at(i) * kG]; }
   double* ldl_row(int q) { return &ldl_l_[at(q) * kN]; }
+  double* chol_row(int i) { return &chol_[at(i) * kN]; }
 
   QpStatus solve_impl(const Problem& qp, const QpSettings& settings, bool warm) {
     iterations_ = 0;
@@ -159,8 +165,13 @@ class QpSolver {
     k_ = 0;
     pos_.fill(-1);
     if (!validate(qp)) return fail(QpStatus::invalid);
-    if (!factor(qp, settings)) return fail(QpStatus::not_convex);
+    if (!cholesky(qp, settings)) return fail(QpStatus::not_convex);
     update_structure(qp);
+    if (unconstrained_feasible(qp, settings)) {
+      finish_unconstrained(qp);
+      return status_;
+    }
+    if (!factor(qp, settings)) return fail(QpStatus::not_convex);
     build_gram();
     unconstrained(qp);
     row_ready_.fill(false);
@@ -201,6 +212,80 @@ class QpSolver {
       hi_[at(N + r)] = hi;
     }
     return true;
+  }
+
+  /// H = L L' (row-major lower L in chol_, rows contiguous for the dot products); the pivots
+  /// L(i, i)^2 are the LDL' pivots of H, tested against convexity_tol * max diag(H) exactly
+  /// as in factor(). Cost about N^3 / 6 multiply-adds.
+  bool cholesky(const Problem& qp, const QpSettings& settings) {
+    double max_diag = 0.0;
+    for (int i = 0; i < N; ++i) max_diag = qp.H(i, i) > max_diag ? qp.H(i, i) : max_diag;
+    if (!(max_diag > 0.0)) return false;
+    const double pivot_floor = settings.convexity_tol * max_diag;
+    for (int i = 0; i < N; ++i) {
+      double* li = chol_row(i);
+      for (int j = 0; j < i; ++j) {
+        li[j] = (qp.H(i, j) - detail::dot(li, chol_row(j), j)) * chol_inv_diag_[at(j)];
+      }
+      const double pivot = qp.H(i, i) - detail::dot(li, li, i);
+      if (!(pivot > pivot_floor)) return false;
+      li[i] = std::sqrt(pivot);
+      chol_inv_diag_[at(i)] = 1.0 / li[i];
+    }
+    return true;
+  }
+
+  /// In place: b <- H^-1 b with the Cholesky factor (O(N^2)).
+  void cholesky_solve(double* b) {
+    for (int i = 0; i < N; ++i) b[i] = (b[i] - detail::dot(chol_row(i), b, i)) * chol_inv_diag_[at(i)];
+    for (int i = N - 1; i >= 0; --i) {
+      b[i] *= chol_inv_diag_[at(i)];
+      detail::axpy(b, -b[i], chol_row(i), i);
+    }
+  }
+
+  /// x_unc = -H^-1 g by the Cholesky factor, with the values of every bound and row at it;
+  /// true when none is violated by more than primal_tol (the test of iterate() on an empty W).
+  bool unconstrained_feasible(const Problem& qp, const QpSettings& settings) {
+    for (int i = 0; i < N; ++i) x_unc_[at(i)] = -qp.g(i);
+    cholesky_solve(x_unc_.data());
+    for (int i = 0; i < N; ++i) {
+      const double v = x_unc_[at(i)];
+      if (v - hi_[at(i)] > settings.primal_tol || lo_[at(i)] - v > settings.primal_tol) return false;
+    }
+    for (int r = 0; r < M; ++r) {
+      const int unit = row_unit_[at(r)];
+      double v = 0.0;
+      if (unit >= 0) {
+        const int parent = row_parent_[at(r)];
+        v = (parent >= 0 ? v_unc_[at(N + parent)] : 0.0) + x_unc_[at(unit)];
+      } else {
+        v = detail::dot(&a_rows_[at(r) * kN], x_unc_.data(), N);
+      }
+      v_unc_[at(N + r)] = v;
+      if (v - hi_[at(N + r)] > settings.primal_tol || lo_[at(N + r)] - v > settings.primal_tol) return false;
+    }
+    return true;
+  }
+
+  /// The result when x_unc is feasible: at most kRefinements refinement steps on H x + g = 0.
+  void finish_unconstrained(const Problem& qp) {
+    for (int i = 0; i < N; ++i) x_(i) = x_unc_[at(i)];
+    const double scale = 1.0 + qp.g.template lpNorm<Eigen::Infinity>();
+    for (int pass = 0; pass < kRefinements; ++pass) {
+      hx_.noalias() = qp.H * x_;
+      resid_.template head<N>() = hx_ + qp.g;
+      if (!(resid_.template head<N>().template lpNorm<Eigen::Infinity>() > kRefineThreshold * scale)) break;
+      cholesky_solve(resid_.data());
+      x_ -= resid_.template head<N>();
+    }
+    hx_.noalias() = qp.H * x_;
+    k_ = 0;
+    lambda_bounds_.setZero();
+    lambda_rows_.setZero();
+    result_set_.clear();
+    objective_ = 0.5 * x_.dot(hx_) + qp.g.dot(x_);
+    status_ = QpStatus::optimal;
   }
 
   /// H^-1 by the symmetric sweep operator on the (even-padded) matrix sweep_, two pivots per
@@ -739,6 +824,8 @@ class QpSolver {
   static constexpr double kRefineThreshold = 1e-13;  ///< relative residual that triggers a refinement
 
   // ---- factors of H (per solve) ----
+  std::array<double, kN * kN> chol_{};       ///< Cholesky factor L of H, row-major lower, N x N
+  std::array<double, kN> chol_inv_diag_{};   ///< 1 / L(i, i), N
   using MatrixP = Eigen::Matrix<double, kPad, kPad>;
   using VectorP = Eigen::Matrix<double, kPad, 1>;
   MatrixP sweep_ = MatrixP::Identity();      ///< -H^-1 after factor() (padded with -I), P x P, P = N rounded up to even

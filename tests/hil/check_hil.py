@@ -172,7 +172,7 @@ def canboat(a):
     d = os.path.join(a.results, "main")
     need_results(a.results)
     if not os.path.exists(a.analyzer):
-        print(f"FAIL: {a.analyzer} missing: run 'npm ci' in tests/hil")
+        print(f"FAIL: {a.analyzer} missing: run tests/hil/install_decoder.sh")
         sys.exit(1)
     log = os.path.join(d, "candump.log")
     print(f"canboatjs analyzerjs on {log}")

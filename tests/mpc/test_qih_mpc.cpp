@@ -103,7 +103,7 @@ TEST_P(Condensing, CondensedCostAndConstraintsEqualADirectRollout) {
       cost0 += xi0.dot(mpc.terminal_weight() * xi0);
       const double condensed = 0.5 * u.dot(qp.H * u) + qp.g.dot(u) + cost0;
       EXPECT_NEAR(condensed, cost, 1e-9 * std::max(1.0, std::abs(cost))) << "trial " << trial;
-      EXPECT_LT((mpc.free_response()[kNp] + mpc.sensitivity()[kNp] * u - x).norm(), 1e-9);
+      EXPECT_LT((mpc.free_response()[kNp] + mpc.sensitivity(kNp) * u - x).norm(), 1e-9);
     }
   }
 }

@@ -34,6 +34,33 @@ TEST(QpEdge, UnconstrainedOptimumInsideBoxNeedsNoIteration) {
   EXPECT_NEAR(s.objective(), 0.5 * expect.dot(qp.H * expect) + qp.g.dot(expect), 1e-12);
 }
 
+TEST(QpEdge, InteriorOptimumIgnoresAStaleWarmStart) {
+  // The shortcut: a feasible unconstrained minimizer is the solution even when the warm start
+  // asks for active bounds (they would be dropped one by one by the dual iterations).
+  const Qp4 qp = simple_qp();
+  Solver4 s;
+  Solver4::WorkingSet warm;
+  warm.clear();
+  warm.side[0] = QpActive::upper;
+  warm.side[2] = QpActive::lower;
+  ASSERT_EQ(s.solve(qp, warm), QpStatus::optimal);
+  const Eigen::Vector4d expect = -qp.H.ldlt().solve(qp.g);
+  EXPECT_LE((s.x() - expect).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_EQ(s.working_set().size(), 0);
+  EXPECT_EQ(s.bound_multipliers().lpNorm<Eigen::Infinity>(), 0.0);
+  // A bound cutting the minimizer off by less than primal_tol still counts as satisfied ...
+  Qp4 tight = qp;
+  tight.ub(0) = expect(0) - 0.5e-9;
+  ASSERT_EQ(s.solve(tight), QpStatus::optimal);
+  EXPECT_EQ(s.working_set().size(), 0);
+  // ... by more, it becomes active.
+  tight.ub(0) = expect(0) - 1e-6;
+  ASSERT_EQ(s.solve(tight), QpStatus::optimal);
+  EXPECT_EQ(s.working_set().size(), 1);
+  EXPECT_NEAR(s.x()(0), tight.ub(0), 1e-12);
+  EXPECT_GT(s.bound_multipliers()(0), 0.0);
+}
+
 TEST(QpEdge, EveryBoundActiveGivesTheClampedCorner) {
   Qp4 qp = simple_qp();
   qp.H = Eigen::Matrix4d::Identity();
