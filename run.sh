@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # One entry point for users and CI. See README.md.
 #   ./run.sh demo   install what is missing, build, run the article's three cases: tables and plots
-#   ./run.sh test   install what is missing, build, run the test suite (release and asan; CI)
+#   ./run.sh test   install what is missing, build, run the test suite (release with the HIL VM, asan; CI)
 #   ./run.sh test-cross  aarch64 and armhf cross builds, their tests under qemu user emulation
-#   ./run.sh test-hil    hardware-in-the-loop on SocketCAN in a qemu VM (docs/hil.md)
+#   ./run.sh test-hil    only the hardware-in-the-loop tests on SocketCAN in a qemu VM (docs/hil.md)
 #   ./run.sh build PRESET   configure and build one preset (debug, release, asan, aarch64, armhf)
 #   ./run.sh build-aarch64  cross-build a stripped usv-fw for 64-bit ARM: build/aarch64/bin/usv-fw
 #   ./run.sh bench  build the benchmarks (release), time, count instructions: results/bench.json
@@ -13,6 +13,7 @@ cd "$(dirname "$0")"
 BUILD_PACKAGES=(cmake make g++ libeigen3-dev libgtest-dev libbenchmark-dev)
 DEMO_PACKAGES=(python3-matplotlib)
 CROSS_PACKAGES=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user googletest)
+HIL_PACKAGES=(qemu-system-x86 busybox-static cpio can-utils iproute2 xz-utils)
 JOBS="$(nproc 2>/dev/null || echo 2)"
 
 usage() {
@@ -50,6 +51,21 @@ build_preset() {
   mkdir -p build && mv -f "build-$preset.log" "build/$preset.log"
 }
 
+# The HIL virtual machine's packages (qemu, the initramfs tools) and node for the decoder. When
+# they cannot be installed the hil tests report SKIPPED (qemu) or fail (the decoder).
+ensure_hil_packages() {
+  ensure_packages "${HIL_PACKAGES[@]}" ||
+    echo "run.sh: the HIL packages could not be installed: the hil tests will be skipped"
+  command -v npm >/dev/null || ensure_packages nodejs npm ||
+    echo "run.sh: node and npm could not be installed: the hil_canboat test will fail"
+}
+
+# The pinned canboatjs, by npm from the vendored offline cache (tests/hil/install_decoder.sh).
+install_decoder() {
+  tests/hil/install_decoder.sh ||
+    echo "run.sh: the canboatjs decoder could not be installed: the hil_canboat test will fail"
+}
+
 cmd="${1:-}"
 case "$cmd" in
   demo)
@@ -60,11 +76,14 @@ case "$cmd" in
     cat results/tables.md
     ;;
   test)
-    # The suite CI runs: release and asan, every test but the hil label (which needs a VM run of
-    # minutes and npm's registry, `./run.sh test-hil`); the cross suites are `./run.sh test-cross`.
+    # The suite CI runs: release (with the HIL virtual machine, label hil: docs/hil.md) and asan.
+    # The cross suites are `./run.sh test-cross`.
     ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}"
+    ensure_hil_packages
     build_preset release
     ctest --preset release -j"$JOBS" -LE hil
+    install_decoder
+    ctest --preset release -L hil
     build_preset asan
     ctest --preset asan -j"$JOBS" -LE hil
     ;;
@@ -80,13 +99,10 @@ case "$cmd" in
     ctest --preset armhf -j"$JOBS"
     ;;
   test-hil)
-    # HIL in a VM (docs/hil.md, tests/hil): qemu and friends, and the pinned canboatjs decoder
-    # (npm ci from the vendored offline cache). The hil tests report SKIPPED when qemu cannot be installed.
+    # HIL in a VM alone (docs/hil.md, tests/hil); part of `./run.sh test`.
     ensure_packages "${BUILD_PACKAGES[@]}"
-    ensure_packages qemu-system-x86 busybox-static cpio can-utils iproute2 xz-utils ||
-      echo "run.sh: the HIL packages could not be installed: the hil tests will be skipped"
-    tests/hil/install_decoder.sh ||
-      echo "run.sh: the canboatjs decoder could not be installed: the hil_canboat test will fail"
+    ensure_hil_packages
+    install_decoder
     build_preset release
     ctest --preset release -L hil --output-on-failure
     ;;

@@ -45,7 +45,7 @@ inline constexpr double kOursMaxDriftRad = 0.5;
 
 /// Our variant reuses the terminal ingredients while the terminal linearization point stays
 /// this close to where they were computed (docs/mpc.md, terminal ingredients).
-inline constexpr mpc::TerminalReuse kOursTerminalReuse{true, 0.01, 0.002, 0.002, 0.0};
+inline constexpr mpc::TerminalReuse kOursTerminalReuse{true, 0.05, 0.01, 0.01, 0.0};
 
 inline DesiredStateSettings desired_settings_of(const FormationControlSettings& s) {
   DesiredStateSettings d;

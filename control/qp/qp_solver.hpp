@@ -15,10 +15,11 @@
 /// Rows of A that are cumulative sums (row = earlier row + unit vector, as in the condensed
 /// MPC) are detected once per distinct A and give G in O((N + M)^2) instead of O(M N^2).
 ///
-/// Shortcut: a Cholesky factor of H (N^3 / 6, a third of the sweep) gives the unconstrained
-/// minimizer first. When it satisfies every bound and row it is the solution of the strictly
-/// convex QP (zero multipliers, empty working set, whatever the warm start) and the sweep and
-/// the Gram matrix are skipped; this is the common case of a tracking MPC.
+/// Shortcut: a warm start with an empty working set predicts an unconstrained solution, so then
+/// a Cholesky factor of H (N^3 / 6, a third of the sweep) gives the unconstrained minimizer
+/// first. When it satisfies every bound and row it is the solution of the strictly convex QP
+/// (zero multipliers) and the sweep and the Gram matrix are skipped: the common step of a
+/// tracking MPC. Cold solves and non-empty warm starts go straight to the sweep.
 #include "qp/qp_types.hpp"
 
 #include <cmath>
@@ -165,11 +166,13 @@ class QpSolver {
     k_ = 0;
     pos_.fill(-1);
     if (!validate(qp)) return fail(QpStatus::invalid);
-    if (!cholesky(qp, settings)) return fail(QpStatus::not_convex);
     update_structure(qp);
-    if (unconstrained_feasible(qp, settings)) {
-      finish_unconstrained(qp);
-      return status_;
+    if (warm && warm_.size() == 0) {
+      if (!cholesky(qp, settings)) return fail(QpStatus::not_convex);
+      if (unconstrained_feasible(qp, settings)) {
+        finish_unconstrained(qp);
+        return status_;
+      }
     }
     if (!factor(qp, settings)) return fail(QpStatus::not_convex);
     build_gram();

@@ -34,31 +34,41 @@ TEST(QpEdge, UnconstrainedOptimumInsideBoxNeedsNoIteration) {
   EXPECT_NEAR(s.objective(), 0.5 * expect.dot(qp.H * expect) + qp.g.dot(expect), 1e-12);
 }
 
-TEST(QpEdge, InteriorOptimumIgnoresAStaleWarmStart) {
-  // The shortcut: a feasible unconstrained minimizer is the solution even when the warm start
-  // asks for active bounds (they would be dropped one by one by the dual iterations).
+TEST(QpEdge, EmptyWarmStartTakesTheUnconstrainedShortcutWhenItIsFeasible) {
+  // An empty warm working set tries the unconstrained minimizer by Cholesky first; a stale
+  // non-empty one goes through the dual iterations. Both must give the same solution.
   const Qp4 qp = simple_qp();
-  Solver4 s;
-  Solver4::WorkingSet warm;
-  warm.clear();
-  warm.side[0] = QpActive::upper;
-  warm.side[2] = QpActive::lower;
-  ASSERT_EQ(s.solve(qp, warm), QpStatus::optimal);
   const Eigen::Vector4d expect = -qp.H.ldlt().solve(qp.g);
-  EXPECT_LE((s.x() - expect).lpNorm<Eigen::Infinity>(), 1e-12);
-  EXPECT_EQ(s.working_set().size(), 0);
-  EXPECT_EQ(s.bound_multipliers().lpNorm<Eigen::Infinity>(), 0.0);
-  // A bound cutting the minimizer off by less than primal_tol still counts as satisfied ...
+  Solver4::WorkingSet empty;
+  empty.clear();
+  Solver4::WorkingSet stale = empty;
+  stale.side[0] = QpActive::upper;
+  stale.side[2] = QpActive::lower;
+  for (const Solver4::WorkingSet& warm : {empty, stale}) {
+    Solver4 s;
+    ASSERT_EQ(s.solve(qp, warm), QpStatus::optimal);
+    EXPECT_LE((s.x() - expect).lpNorm<Eigen::Infinity>(), 1e-12);
+    EXPECT_EQ(s.working_set().size(), 0);
+    EXPECT_EQ(s.bound_multipliers().lpNorm<Eigen::Infinity>(), 0.0);
+    EXPECT_NEAR(s.objective(), 0.5 * expect.dot(qp.H * expect) + qp.g.dot(expect), 1e-12);
+  }
+  Solver4 s;
+  // A bound cutting the minimizer off by less than primal_tol counts as satisfied ...
   Qp4 tight = qp;
   tight.ub(0) = expect(0) - 0.5e-9;
-  ASSERT_EQ(s.solve(tight), QpStatus::optimal);
+  ASSERT_EQ(s.solve(tight, empty), QpStatus::optimal);
   EXPECT_EQ(s.working_set().size(), 0);
-  // ... by more, it becomes active.
+  // ... by more, the shortcut falls through to the dual method and the bound becomes active.
   tight.ub(0) = expect(0) - 1e-6;
-  ASSERT_EQ(s.solve(tight), QpStatus::optimal);
+  ASSERT_EQ(s.solve(tight, empty), QpStatus::optimal);
   EXPECT_EQ(s.working_set().size(), 1);
   EXPECT_NEAR(s.x()(0), tight.ub(0), 1e-12);
   EXPECT_GT(s.bound_multipliers()(0), 0.0);
+  // Not convex is reported by the shortcut's factorization as by the sweep's.
+  Qp4 indefinite = qp;
+  indefinite.H(3, 3) = -1.0;
+  EXPECT_EQ(s.solve(indefinite, empty), QpStatus::not_convex);
+  EXPECT_EQ(s.solve(indefinite), QpStatus::not_convex);
 }
 
 TEST(QpEdge, EveryBoundActiveGivesTheClampedCorner) {
