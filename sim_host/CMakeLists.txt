@@ -3,7 +3,8 @@ add_library(usv_sim STATIC
   scenario.cpp disturbance.cpp metrics.cpp simulation.cpp formation_method.cpp pid_method.cpp nmpc_method.cpp
   nmpc_formation_article.cpp nmpc_formation_ours.cpp nmpc_formation_fine.cpp
   article_reference.cpp result_files.cpp plotting.cpp pid_tuning.cpp sweep.cpp scenario_file.cpp cli.cpp
-  cli_common.cpp cli_lockstep.cpp firmware_configs.cpp lockstep_faults.cpp lockstep_method.cpp hil_runner.cpp
+  cli_common.cpp cli_lockstep.cpp firmware_configs.cpp lockstep_faults.cpp lockstep_method.cpp lockstep_soak.cpp
+  hil_runner.cpp
   hil_cli.cpp)
 target_include_directories(usv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
@@ -12,6 +13,10 @@ target_compile_definitions(usv_sim PRIVATE USV_SOURCE_PLOT_SCRIPT="${CMAKE_CURRE
 
 add_executable(usv-sim usv_sim_main.cpp)
 target_link_libraries(usv-sim PRIVATE usv_sim usv_warnings)
+# With the tests built, usv-sim counts heap allocations (tests/support/alloc_counter) so that
+# `usv-sim lockstep` can report the loops' allocations after start-up.
+target_link_libraries(usv-sim PRIVATE $<TARGET_NAME_IF_EXISTS:usv_alloc_counter>)
+target_compile_definitions(usv-sim PRIVATE $<$<TARGET_EXISTS:usv_alloc_counter>:USV_COUNT_ALLOCATIONS>)
 
 # The plot script beside the binaries: build/<preset>/share/usv-formation/plot_results.py.
 configure_file(plot_results.py ${CMAKE_BINARY_DIR}/share/usv-formation/plot_results.py COPYONLY)

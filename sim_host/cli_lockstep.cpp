@@ -9,15 +9,18 @@
 #include "cli_lockstep.hpp"
 #include "firmware_configs.hpp"
 #include "lockstep_method.hpp"
+#include "lockstep_soak.hpp"
 #include "result_files.hpp"
 
 namespace usv::sim {
 
 namespace {
 
+std::uint64_t (*g_allocation_count)() = nullptr;
+
 constexpr const char* kLockstepUsage =
     "usage: usv-sim lockstep {--case {1|2|3} | --scenario FILE} [--out DIR] [--fault SPEC]... [--seed S]\n"
-    "                        [--duration S] [--band M] [--quiet]\n"
+    "                        [--random-faults SEED [--fault-every S]] [--duration S] [--band M] [--quiet]\n"
     "\n"
     "  Runs the firmware's loop of all three vessels against the simulated plants through an\n"
     "  in-memory CAN bus on a simulated clock (deterministic). Writes timeseries.csv, metrics.json\n"
@@ -32,6 +35,11 @@ constexpr const char* kLockstepUsage =
     "                   unknown-source:START:DURATION       wild sensor frames from address 126\n"
     "                   nan:START:DURATION[:VESSEL]         position and attitude not available\n"
     "  --seed S       random seed of the bus faults (default 1)\n"
+    "  --random-faults SEED  soak: one random fault (kind, 2-10 s, vessel, 1-10 %) every --fault-every\n"
+    "                 seconds (default 60) from 30 s on; writes faults.csv and exits 1 unless every\n"
+    "                 fault was followed by recovery (all vessels in the band and tracking within 20 s\n"
+    "                 plus its duration after its end), no command was non-finite and no loop cycle\n"
+    "                 after the first allocated\n"
     "  --duration S   run length (default: the case's)\n"
     "  --band M       convergence band in metres (default 0.5)\n"
     "  --quiet        do not print the table\n";
@@ -59,7 +67,8 @@ int command_lockstep(int argc, char** argv) {
   }
   Options opts;
   if (auto err = parse_options(static_cast<int>(rest.size()), rest.data(), 2,
-                               {"--case", "--scenario", "--out", "--seed", "--duration", "--band"},
+                               {"--case", "--scenario", "--out", "--seed", "--duration", "--band", "--random-faults",
+                                "--fault-every"},
                                {"--help", "-h", "--quiet"}, opts)) {
     return usage_error(*err, kLockstepUsage);
   }
@@ -84,6 +93,31 @@ int command_lockstep(int argc, char** argv) {
     }
     options.seed = static_cast<std::uint64_t>(seed);
   }
+  const bool soak = opts.has("--random-faults");
+  SoakSettings soak_settings;
+  if (soak) {
+    long seed = 0;
+    if (auto err = parse_count("--random-faults", opts.values.at("--random-faults"), 2147483647L, seed)) {
+      return usage_error(*err, kLockstepUsage);
+    }
+    soak_settings.seed = static_cast<std::uint64_t>(seed);
+    if (opts.has("--fault-every")) {
+      if (auto err = parse_positive("--fault-every", opts.values.at("--fault-every"), soak_settings.every_s)) {
+        return usage_error(*err, kLockstepUsage);
+      }
+      if (soak_settings.every_s < 2.0 * soak_settings.max_duration_s + soak_settings.recovery_s + 10.0) {
+        return usage_error("--fault-every must be at least 50 s (a fault of up to 10 s, its recovery of 20 s plus "
+                           "its duration, and 10 s of tracking to judge it by)",
+                           kLockstepUsage);
+      }
+    }
+    const std::vector<LockstepFault> schedule = random_fault_schedule(soak_settings, scenario.duration_s);
+    if (schedule.empty()) return usage_error("--random-faults: the run is too short for one fault (>= 70 s)", kLockstepUsage);
+    options.faults.insert(options.faults.end(), schedule.begin(), schedule.end());
+  } else if (opts.has("--fault-every")) {
+    return usage_error("--fault-every needs --random-faults", kLockstepUsage);
+  }
+  options.allocation_count = g_allocation_count;
   const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/lockstep";
   std::string error;
   if (!prepare_output_dir(out_dir, error)) return usage_error(error, kLockstepUsage);
@@ -92,6 +126,35 @@ int command_lockstep(int argc, char** argv) {
   if (write_run(run, out_dir, error) != 0) {
     std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
     return 1;
+  }
+  bool soak_ok = true;
+  if (soak) {
+    const std::vector<FaultOutcome> outcomes =
+        fault_outcomes(run, method.status_history(), options.faults, scenario.band_m, soak_settings.recovery_s);
+    std::string csv = "kind,percent,start_s,duration_s,vessel,recovered,recovered_after_s\n";
+    long recovered = 0;
+    for (const FaultOutcome& o : outcomes) {
+      char line[160];
+      std::snprintf(line, sizeof line, "%s,%.1f,%.1f,%.1f,%d,%d,%.1f\n", to_string(o.fault.kind), o.fault.percent,
+                    o.fault.start_s, o.fault.duration_s, o.fault.vessel, o.recovered ? 1 : 0, o.recovered_after_s);
+      csv += line;
+      recovered += o.recovered ? 1 : 0;
+    }
+    if (!write_file_atomically(out_dir / "faults.csv", csv, error)) {
+      std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
+      return 1;
+    }
+    long non_finite = 0, allocations = 0;
+    for (int i = 0; i < kVesselCount; ++i) {
+      non_finite += method.stats(i).non_finite_commands;
+      allocations += method.stats(i).heap_allocations_after_start;
+    }
+    soak_ok = recovered == static_cast<long>(outcomes.size()) && non_finite == 0 && allocations == 0 && !run.diverged;
+    std::printf("soak: %ld of %zu faults followed by recovery, %ld non-finite commands, heap allocations after "
+                "start-up %s: %s (%s)\n",
+                recovered, outcomes.size(), non_finite,
+                g_allocation_count != nullptr ? std::to_string(allocations).c_str() : "not counted",
+                soak_ok ? "PASS" : "FAIL", (out_dir / "faults.csv").c_str());
   }
   if (!opts.has("--quiet")) {
     std::fputs(metrics_table_text(run).c_str(), stdout);
@@ -104,8 +167,10 @@ int command_lockstep(int argc, char** argv) {
     std::printf("wrote %s, %s and %s\n", (out_dir / "timeseries.csv").c_str(), (out_dir / "metrics.json").c_str(),
                 (out_dir / "status.csv").c_str());
   }
-  return run.diverged ? 1 : 0;
+  return (run.diverged || !soak_ok) ? 1 : 0;
 }
+
+void set_allocation_counter(std::uint64_t (*count)()) { g_allocation_count = count; }
 
 int command_firmware_config(int argc, char** argv) {
   Options opts;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "can/codec.hpp"
 #include "can/pgn.hpp"
@@ -181,8 +182,13 @@ void LockstepMethod::step(double t_s, const std::array<State, kVesselCount>& sta
   publish_sensors(t_s, states);
   // The leader first, so the followers read this cycle's broadcast, as in the offline run.
   for (int i = 0; i < kVesselCount; ++i) {
-    const fw::CycleReport& r = apps_[static_cast<std::size_t>(i)]->step();
     LockstepVesselStats& st = stats_[static_cast<std::size_t>(i)];
+    const std::uint64_t allocations_before = options_.allocation_count != nullptr ? options_.allocation_count() : 0;
+    const fw::CycleReport& r = apps_[static_cast<std::size_t>(i)]->step();
+    // The first cycle is the application's start-up; from the second on the loop must not allocate.
+    if (options_.allocation_count != nullptr && st.cycles > 0) {
+      st.heap_allocations_after_start += static_cast<long>(options_.allocation_count() - allocations_before);
+    }
     out[static_cast<std::size_t>(i)].desired = r.solved ? r.desired : states[static_cast<std::size_t>(i)];
     out[static_cast<std::size_t>(i)].estimate = r.estimate;
     if (r.solved) {
@@ -201,7 +207,7 @@ void LockstepMethod::step(double t_s, const std::array<State, kVesselCount>& sta
 std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kVesselCount>& names) const {
   std::string qp = ", \"qp\": {";
   std::string ls = ", \"lockstep\": {";
-  char buf[512];
+  char buf[2048];
   for (int i = 0; i < kVesselCount; ++i) {
     const LockstepVesselStats& st = stats_[static_cast<std::size_t>(i)];
     const fw::LoopCounters& c = apps_[static_cast<std::size_t>(i)]->counters();
@@ -224,11 +230,13 @@ std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kVe
                   "%s\"%s\": {\"status_frames\": %ld, \"failsafe_entries\": %ld, \"failsafe_cycles\": %ld, "
                   "\"failsafe_reason_cycles\": %s, \"commands_received\": %ld, \"commands_missing\": %ld, "
                   "\"non_finite_commands\": %ld, \"frames_received\": %u, \"frames_ignored\": %u, "
-                  "\"decode_errors\": %u, \"samples_rejected\": %u}",
+                  "\"decode_errors\": %u, \"samples_rejected\": %u, \"leader_discontinuities\": %u, "
+                  "\"heap_allocations_after_start\": %s}",
                   i == 0 ? "" : ", ", names[static_cast<std::size_t>(i)].c_str(), st.cycles, st.failsafe_entries,
                   st.failsafe_cycles, reasons.c_str(), st.commands_received, st.commands_missing,
                   st.non_finite_commands, c.frames_received, c.frames_ignored, c.decode_errors,
-                  apps_[static_cast<std::size_t>(i)]->sensors().rejected());
+                  apps_[static_cast<std::size_t>(i)]->sensors().rejected(), c.leader_discontinuities,
+                  options_.allocation_count != nullptr ? std::to_string(st.heap_allocations_after_start).c_str() : "null");
     ls += buf;
   }
   std::string faults = "[";
@@ -239,9 +247,9 @@ std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kVe
     faults += buf;
   }
   faults += "]";
-  std::snprintf(buf, sizeof buf, ", \"sensor_encode_failures\": %ld, \"faults\": %s}", sensor_encode_failures_,
-                faults.c_str());
-  return qp + "}" + ls + buf;
+  // The fault list grows with the run (a soak has dozens): appended, not formatted into buf.
+  std::snprintf(buf, sizeof buf, ", \"sensor_encode_failures\": %ld, \"faults\": ", sensor_encode_failures_);
+  return qp + "}" + ls + buf + faults + "}";
 }
 
 std::vector<std::pair<std::string, std::string>> LockstepMethod::extra_files() const {

@@ -19,6 +19,9 @@ namespace usv::sim {
 struct LockstepOptions {
   std::vector<LockstepFault> faults;
   std::uint64_t seed = 1;  ///< the network's fault random sequence
+  /// The process's heap allocation count (e.g. the counting allocator of tests/support), read
+  /// around every loop cycle after the first; nullptr: not counted.
+  std::uint64_t (*allocation_count)() = nullptr;
 };
 
 /// One decoded status frame, as the status history records it.
@@ -39,6 +42,7 @@ struct LockstepVesselStats {
   long commands_received = 0;     ///< force commands the plant decoded
   long commands_missing = 0;      ///< cycles without a command: the actuator held the previous one
   long non_finite_commands = 0;   ///< commands with a field absent or not finite (must stay 0)
+  long heap_allocations_after_start = 0;  ///< in the cycles after the first (LockstepOptions::allocation_count)
 };
 
 class LockstepMethod final : public FormationMethod {

@@ -23,7 +23,8 @@ std::optional<Scenario> parse_scenario(const std::string& text, const std::strin
   s.q_diagonal.setOnes();
   std::vector<double> v;
   s.title = f.has("title") ? f.text("title") : name;
-  if (f.numbers("case_id", 1, false, false, v)) s.case_id = static_cast<int>(v[0]);
+  long case_id = 0;  // docs/scenarios.md: 1-3, 0 = none (a cast of any double to int was undefined)
+  if (f.integer_in("case_id", false, 0, 3, case_id)) s.case_id = static_cast<int>(case_id);
   if (!f.failed()) cfg::read_leader_path(f, s.leader_path);
   for (int j = 0; j < kFollowerCount && !f.failed(); ++j) {
     if (f.numbers("offset" + std::to_string(j + 1) + "_m", 2, true, false, v)) {

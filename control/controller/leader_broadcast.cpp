@@ -65,6 +65,17 @@ bool broadcast_valid(const LeaderBroadcast& b) {
   return true;
 }
 
+bool broadcasts_consistent(const LeaderBroadcast& earlier, const LeaderBroadcast& later, double period_s,
+                           double elapsed_s, const BroadcastContinuity& tolerance) {
+  if (!(std::fabs(later.time_s - (earlier.time_s + elapsed_s)) <= tolerance.time_tolerance_s)) return false;
+  const double horizon_s = (earlier.count - 1) * earlier.stride_steps * period_s;
+  if (!(later.time_s - earlier.time_s <= horizon_s)) return true;  // beyond what earlier predicted
+  const LeaderPose predicted = pose_at(earlier, period_s, later.time_s);
+  const double dx = later.points[0].x_m - predicted.motion.pos_m.x();
+  const double dy = later.points[0].y_m - predicted.motion.pos_m.y();
+  return std::hypot(dx, dy) <= tolerance.position_tolerance_m;
+}
+
 LeaderPose pose_at(const LeaderBroadcast& b, double period_s, double t_s) {
   const double span_s = b.stride_steps * period_s;
   const double rel_s = t_s - b.time_s;

@@ -39,4 +39,18 @@ LeaderPose pose_at(const LeaderBroadcast& broadcast, double period_s, double t_s
 /// True when the broadcast is usable: 2..kBroadcastMaxPoints points, stride >= 1, all finite.
 bool broadcast_valid(const LeaderBroadcast& broadcast);
 
+/// How far a broadcast may depart from what the previous one predicted (broadcasts_consistent).
+struct BroadcastContinuity {
+  double time_tolerance_s = 0.5;      ///< |time - (previous time + elapsed)|
+  double position_tolerance_m = 3.0;  ///< |point 0 - previous broadcast at that time|
+};
+
+/// True when `later`, received elapsed_s after `earlier`, continues it: its time advanced by the
+/// elapsed time, and its first point lies where `earlier` put the leader at that time (checked
+/// while that time is inside earlier's horizon). A follower that took one corrupted broadcast
+/// would otherwise start a transition to a slot tens of metres off and follow it for a minute
+/// (the soak, docs/firmware.md).
+bool broadcasts_consistent(const LeaderBroadcast& earlier, const LeaderBroadcast& later, double period_s,
+                           double elapsed_s, const BroadcastContinuity& tolerance = {});
+
 }  // namespace usv::ctl

@@ -28,8 +28,10 @@ class TransitionReference {
   void start(double t_s, const Eigen::Vector2d& vessel_pos_m, const PathKinematics& desired,
              const Eigen::Vector2d& nominal_vel_mps);
 
-  /// True while t_s is before the end of the profile.
-  bool active(double t_s) const { return started_ && t_s < t_on_s_ + duration_s_; }
+  /// True while t_s is within the profile. A time before the switch-on (a mission clock that
+  /// went back, e.g. after a follower read a corrupted broadcast time) is outside it too, so one
+  /// bad time cannot hold a vessel on a profile that is not defined there.
+  bool active(double t_s) const { return started_ && t_s >= t_on_s_ && t_s < t_on_s_ + duration_s_; }
 
   /// The reference at t_s for the true desired kinematics there (the true one once finished).
   PathKinematics apply(double t_s, const PathKinematics& desired) const;

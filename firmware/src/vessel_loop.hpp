@@ -48,6 +48,7 @@ struct LoopCounters {
   std::uint32_t non_finite_commands = 0; ///< never sent: replaced by zero
   std::uint32_t allocation_saturations = 0;
   std::uint32_t failsafe_entries = 0;
+  std::uint32_t leader_discontinuities = 0;  ///< broadcasts held back: they did not continue the last one
 };
 
 template <int Np>
@@ -235,13 +236,32 @@ class VesselLoop {
       }
       broadcast_seen_ = true;
       broadcast_bad_ = !ctl::broadcast_valid(b);
-      if (!broadcast_bad_) {
-        broadcast_ = b;
-        broadcast_rx_ns_ = rx_ns;
-      }
+      if (!broadcast_bad_) accept_broadcast(b, rx_ns);
       return;
     }
     ++counters_.frames_ignored;
+  }
+
+  /// Takes a broadcast that continues the current one (ctl::broadcasts_consistent). One that
+  /// does not is held as a candidate and counted; the next broadcast that continues the
+  /// candidate is taken (the leader really jumped, or the current one was the bad one).
+  void accept_broadcast(const ctl::LeaderBroadcast& b, std::int64_t rx_ns) {
+    const double h = config_.control.period_s;
+    const auto elapsed_s = [rx_ns](std::int64_t since_ns) { return 1e-9 * static_cast<double>(rx_ns - since_ns); };
+    const bool continues = !broadcast_taken_ || ctl::broadcasts_consistent(broadcast_, b, h, elapsed_s(broadcast_rx_ns_));
+    const bool continues_candidate =
+        candidate_held_ && ctl::broadcasts_consistent(candidate_, b, h, elapsed_s(candidate_rx_ns_));
+    if (continues || continues_candidate) {
+      broadcast_ = b;
+      broadcast_rx_ns_ = rx_ns;
+      broadcast_taken_ = true;
+      candidate_held_ = false;
+      return;
+    }
+    ++counters_.leader_discontinuities;
+    candidate_ = b;
+    candidate_rx_ns_ = rx_ns;
+    candidate_held_ = true;
   }
 
   void send(const hal::CanFrame& frame) {
@@ -337,7 +357,11 @@ class VesselLoop {
   ctl::LeaderBroadcast broadcast_{};
   bool broadcast_seen_ = false;
   bool broadcast_bad_ = false;
+  bool broadcast_taken_ = false;   ///< broadcast_ holds a broadcast
   std::int64_t broadcast_rx_ns_ = 0;
+  ctl::LeaderBroadcast candidate_{};  ///< a broadcast that did not continue broadcast_
+  bool candidate_held_ = false;
+  std::int64_t candidate_rx_ns_ = 0;
   bool started_ = false;
   std::int64_t epoch_ns_ = 0;
   std::int64_t last_tracking_ns_ = 0;

@@ -50,6 +50,8 @@ class Tokens {
     return true;
   }
   int line() const { return token_line_; }
+  // Characters not yet read: an upper bound on the numbers still to come.
+  std::size_t remaining() const { return text_.size() - pos_; }
 
  private:
   void skip() {
@@ -190,6 +192,16 @@ bool read_qp_text(std::istream& in, std::vector<QpRecord>& out, std::string& err
       error = where(t) + "expected the row count m >= 0 after 'qp " + std::to_string(n) + "'";
       return false;
     }
+    // Every number takes at least one character: refuse sizes the rest of the text cannot hold
+    // before allocating them ("qp 100000 100000" would ask for 80 GB).
+    const auto nn = static_cast<std::uint64_t>(n);
+    const auto mm = static_cast<std::uint64_t>(m);
+    const std::uint64_t numbers = nn * nn + 3U * nn + mm * nn + 2U * mm;
+    if (numbers > t.remaining()) {
+      error = where(t) + "unexpected end of file: 'qp " + std::to_string(n) + " " + std::to_string(m) + "' needs " +
+              std::to_string(numbers) + " numbers, more than the rest of the file can hold";
+      return false;
+    }
     r.resize(n, m);
     if (!expect_word(t, "H", error) || !read_matrix(t, "H", r.H, error)) return false;
     if (!read_section(t, "g", r.g, error) || !read_section(t, "lb", r.lb, error) ||
@@ -279,6 +291,24 @@ bool read_qpseq(const std::string& path, QpSeqHeader& header, std::vector<QpReco
   const std::size_t per = static_cast<std::size_t>(n) * static_cast<std::size_t>(n) + static_cast<std::size_t>(n) +
                           static_cast<std::size_t>(rows) * static_cast<std::size_t>(n) +
                           2U * static_cast<std::size_t>(m) + static_cast<std::size_t>(n) + 3U;
+  // Check the records against the file size before allocating them: a 100-byte file can declare
+  // sizes worth gigabytes. (A stream that cannot seek, a pipe, is read on as before.)
+  std::streamoff file_size = -1;
+  const std::streampos body_start = in.tellg();
+  if (body_start != std::streampos(-1) && in.seekg(0, std::ios::end)) {
+    file_size = static_cast<std::streamoff>(in.tellg());
+    in.seekg(body_start);
+  }
+  in.clear();
+  if (file_size >= static_cast<std::streamoff>(sizeof(head)) && header.count > 0) {
+    const std::uint64_t body = static_cast<std::uint64_t>(file_size) - sizeof(head);
+    const std::uint64_t whole = body / (per * sizeof(double));
+    if (whole < static_cast<std::uint64_t>(header.count)) {
+      error = "'" + path + "' is truncated: record " + std::to_string(whole) + " of " + std::to_string(header.count) +
+              " incomplete";
+      return false;
+    }
+  }
   std::vector<double> buf(per);
   out.clear();
   out.reserve(static_cast<std::size_t>(header.count));

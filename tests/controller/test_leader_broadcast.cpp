@@ -88,5 +88,39 @@ TEST(LeaderBroadcast, ValidityRejectsBadCountsStridesAndNonFiniteValues) {
   EXPECT_EQ(broadcast_stride(10), 1);
 }
 
+// Broadcasts of a leader moving along x at 1.5 m/s, every 0.1 s, 11 points 0.2 s apart.
+LeaderBroadcast straight_run(double t0) {
+  const Poly5 x{{0.0, 1.5, 0.0, 0.0, 0.0, 0.0}};
+  const Poly5 y{{2.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+  const Poly5 hd{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+  LeaderBroadcast b;
+  b.time_s = t0;
+  b.stride_steps = 2;
+  b.count = kBroadcastMaxPoints;
+  for (int i = 0; i < b.count; ++i) b.points[static_cast<std::size_t>(i)] = sample(x, y, hd, t0 + 0.2 * i);
+  return b;
+}
+
+TEST(LeaderBroadcast, ContinuityAcceptsTheNextBroadcastAndRejectsJumps) {
+  const double h = 0.1;
+  const LeaderBroadcast first = straight_run(40.0);
+  EXPECT_TRUE(broadcasts_consistent(first, straight_run(40.1), h, 0.1));
+  EXPECT_TRUE(broadcasts_consistent(first, straight_run(40.1), h, 0.13));  // receive jitter
+  // A corrupted time: 40.1 read as 72.868 (bit 15 of the milliseconds flipped), or back in time.
+  EXPECT_FALSE(broadcasts_consistent(first, straight_run(72.868), h, 0.1));
+  EXPECT_FALSE(broadcasts_consistent(first, straight_run(7.332), h, 0.1));
+  // A corrupted position: point 0 moved by 8 m.
+  LeaderBroadcast moved = straight_run(40.1);
+  moved.points[0].x_m += 8.0;
+  EXPECT_FALSE(broadcasts_consistent(first, moved, h, 0.1));
+  moved.points[0].x_m -= 6.0;  // 2 m: within the tolerance
+  EXPECT_TRUE(broadcasts_consistent(first, moved, h, 0.1));
+  // After an outage longer than the horizon (2 s) only the time is checked.
+  LeaderBroadcast after_outage = straight_run(45.0);
+  after_outage.points[0].y_m += 8.0;
+  EXPECT_TRUE(broadcasts_consistent(first, after_outage, h, 5.0));
+  EXPECT_FALSE(broadcasts_consistent(first, after_outage, h, 3.0));
+}
+
 }  // namespace
 }  // namespace usv::ctl
