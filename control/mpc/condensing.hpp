@@ -47,22 +47,27 @@ void condensed_cost(const std::array<InputJacobian, Np + 1>& s, const State& q_d
     for (int j = Nc - 1; j >= d; --j) {
       while (m < Np - 1 - j) {
         ++m;
-        acc.noalias() += s[at(m + d)].transpose() * qs[at(m)];
+        acc += s[at(m + d)].transpose().lazyProduct(qs[at(m)]);
       }
       h.template block<kInputDim, kInputDim>(kInputDim * (j - d), kInputDim * j) = acc;
     }
   }
-  // Terminal part: the sensitivity of xi(Np) to dtau_j is [S_{Np-j}; I].
-  std::array<Eigen::Matrix<double, kXiDim, kInputDim>, Nc> p_sens;
+  // Terminal part: the sensitivity of xi(Np) to dtau_j is [S_{Np-j}; I]; P [S; I] is kept as
+  // its 8 x 3 and 3 x 3 parts, plain fixed-size matrices (a product with a block of an 11 x 3
+  // went to Eigen's general GEMM kernel: 12 % of a formation step).
+  std::array<InputJacobian, Nc> p_sens_top;
+  std::array<InputBlock, Nc> p_sens_bottom;
   for (int j = 0; j < Nc; ++j) {
-    p_sens[at(j)].noalias() = p.template leftCols<kStateDim>() * s[at(Np - j)];
-    p_sens[at(j)] += p.template rightCols<kInputDim>();
+    const Eigen::Matrix<double, kXiDim, kInputDim> ps =
+        p.template leftCols<kStateDim>().lazyProduct(s[at(Np - j)]) + p.template rightCols<kInputDim>();
+    p_sens_top[at(j)] = ps.template topRows<kStateDim>();
+    p_sens_bottom[at(j)] = ps.template bottomRows<kInputDim>();
   }
   for (int i = 0; i < Nc; ++i) {
+    const Eigen::Matrix<double, kInputDim, kStateDim> st = s[at(Np - i)].transpose();
     for (int j = i; j < Nc; ++j) {
       auto block = h.template block<kInputDim, kInputDim>(kInputDim * i, kInputDim * j);
-      block.noalias() += s[at(Np - i)].transpose() * p_sens[at(j)].template topRows<kStateDim>();
-      block += p_sens[at(j)].template bottomRows<kInputDim>();
+      block += st.lazyProduct(p_sens_top[at(j)]) + p_sens_bottom[at(j)];
     }
     for (int k = 0; k < kInputDim; ++k) h(kInputDim * i + k, kInputDim * i + k) += r_diagonal[k];
   }
@@ -81,8 +86,8 @@ void condensed_cost(const std::array<InputJacobian, Np + 1>& s, const State& q_d
   xi_free << free_error[at(Np)], tau_error;
   const Eigen::Matrix<double, kXiDim, 1> p_xi = p * xi_free;
   for (int i = 0; i < Nc; ++i) {
-    Input gi = s[at(Np - i)].transpose() * p_xi.template head<kStateDim>() + p_xi.template tail<kInputDim>();
-    for (int t = i + 1; t < Np; ++t) gi.noalias() += s[at(t - i)].transpose() * qe[at(t)];
+    Input gi = s[at(Np - i)].transpose().lazyProduct(p_xi.template head<kStateDim>()) + p_xi.template tail<kInputDim>();
+    for (int t = i + 1; t < Np; ++t) gi += s[at(t - i)].transpose().lazyProduct(qe[at(t)]);
     g.template segment<kInputDim>(kInputDim * i) = 2.0 * gi;
   }
 }

@@ -63,6 +63,8 @@ class QihMpc {
   QihMpc(const VesselParams& params, const MpcSettings& settings)
       : params_(params), settings_(settings), input_jacobian_(vessel_input_jacobian(params)) {
     working_set_.clear();
+    // The rows tau(k-1) + sum dtau: the same at every step (only their bounds move).
+    for (int i = 0; i < Nc; ++i) problem_.A.template middleRows<kInputDim>(kInputDim * i) = selector(i);
   }
 
   /// Forgets the previous solution (no warm start, no reused terminal ingredients at the next step).
@@ -235,7 +237,6 @@ class QihMpc {
     for (int i = 0; i < Nc; ++i) {
       problem_.lb.template segment<kInputDim>(kInputDim * i) = -lim.dtau_max;
       problem_.ub.template segment<kInputDim>(kInputDim * i) = lim.dtau_max;
-      problem_.A.template middleRows<kInputDim>(kInputDim * i) = selector(i);
       // A previous input outside the box (never produced here) would make the rows infeasible.
       const Input base = tau_prev.cwiseMax(lim.tau_min).cwiseMin(lim.tau_max);
       problem_.lbA.template segment<kInputDim>(kInputDim * i) = lim.tau_min - base;

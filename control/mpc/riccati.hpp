@@ -27,12 +27,17 @@ MatrixEquationStatus solve_dare(const Eigen::Matrix<double, Nx, Nx>& a, const Ei
   MatX hk = q;
   MatrixEquationStatus status = MatrixEquationStatus::kNotConverged;
   for (int it = 0; it < max_iterations; ++it) {
-    const Eigen::PartialPivLU<MatX> w(MatX::Identity() + gk * hk);
+    const Eigen::PartialPivLU<MatX> w(MatX::Identity() + gk.lazyProduct(hk));
     const MatX w_a = w.solve(ak);                 // (I + G H)^-1 A
     const MatX w_g = w.solve(gk);                 // (I + G H)^-1 G
-    const MatX h_next = hk + ak.transpose() * hk * w_a;
-    gk = gk + ak * w_g * ak.transpose();
-    ak = ak * w_a;
+    // Coefficient-based products (lazyProduct): for these small fixed sizes Eigen's general
+    // GEMM kernel costs more in packing than it saves (docs/benchmarks.md).
+    const MatX at_h = ak.transpose().lazyProduct(hk);
+    const MatX h_next = hk + at_h.lazyProduct(w_a);
+    const MatX a_wg = ak.lazyProduct(w_g);
+    gk = gk + a_wg.lazyProduct(ak.transpose());
+    const MatX a_next = ak.lazyProduct(w_a);
+    ak = a_next;
     const double change = (h_next - hk).norm();
     hk = 0.5 * (h_next + h_next.transpose());
     if (!hk.allFinite()) {
@@ -62,9 +67,11 @@ MatrixEquationStatus solve_discrete_lyapunov(const Eigen::Matrix<double, Nx, Nx>
   MatX ak = a;
   p = q;
   for (int it = 0; it < max_iterations; ++it) {
-    const MatX term = ak.transpose() * p * ak;
+    const MatX at_p = ak.transpose().lazyProduct(p);
+    const MatX term = at_p.lazyProduct(ak);
     p += term;
-    ak = ak * ak;
+    const MatX a_sq = ak.lazyProduct(ak);
+    ak = a_sq;
     if (!p.allFinite()) {
       return MatrixEquationStatus::kNotFinite;
     }

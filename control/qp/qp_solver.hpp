@@ -165,8 +165,7 @@ class QpSolver {
     cycle_detected_ = false;
     k_ = 0;
     pos_.fill(-1);
-    if (!validate(qp)) return fail(QpStatus::invalid);
-    update_structure(qp);
+    if (!validate(qp) || !update_structure(qp)) return fail(QpStatus::invalid);
     if (warm && warm_.size() == 0) {
       if (!cholesky(qp, settings)) return fail(QpStatus::not_convex);
       if (unconstrained_feasible(qp, settings)) {
@@ -197,9 +196,6 @@ class QpSolver {
   /// Finite H, g, A; no NaN bound; lower <= upper; no bound at the wrong infinity.
   bool validate(const Problem& qp) {
     if (!detail::all_finite(qp.H.data(), N * N) || !detail::all_finite(qp.g.data(), N)) return false;
-    if constexpr (M > 0) {
-      if (!detail::all_finite(qp.A.data(), M * N)) return false;
-    }
     for (int i = 0; i < N; ++i) {
       const double lo = qp.lb(i);
       const double hi = qp.ub(i);
@@ -275,14 +271,14 @@ class QpSolver {
   void finish_unconstrained(const Problem& qp) {
     for (int i = 0; i < N; ++i) x_(i) = x_unc_[at(i)];
     const double scale = 1.0 + qp.g.template lpNorm<Eigen::Infinity>();
+    hx_.noalias() = qp.H * x_;
     for (int pass = 0; pass < kRefinements; ++pass) {
-      hx_.noalias() = qp.H * x_;
       resid_.template head<N>() = hx_ + qp.g;
       if (!(resid_.template head<N>().template lpNorm<Eigen::Infinity>() > kRefineThreshold * scale)) break;
       cholesky_solve(resid_.data());
       x_ -= resid_.template head<N>();
+      hx_.noalias() = qp.H * x_;
     }
-    hx_.noalias() = qp.H * x_;
     k_ = 0;
     lambda_bounds_.setZero();
     lambda_rows_.setZero();
@@ -374,10 +370,13 @@ class QpSolver {
   }
 
   /// Detects cumulative-sum rows (row r = row parent + e_unit with 0/1 entries, or a single
-  /// unit entry) when A differs from the cached copy. O(M N) when A is unchanged.
-  void update_structure(const Problem& qp) {
+  /// unit entry) when A differs from the cached copy. O(M N) when A is unchanged. False when A
+  /// has a non-finite entry (checked only when A changed: the cached copy was checked).
+  bool update_structure(const Problem& qp) {
     if constexpr (M > 0) {
-      if (structure_valid_ && std::memcmp(a_cache_.data(), qp.A.data(), sizeof(double) * kM * kN) == 0) return;
+      if (structure_valid_ && std::memcmp(a_cache_.data(), qp.A.data(), sizeof(double) * kM * kN) == 0) return true;
+      structure_valid_ = false;
+      if (!detail::all_finite(qp.A.data(), M * N)) return false;
       a_cache_ = qp.A;
       for (int r = 0; r < M; ++r) {
         for (int j = 0; j < N; ++j) a_rows_[at(r) * kN + at(j)] = qp.A(r, j);
@@ -428,6 +427,7 @@ class QpSolver {
       }
       structure_valid_ = true;
     }
+    return true;
   }
 
   /// Fills the first N columns of G = Abar H^-1 Abar' for the rows: G(N + r, 0:N) = a_r' H^-1
@@ -761,15 +761,15 @@ class QpSolver {
     xp_.noalias() = sweep_ * rhs_;
     x_ = xp_.template head<N>();
     const double scale = 1.0 + rhs_.template lpNorm<Eigen::Infinity>();
+    hx_.noalias() = qp.H * x_;
     for (int pass = 0; pass < kRefinements; ++pass) {
-      hx_.noalias() = qp.H * x_;
       resid_.setZero();
       resid_.template head<N>() = hx_ + rhs_.template head<N>();
       if (!(resid_.template lpNorm<Eigen::Infinity>() > kRefineThreshold * scale)) return;
       xp_.noalias() = sweep_ * resid_;
       x_ += xp_.template head<N>();
+      hx_.noalias() = qp.H * x_;
     }
-    hx_.noalias() = qp.H * x_;
   }
 
   /// Oriented residual of working-set entry q at x_: s_q (abar_i' x - bound), O(1) or O(N).
