@@ -17,6 +17,12 @@ option(USV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 
 include(cmake/Warnings.cmake)
 
+option(USV_SANITIZE_THREAD "Build with ThreadSanitizer (the tsan preset)" OFF)
+if(USV_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
 if(USV_SANITIZE)
   # vptr: the vessel-side libraries are built without RTTI, which UBSan's vptr check needs.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer

@@ -3,6 +3,7 @@
 #   ./run.sh demo   install what is missing, build, run the article's three cases: tables and plots
 #   ./run.sh test   install what is missing, build, run the test suite (release with the HIL VM, asan; CI)
 #   ./run.sh test-cross  aarch64 and armhf cross builds, their tests under qemu user emulation
+#   ./run.sh tsan   ThreadSanitizer build and run of the threaded parts (the sweep)
 #   ./run.sh test-hil    only the hardware-in-the-loop tests on SocketCAN in a qemu VM (docs/hil.md)
 #   ./run.sh build PRESET   configure and build one preset (debug, release, asan, aarch64, armhf)
 #   ./run.sh build-aarch64  cross-build a stripped usv-fw for 64-bit ARM: build/aarch64/bin/usv-fw
@@ -97,6 +98,12 @@ case "$cmd" in
     ctest --preset aarch64-quick -j"$JOBS"
     build_preset armhf
     ctest --preset armhf -j"$JOBS"
+    ;;
+  tsan)
+    # ThreadSanitizer on the threaded parts (the sweep's workers): docs/quality.md.
+    ensure_packages "${BUILD_PACKAGES[@]}"
+    build_preset tsan
+    ctest --preset tsan
     ;;
   test-hil)
     # HIL in a VM alone (docs/hil.md, tests/hil); part of `./run.sh test`.

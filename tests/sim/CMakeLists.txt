@@ -13,3 +13,7 @@ add_dependencies(test_cli usv-sim usv-qp)
 add_test(NAME control_has_no_os_or_hal_includes
          COMMAND ${CMAKE_COMMAND} -DCONTROL_DIR=${PROJECT_SOURCE_DIR}/control
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_control_includes.cmake)
+
+# The sweep's worker threads; also the whole of the tsan preset (ThreadSanitizer).
+usv_add_gtest(test_sweep_threads test_sweep_threads.cpp)
+target_link_libraries(test_sweep_threads PRIVATE usv_sim)
