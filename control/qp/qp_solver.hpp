@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 
 namespace usv::qp {
 
@@ -516,6 +517,13 @@ class QpSolver {
     return pivot;
   }
 
+  /// A candidate pivot is usable (the constraint independent of W) above pivot_tol * its Gram
+  /// diagonal and when 1 / pivot is finite: a row of tiny norm (1e-155) has a subnormal Gram
+  /// diagonal whose reciprocal overflows, which made x NaN under an `optimal` status.
+  static bool independent(double pivot, double gpp, const QpSettings& settings) {
+    return pivot > settings.pivot_tol * gpp && pivot >= std::numeric_limits<double>::min();
+  }
+
   /// Appends the candidate row written by ldl_candidate as working-set entry k_.
   void ldl_commit(int p, double sign, double pivot, bool free_multiplier, double lambda) {
     w_idx_[at(k_)] = p;
@@ -602,7 +610,7 @@ class QpSolver {
         continue;
       }
       const double pivot = ldl_candidate(i, sign);
-      if (pivot > settings.pivot_tol * gram(i, i)) ldl_commit(i, sign, pivot, equal, 0.0);
+      if (independent(pivot, gram(i, i), settings)) ldl_commit(i, sign, pivot, equal, 0.0);
     }
   }
 
@@ -699,7 +707,7 @@ class QpSolver {
     // Bound: each round removes one entry of W (k_ <= N), so N + 1 rounds suffice.
     for (int round = 0; round <= kMaxActive + 1; ++round) {
       const double pivot = ldl_candidate(p, sign);
-      if (k_ < kMaxActive && pivot > settings.pivot_tol * gpp) {
+      if (k_ < kMaxActive && independent(pivot, gpp, settings)) {
         ldl_commit(p, sign, pivot, equal, lambda_p);
         ++iterations_;
         return true;

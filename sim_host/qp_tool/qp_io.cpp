@@ -309,7 +309,7 @@ bool read_qpseq(const std::string& path, QpSeqHeader& header, std::vector<QpReco
       return false;
     }
   }
-  std::vector<double> buf(per);
+  std::vector<double> buf(header.count > 0 ? per : 0);  // no record, no buffer
   out.clear();
   out.reserve(static_cast<std::size_t>(header.count));
   for (int t = 0; t < header.count; ++t) {

@@ -116,7 +116,11 @@ CodecStatus FastPacketReassembler::push(const hal::CanFrame& frame, std::int64_t
   }
   if (slot != nullptr) {
     // The same frame 0 again right after itself is a duplicate; otherwise a fresh message restarts.
-    bool same = slot->next_index == 1 && slot->length == length;
+    // "The same" includes its length: a longer frame 0 after a short one with equal leading bytes
+    // is a new frame (taking it for a duplicate would shift every later byte of the message).
+    const std::size_t in_frame = static_cast<std::size_t>(frame.length) - 2u;
+    const std::size_t carried = in_frame < std::size_t{length} ? in_frame : std::size_t{length};
+    bool same = slot->next_index == 1 && slot->length == length && slot->received == carried;
     for (std::size_t at = 2; same && at < frame.length && at - 2 < slot->received; ++at) {
       same = slot->data[at - 2] == frame.data[at];
     }
