@@ -3,6 +3,7 @@
 #   ./run.sh demo   install what is missing, build, run the article's three cases: tables and plots
 #   ./run.sh test   install what is missing, build, run the test suite (release with the HIL VM, asan; CI)
 #   ./run.sh test-cross  aarch64 and armhf cross builds, their tests under qemu user emulation
+#   ./run.sh fuzz TARGET SECONDS  libFuzzer run of one target (or all) from its corpus (docs/quality.md)
 #   ./run.sh tsan   ThreadSanitizer build and run of the threaded parts (the sweep)
 #   ./run.sh test-hil    only the hardware-in-the-loop tests on SocketCAN in a qemu VM (docs/hil.md)
 #   ./run.sh build PRESET   configure and build one preset (debug, release, asan, aarch64, armhf)
@@ -98,6 +99,13 @@ case "$cmd" in
     ctest --preset aarch64-quick -j"$JOBS"
     build_preset armhf
     ctest --preset armhf -j"$JOBS"
+    ;;
+  fuzz)
+    # libFuzzer (clang) on the parsers, decoders and the QP solver: ./run.sh fuzz TARGET SECONDS
+    # (TARGET `all` for every target in turn); docs/quality.md.
+    [ $# -eq 3 ] || { echo "run.sh: fuzz needs TARGET SECONDS (tests/fuzz/run_fuzz.sh --help)" >&2; exit 2; }
+    ensure_packages "${BUILD_PACKAGES[@]}" clang libclang-rt-14-dev
+    tests/fuzz/run_fuzz.sh "$2" "$3"
     ;;
   tsan)
     # ThreadSanitizer on the threaded parts (the sweep's workers): docs/quality.md.
