@@ -11,6 +11,7 @@
 #include "model/vessel_model.hpp"
 #include "mpc/condensing.hpp"
 #include "mpc/qih_mpc.hpp"
+#include "mpc_test_reference.hpp"
 
 namespace usv::mpc {
 namespace {
@@ -104,19 +105,7 @@ constexpr int kNp = 7;
 using Mpc = QihMpc<kNp, kNp>;
 
 Mpc::Reference circle_reference(double t0, double speed_scale) {
-  const VesselParams params;
-  const LeaderPath path = LeaderPath::circle(Eigen::Vector2d(0.0, 0.0), 8.0, 0.1 * speed_scale, 0.0);
-  DesiredStateGenerator gen(params);
-  Mpc::Reference ref;
-  const DesiredState& d0 = gen.reset(evaluate_path(path, t0), Disturbance::Zero(), 0.4);
-  ref.chi[0] = d0.chi;
-  ref.tau[0] = d0.tau;
-  for (int s = 1; s <= kNp; ++s) {
-    const DesiredState& d = gen.advance(evaluate_path(path, t0 + 0.1 * s), Disturbance::Zero(), 0.1);
-    ref.chi[s] = d.chi;
-    ref.tau[s] = d.tau;
-  }
-  return ref;
+  return test::reference_along<kNp>(LeaderPath::circle(Eigen::Vector2d(0.0, 0.0), 8.0, 0.1 * speed_scale, 0.0), t0);
 }
 
 MpcSettings settings_with(TerminalReuse reuse) {

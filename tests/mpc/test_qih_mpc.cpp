@@ -7,6 +7,7 @@
 #include "formation/desired_state.hpp"
 #include "formation/leader_path.hpp"
 #include "mpc/qih_mpc.hpp"
+#include "mpc_test_reference.hpp"
 
 namespace usv::mpc {
 namespace {
@@ -23,19 +24,7 @@ MpcSettings case1_settings(Linearization lin) {
 }
 
 Mpc::Reference line_reference(double t0) {
-  const VesselParams params;
-  const LeaderPath path = LeaderPath::line(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32));
-  DesiredStateGenerator gen(params);
-  Mpc::Reference ref;
-  const DesiredState& d0 = gen.reset(evaluate_path(path, t0), Disturbance::Zero(), 0.4);
-  ref.chi[0] = d0.chi;
-  ref.tau[0] = d0.tau;
-  for (int s = 1; s <= kNp; ++s) {
-    const DesiredState& d = gen.advance(evaluate_path(path, t0 + 0.1 * s), Disturbance::Zero(), 0.1);
-    ref.chi[s] = d.chi;
-    ref.tau[s] = d.tau;
-  }
-  return ref;
+  return test::reference_along<kNp>(LeaderPath::line(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32)), t0);
 }
 
 State perturbed(const State& x, std::mt19937_64& rng) {
