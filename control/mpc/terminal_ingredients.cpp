@@ -6,6 +6,11 @@
 
 namespace usv::mpc {
 
+namespace {
+/// Relative residual below which mu X is taken as Eq. 14's solution (the DARE stops at 1e-13).
+constexpr double kLyapunovResidualTolerance = 1e-9;
+}  // namespace
+
 TerminalIngredients compute_terminal_ingredients(const VesselParams& params, const MpcSettings& settings,
                                                  const State& lin) {
   using XiMatrix = TerminalIngredients::XiMatrix;
@@ -27,8 +32,18 @@ TerminalIngredients compute_terminal_ingredients(const VesselParams& params, con
   out.dare_status = solve_dare<kXiDim, kInputDim>(out.phi, out.m, q_bar, r, riccati, out.gain);
   const XiMatrix closed = out.phi + out.m * out.gain;
   const XiMatrix q_mu = settings.mu * (q_bar + out.gain.transpose() * r * out.gain);
-  out.lyapunov_status = solve_discrete_lyapunov<kXiDim>(closed, q_mu, out.weight);
-  if (out.lyapunov_status != MatrixEquationStatus::kConverged) out.weight = riccati;
+  // With K from X, the Riccati equation rearranged is Phi_K' X Phi_K - X + Q_bar + K'RK = 0, so
+  // Eq. 14's P is mu X. Its residual is checked; the doubling runs only when the check fails.
+  out.weight = settings.mu * riccati;
+  const XiMatrix residual = closed.transpose().lazyProduct(out.weight).lazyProduct(closed) - out.weight + q_mu;
+  const bool identity_holds = out.dare_status == MatrixEquationStatus::kConverged && residual.allFinite() &&
+                              residual.norm() <= kLyapunovResidualTolerance * out.weight.norm();
+  if (identity_holds) {
+    out.lyapunov_status = MatrixEquationStatus::kConverged;
+  } else {
+    out.lyapunov_status = solve_discrete_lyapunov<kXiDim>(closed, q_mu, out.weight);
+    if (out.lyapunov_status != MatrixEquationStatus::kConverged) out.weight = riccati;
+  }
   const Eigen::LLT<XiMatrix> llt(out.weight);
   out.weight_positive = llt.info() == Eigen::Success;
   const XiMatrix p_inv = llt.solve(XiMatrix::Identity());

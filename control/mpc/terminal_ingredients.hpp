@@ -26,8 +26,9 @@ struct TerminalIngredients {
   MatrixEquationStatus lyapunov_status = MatrixEquationStatus::kNotConverged;
 };
 
-/// The ingredients with the model linearized at `lin` (Euler step of settings.period_s); when the
-/// Lyapunov equation does not converge, P is the DARE solution (the mu = 1 weight).
+/// The ingredients with the model linearized at `lin` (Euler step of settings.period_s). P is mu
+/// times the DARE solution when that solves Eq. 14 to 1e-9 relative (it does, exactly, when the
+/// DARE converged), else Smith's doubling; when that does not converge, the DARE solution.
 TerminalIngredients compute_terminal_ingredients(const VesselParams& params, const MpcSettings& settings,
                                                  const State& lin);
 
