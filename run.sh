@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for users and CI. See README.md.
 #   ./run.sh demo   install what is missing, build, run the article's three cases: tables and plots
-#   ./run.sh test   install what is missing, build, run the test suite (release with the HIL VM, asan; CI)
+#   ./run.sh test   install what is missing, build, run the test suite (release with the HIL VM, asan with the fuzz runs; CI)
 #   ./run.sh test-cross  aarch64 and armhf cross builds, their tests under qemu user emulation
 #   ./run.sh fuzz TARGET SECONDS  libFuzzer run of one target (or all) from its corpus (docs/quality.md)
 #   ./run.sh tsan   ThreadSanitizer build and run of the threaded parts (the sweep)
@@ -14,6 +14,8 @@ cd "$(dirname "$0")"
 
 BUILD_PACKAGES=(cmake make g++ libeigen3-dev libgtest-dev libbenchmark-dev)
 DEMO_PACKAGES=(python3-matplotlib)
+# The asan preset and the fuzz targets are built by Clang (libFuzzer, and half GCC's compile time).
+SANITIZER_PACKAGES=(clang libclang-rt-14-dev)
 CROSS_PACKAGES=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user googletest)
 HIL_PACKAGES=(qemu-system-x86 busybox-static cpio can-utils iproute2 xz-utils)
 JOBS="$(nproc 2>/dev/null || echo 2)"
@@ -78,9 +80,10 @@ case "$cmd" in
     cat results/tables.md
     ;;
   test)
-    # The suite CI runs: release (with the HIL virtual machine, label hil: docs/hil.md) and asan.
-    # The cross suites are `./run.sh test-cross`.
-    ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}"
+    # The suite CI runs: release (with the HIL virtual machine, label hil: docs/hil.md) and asan
+    # (with 10 s of each fuzz target, label fuzz: docs/quality.md). The cross suites are
+    # `./run.sh test-cross`.
+    ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}"
     ensure_hil_packages
     build_preset release
     ctest --preset release -j"$JOBS" -LE hil
@@ -104,7 +107,7 @@ case "$cmd" in
     # libFuzzer (clang) on the parsers, decoders and the QP solver: ./run.sh fuzz TARGET SECONDS
     # (TARGET `all` for every target in turn); docs/quality.md.
     [ $# -eq 3 ] || { echo "run.sh: fuzz needs TARGET SECONDS (tests/fuzz/run_fuzz.sh --help)" >&2; exit 2; }
-    ensure_packages "${BUILD_PACKAGES[@]}" clang libclang-rt-14-dev
+    ensure_packages "${BUILD_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}"
     tests/fuzz/run_fuzz.sh "$2" "$3"
     ;;
   tsan)
@@ -124,7 +127,10 @@ case "$cmd" in
   build)
     [ $# -ge 2 ] || { echo "run.sh: build needs a preset (debug, release, asan, aarch64, armhf)" >&2; usage >&2; exit 2; }
     ensure_packages "${BUILD_PACKAGES[@]}"
-    case "$2" in aarch64|armhf) ensure_packages "${CROSS_PACKAGES[@]}" ;; esac
+    case "$2" in
+      aarch64|armhf) ensure_packages "${CROSS_PACKAGES[@]}" ;;
+      asan|fuzz) ensure_packages "${SANITIZER_PACKAGES[@]}" ;;
+    esac
     build_preset "$2"
     ;;
   build-aarch64)

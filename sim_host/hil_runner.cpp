@@ -55,7 +55,7 @@ class HilLoop {
  public:
   HilLoop(const Scenario& scenario, const HilOptions& options, hal::SocketCanBus& bus, hal::MonotonicClock& clock,
           HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status)
-      : scenario_(scenario), options_(options), bus_(bus), clock_(clock), c_(counters), truth_(truth),
+      : scenario_(scenario), bus_(bus), clock_(clock), c_(counters), truth_(truth),
         status_(status) {
     const double h = scenario.period_s;
     substeps_ = static_cast<int>(std::ceil(h / scenario.max_substep_s - 1e-9));
@@ -245,7 +245,6 @@ class HilLoop {
   }
 
   const Scenario& scenario_;
-  const HilOptions& options_;
   hal::SocketCanBus& bus_;
   hal::MonotonicClock& clock_;
   HilCounters& c_;

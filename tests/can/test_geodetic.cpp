@@ -25,10 +25,11 @@ Enu reference_enu(double lat0_deg, double lon0_deg, double lat_deg, double lon_d
     out[1] = n * std::cos(lat) * std::sin(lon);
     out[2] = n * (1.0L - e2) * std::sin(lat);
   };
-  const long double la0 = lat0_deg * kPi / 180.0L, lo0 = lon0_deg * kPi / 180.0L;
+  const long double la0 = static_cast<long double>(lat0_deg) * kPi / 180.0L;
+  const long double lo0 = static_cast<long double>(lon0_deg) * kPi / 180.0L;
   long double p0[3], p[3];
   ecef(la0, lo0, p0);
-  ecef(lat_deg * kPi / 180.0L, lon_deg * kPi / 180.0L, p);
+  ecef(static_cast<long double>(lat_deg) * kPi / 180.0L, static_cast<long double>(lon_deg) * kPi / 180.0L, p);
   const long double d[3] = {p[0] - p0[0], p[1] - p0[1], p[2] - p0[2]};
   Enu r;
   r.e = -std::sin(lo0) * d[0] + std::cos(lo0) * d[1];
@@ -52,7 +53,7 @@ TEST(CanGeodetic, MatchesExactEnuAndRoundTripsOverTenKilometres) {
       geodetic_to_local(o, lat, lon, n2, e2);
       worst_round = std::fmax(worst_round, std::hypot(n2 - north, e2 - east));
       const Enu ref = reference_enu(o.latitude_deg, o.longitude_deg, lat, lon);
-      worst_enu = std::fmax(worst_enu, static_cast<double>(std::hypot(ref.n - n2, ref.e - e2)));
+      worst_enu = std::fmax(worst_enu, static_cast<double>(std::hypot(ref.n - static_cast<long double>(n2), ref.e - static_cast<long double>(e2))));
       // Plane distance against the straight (chord) distance to the surface point.
       const long double chord = std::sqrt(ref.n * ref.n + ref.e * ref.e + ref.u * ref.u);
       worst_distortion = std::fmax(worst_distortion, static_cast<double>(chord - std::hypot(ref.n, ref.e)));

@@ -65,10 +65,8 @@ usv_fuzz_library(usv_fuzz_qp_io ${PROJECT_SOURCE_DIR}/sim_host/qp_tool/qp_io.cpp
 target_include_directories(usv_fuzz_qp_io PUBLIC ${PROJECT_SOURCE_DIR}/sim_host/qp_tool)
 target_link_libraries(usv_fuzz_qp_io PUBLIC usv_fuzz_control PRIVATE usv_warnings)
 
-# The allocation counter of tests/support. Clang 14 does not define __SANITIZE_ADDRESS__ (GCC's
-# macro, which alloc_counter.cpp tests): without it the counter would interpose malloc over ASan's.
+# The allocation counter of tests/support (under ASan it counts operator new only).
 usv_fuzz_library(usv_fuzz_alloc_counter ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
-target_compile_definitions(usv_fuzz_alloc_counter PRIVATE __SANITIZE_ADDRESS__=1)
 target_include_directories(usv_fuzz_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(usv_fuzz_alloc_counter PRIVATE usv_warnings)
 

@@ -5,7 +5,13 @@
 #include <cstdlib>
 #include <new>
 
-#if defined(__SANITIZE_ADDRESS__)
+// GCC defines __SANITIZE_ADDRESS__ under ASan; Clang 14 only answers __has_feature.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define USV_SANITIZER_OWNS_MALLOC 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(USV_SANITIZER_OWNS_MALLOC)
 #define USV_COUNT_MALLOC 0
 #else
 #define USV_COUNT_MALLOC 1
