@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One entry point for users and CI. See README.md.
 #   ./run.sh demo   install what is missing, build, run the article's three cases: tables and plots
-#   ./run.sh test   install what is missing, build, run the test suite (release with the HIL VM, asan with the fuzz runs; CI)
+#   ./run.sh test   install what is missing, build, run the test suite (release with the HIL VM, asan with
+#                   the fuzz runs, aarch64 unit tests under qemu; CI)
 #   ./run.sh test-cross  aarch64 and armhf cross builds, their tests under qemu user emulation
 #   ./run.sh fuzz TARGET SECONDS  libFuzzer run of one target (or all) from its corpus (docs/quality.md)
 #   ./run.sh tsan   ThreadSanitizer build and run of the threaded parts (the sweep)
@@ -80,10 +81,11 @@ case "$cmd" in
     cat results/tables.md
     ;;
   test)
-    # The suite CI runs: release (with the HIL virtual machine, label hil: docs/hil.md) and asan
-    # (with 10 s of each fuzz target, label fuzz: docs/quality.md). The cross suites are
-    # `./run.sh test-cross`.
-    ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}"
+    # The suite CI runs: release (with the HIL virtual machine, label hil: docs/hil.md), asan
+    # (with 10 s of each fuzz target, label fuzz: docs/quality.md), and the aarch64 unit tests
+    # under qemu with the case 3 comparison against release (docs/cross.md). The whole cross
+    # suites are `./run.sh test-cross`.
+    ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}" "${CROSS_PACKAGES[@]}"
     ensure_hil_packages
     build_preset release
     ctest --preset release -j"$JOBS" -LE hil
@@ -91,6 +93,8 @@ case "$cmd" in
     ctest --preset release -L hil
     build_preset asan
     ctest --preset asan -j"$JOBS" -LE hil
+    build_preset aarch64 aarch64-unit
+    ctest --preset aarch64-unit -j"$JOBS"
     ;;
   test-cross)
     # Cross builds under qemu (docs/cross.md): aarch64 (label cross, compared with release; the

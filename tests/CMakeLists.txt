@@ -10,12 +10,16 @@ if(CMAKE_CROSSCOMPILING)
   endif()
 endif()
 
-# usv_add_gtest(<target> <sources>...): one GoogleTest executable, registered with CTest, its
-# tests labelled with the folder they come from (model, qp, mpc, ...).
+# usv_add_gtest(<target> [LABEL <label>] <sources>...): one GoogleTest executable, registered with
+# CTest, its tests labelled with the folder they come from (model, qp, mpc, ...) or <label>.
 function(usv_add_gtest target)
-  add_executable(${target} ${ARGN})
+  cmake_parse_arguments(arg "" "LABEL" "" ${ARGN})
+  add_executable(${target} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main usv_warnings)
   get_filename_component(part ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  if(arg_LABEL)
+    set(part ${arg_LABEL})
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120
                        PROPERTIES TIMEOUT 600 LABELS ${part})
 endfunction()

@@ -32,6 +32,7 @@ class LeaderController {
   /// Before the first step, and after a failsafe (no warm start, references restart from chi0).
   void reset(const State& chi0) {
     first_ = true;
+    references_shared_ = true;
     transition_ = TransitionReference();
     differentiator_.reset(chi0[kPsi], 0.0);
     mpc_.reset();
@@ -48,18 +49,34 @@ class LeaderController {
     const Eigen::Vector2d pos(chi[kX], chi[kY]);
     const double distance_m = (pos - true_path[0].pos_m).norm();
     std::array<PathKinematics, Np + 1> path = true_path;
+    bool in_transition = false;
     if (ours) {
       if (!transition_.active(t_s) && distance_m > transition_.settings().trigger_distance_m) {
         transition_.start(t_s, pos, true_path[0], true_path[0].vel_mps);
       }
-      if (transition_.active(t_s)) {
+      in_transition = transition_.active(t_s);
+      if (in_transition) {
         for (int s = 0; s <= Np; ++s) path[s] = transition_.apply(t_s + s * h, true_path[s]);
       }
     }
-    build_reference<Np>(generator_, first_, path, d_hat, chi[kPsi], h, ref_);
+    if (in_transition) references_shared_ = false;
     typename Mpc::Reference true_ref;
     std::array<double, Np + 1> true_yaw_accel{};
-    build_reference<Np>(true_generator_, first_, true_path, d_hat, chi[kPsi], h, true_ref, &true_yaw_accel);
+    if (references_shared_) {
+      // Same path, same generator state: one pass gives both references.
+      build_reference<Np>(generator_, first_, path, d_hat, chi[kPsi], h, ref_, &true_yaw_accel);
+      true_ref = ref_;
+      true_generator_ = generator_;
+    } else {
+      build_reference<Np>(generator_, first_, path, d_hat, chi[kPsi], h, ref_);
+      build_reference<Np>(true_generator_, first_, true_path, d_hat, chi[kPsi], h, true_ref, &true_yaw_accel);
+      // After a transition both follow the true path and their sway ODE contracts: once the two
+      // states agree to 1e-10 they are joined again (the MPC's reference moves by that much).
+      if (!in_transition && generator_.agrees_with(true_generator_, kRejoinTolerance)) {
+        generator_ = true_generator_;
+        references_shared_ = true;
+      }
+    }
 
     const mpc::MpcStepReport report = mpc_.step(chi, tau_prev, ref_, d_hat);
 
@@ -133,8 +150,11 @@ class LeaderController {
   const Mpc& mpc() const { return mpc_; }
 
  private:
+  static constexpr double kRejoinTolerance = 1e-10;
+
   FormationControlSettings settings_;
   bool first_ = true;
+  bool references_shared_ = true;  ///< generator_ and true_generator_ are one (no transition apart)
   DesiredStateGenerator generator_;
   DesiredStateGenerator true_generator_;
   Mpc mpc_;

@@ -136,4 +136,16 @@ const DesiredState& DesiredStateGenerator::advance(const PathKinematics& path, c
   return current_;
 }
 
+bool DesiredStateGenerator::agrees_with(const DesiredStateGenerator& other, double rel_tol) const {
+  const auto close = [rel_tol](double a, double b) { return std::fabs(a - b) <= rel_tol * (1.0 + std::fabs(b)); };
+  if (!close(sway_mps_, other.sway_mps_) || !close(current_.sway_rate_mps2, other.current_.sway_rate_mps2)) return false;
+  for (int i = 0; i < kStateDim; ++i) {
+    if (!close(current_.chi[i], other.current_.chi[i])) return false;
+  }
+  for (int i = 0; i < kInputDim; ++i) {
+    if (!close(current_.tau[i], other.current_.tau[i])) return false;
+  }
+  return true;
+}
+
 }  // namespace usv

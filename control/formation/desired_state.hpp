@@ -56,6 +56,10 @@ class DesiredStateGenerator {
 
   const DesiredStateSettings& settings() const { return settings_; }
 
+  /// True when both generators' states (sway, desired state and inputs) agree to
+  /// rel_tol * (1 + |value|) in every component: from here they produce the same references.
+  bool agrees_with(const DesiredStateGenerator& other, double rel_tol) const;
+
  private:
   double clip_sway(double sway_mps, const PathKinematics& path) const;
 

@@ -69,7 +69,10 @@ TEST(Lyapunov, ResidualIsSmallAndMatchesTheDareWhenMuIsOne) {
     const Eigen::Matrix<double, 6, 6> qk = q + k.transpose() * r * k;
     Eigen::Matrix<double, 6, 6> p;
     ASSERT_EQ(solve_discrete_lyapunov<6>(ak, qk, p), MatrixEquationStatus::kConverged);
-    EXPECT_LT((ak.transpose() * p * ak - p + qk).norm() / p.norm(), 1e-9);
+    // Backward error: the residual against the size of the terms that cancel in it (|A_K|^2 |P|
+    // can be far above |P| for a lightly damped closed loop; FMA on aarch64 moves the last bits).
+    const double scale = ak.norm() * ak.norm() * p.norm() + p.norm() + qk.norm();
+    EXPECT_LT((ak.transpose() * p * ak - p + qk).norm() / scale, 1e-12);
     EXPECT_LT((p - x).norm() / x.norm(), 1e-9);  // mu = 1: the Lyapunov weight is the Riccati solution
   }
 }

@@ -3,6 +3,8 @@
 // Smith's doubling, over linearization points and values of mu.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "model/vessel_model.hpp"
 #include "mpc/riccati.hpp"
 #include "mpc/terminal_ingredients.hpp"
@@ -43,19 +45,22 @@ TEST(TerminalWeight, EqualsTheLyapunovSolutionByDoubling) {
   }
 }
 
-TEST(TerminalWeight, FallsBackToTheDareSolutionWhenTheLoopCannotBeStabilized) {
-  // No input authority at all: the DARE cannot converge, so neither does the Lyapunov check,
-  // and the weight is whatever the DARE left, reported as not converged.
-  VesselParams params;
-  params.mass_kg = 1e30;
-  params.inertia_x_kgm2 = 1e30;
-  params.inertia_z_kgm2 = 1e30;
+TEST(TerminalWeight, FallsBackToTheDareSolutionWhenEq14CannotBeSolved) {
+  // A non-finite mu: neither mu X nor the doubling gives a finite P, so P is the DARE solution
+  // (the mu = 1 weight) and the failure is reported.
+  const VesselParams params;
   MpcSettings settings;
+  settings.mu = std::nan("");
   State lin = State::Zero();
   lin[kU] = 1.0;
   const TerminalIngredients ti = compute_terminal_ingredients(params, settings, lin);
-  EXPECT_NE(ti.dare_status, MatrixEquationStatus::kConverged);
-  EXPECT_NE(ti.lyapunov_status, MatrixEquationStatus::kConverged);
+  ASSERT_EQ(ti.dare_status, MatrixEquationStatus::kConverged);
+  EXPECT_EQ(ti.lyapunov_status, MatrixEquationStatus::kNotFinite);
+  settings.mu = 1.0;
+  const TerminalIngredients reference = compute_terminal_ingredients(params, settings, lin);
+  EXPECT_TRUE(ti.weight.allFinite());
+  EXPECT_LT((ti.weight - reference.weight).norm(), 1e-12 * reference.weight.norm());
+  EXPECT_TRUE(ti.weight_positive);
 }
 
 }  // namespace

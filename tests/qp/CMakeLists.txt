@@ -10,7 +10,7 @@ target_link_libraries(usv_qp_alloc_tests PRIVATE usv_control usv_alloc_counter)
 target_compile_definitions(usv_qp_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
 # Reference sequences, file formats and the usv-qp command (black box).
-usv_add_gtest(usv_qp_io_tests test_qp_reference.cpp test_qp_io.cpp test_qp_tool.cpp)
+usv_add_gtest(usv_qp_io_tests LABEL qp_io test_qp_reference.cpp test_qp_io.cpp test_qp_tool.cpp)
 target_link_libraries(usv_qp_io_tests PRIVATE usv_qp_io usv_control)
 target_compile_definitions(usv_qp_io_tests PRIVATE USV_QP_DATA_DIR="${USV_QP_DATA_DIR}"
                                                    USV_QP_TOOL="${USV_TEST_LAUNCHER}$<TARGET_FILE:usv-qp>")
