@@ -1,5 +1,6 @@
 #include "controller/leader_broadcast.hpp"
 
+#include <array>
 #include <cmath>
 
 #include "common/angles.hpp"
@@ -11,9 +12,11 @@ namespace {
 /// Value, first and second derivative at tau of the quintic with the given end values,
 /// derivatives and second derivatives over [0, span].
 struct Quintic {
-  double c[6];
+  std::array<double, 6> c{};
   Quintic(double p0, double v0, double a0, double p1, double v1, double a1, double span) {
-    const double t = span, t2 = t * t, t3 = t2 * t;
+    const double t = span;
+    const double t2 = t * t;
+    const double t3 = t2 * t;
     const double dp = p1 - p0;
     c[0] = p0;
     c[1] = v0;
@@ -81,7 +84,9 @@ LeaderPose pose_at(const LeaderBroadcast& b, double period_s, double t_s) {
   const double rel_s = t_s - b.time_s;
   // Segment index: clamp to the first or last point outside the covered interval.
   int seg = static_cast<int>(std::floor(rel_s / span_s + 1e-9));
-  double x[3], y[3], hd[3];
+  std::array<double, 3> x{};  // value, first and second derivative
+  std::array<double, 3> y{};
+  std::array<double, 3> hd{};
   if (seg < 0 || seg >= b.count - 1) {
     const int i = seg < 0 ? 0 : b.count - 1;
     const BroadcastPoint& p = b.points[i];

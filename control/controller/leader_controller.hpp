@@ -61,7 +61,7 @@ class LeaderController {
     std::array<double, Np + 1> true_yaw_accel{};
     build_reference<Np>(true_generator_, first_, true_path, d_hat, chi[kPsi], h, true_ref, &true_yaw_accel);
 
-    const mpc::MpcStepReport report = mpc_.step(chi, tau_prev, ref_, d_hat);
+    mpc::MpcStepReport report = mpc_.step(chi, tau_prev, ref_, d_hat);
 
     // The assumed trajectory over the horizon (Eq. 5-6).
     std::array<State, Np + 1> assumed_states;
@@ -104,7 +104,9 @@ class LeaderController {
       const TrackingDifferentiator::Output smooth = td.step(sl[kPsi]);
       if (s == 0) differentiator_ = td;  // carry the differentiator by one control step
       bool use_alternative = false;
-      double alt_heading = 0.0, alt_rate = 0.0, alt_accel = 0.0;
+      double alt_heading = 0.0;
+      double alt_rate = 0.0;
+      double alt_accel = 0.0;
       if (ours) {
         use_alternative = use_smoothed_heading(distance_m, settings_.td_trigger_m);
         alt_heading = unwrap_near_rad(true_ref.chi[s][kPsi], sl[kPsi]);

@@ -36,29 +36,29 @@ void TransitionReference::start(double t_s, const Eigen::Vector2d& vessel_pos_m,
   duration_s_ = distance0_m_ / speed + accel_time_s_;
 }
 
-void TransitionReference::profile(double tau, double& d, double& d1, double& d2) const {
+void TransitionReference::profile(double tau_s, double& d_m, double& d_rate_mps, double& d_accel_mps2) const {
   const double vc = speed_mps_;
   const double ac = accel_mps2_;
   const double t1 = accel_time_s_;
   const double total = duration_s_;
-  if (!started_ || tau >= total) {
-    d = d1 = d2 = 0.0;
-  } else if (tau <= 0.0) {
-    d = distance0_m_;
-    d1 = d2 = 0.0;
-  } else if (tau < t1) {
-    d = distance0_m_ - 0.5 * ac * tau * tau;
-    d1 = -ac * tau;
-    d2 = -ac;
-  } else if (tau <= total - t1) {
-    d = distance0_m_ - 0.5 * ac * t1 * t1 - vc * (tau - t1);
-    d1 = -vc;
-    d2 = 0.0;
+  if (!started_ || tau_s >= total) {
+    d_m = d_rate_mps = d_accel_mps2 = 0.0;
+  } else if (tau_s <= 0.0) {
+    d_m = distance0_m_;
+    d_rate_mps = d_accel_mps2 = 0.0;
+  } else if (tau_s < t1) {
+    d_m = distance0_m_ - 0.5 * ac * tau_s * tau_s;
+    d_rate_mps = -ac * tau_s;
+    d_accel_mps2 = -ac;
+  } else if (tau_s <= total - t1) {
+    d_m = distance0_m_ - 0.5 * ac * t1 * t1 - vc * (tau_s - t1);
+    d_rate_mps = -vc;
+    d_accel_mps2 = 0.0;
   } else {
-    const double rest = total - tau;
-    d = 0.5 * ac * rest * rest;
-    d1 = -ac * rest;
-    d2 = ac;
+    const double rest = total - tau_s;
+    d_m = 0.5 * ac * rest * rest;
+    d_rate_mps = -ac * rest;
+    d_accel_mps2 = ac;
   }
 }
 

@@ -23,7 +23,7 @@ using InputBlock = Eigen::Matrix<double, kInputDim, kInputDim>;
 template <int Np>
 void step_responses(const StateJacobian& a, const InputJacobian& b, std::array<InputJacobian, Np + 1>& s) {
   s[0].setZero();
-  for (int n = 0; n < Np; ++n) s[static_cast<std::size_t>(n + 1)].noalias() = a * s[static_cast<std::size_t>(n)] + b;
+  for (int n = 0; n < Np; ++n) s[static_cast<std::size_t>(n) + 1].noalias() = a * s[static_cast<std::size_t>(n)] + b;
 }
 
 /// Stage and terminal parts of the condensed cost

@@ -252,8 +252,9 @@ class QihMpc {
       const int base = part * kDecision;
       for (int i = 0; i + 1 < Nc; ++i) {
         for (int j = 0; j < kInputDim; ++j) {
-          shifted.side[static_cast<std::size_t>(base + kInputDim * i + j)] =
-              working_set_.side[static_cast<std::size_t>(base + kInputDim * (i + 1) + j)];
+          const int to = base + kInputDim * i + j;
+          const int from = to + kInputDim;
+          shifted.side[static_cast<std::size_t>(to)] = working_set_.side[static_cast<std::size_t>(from)];
         }
       }
     }

@@ -52,7 +52,7 @@ Input PidTracker::step(const State& chi, const Input& tau_prev, const DesiredSta
                                              g.roll_ki_nmprads * roll_integral_rads_);
 
   const Input command(tau_u, tau_p, tau_r);
-  const Input tau = apply_input_limits(limits_, command, tau_prev);
+  Input tau = apply_input_limits(limits_, command, tau_prev);
   const Input clipped = (tau - command).cwiseAbs();
   constexpr double kSaturated = 1e-9;
   if (clipped[kTauU] < kSaturated) {

@@ -22,8 +22,10 @@
 /// tracking MPC. Cold solves and non-empty warm starts go straight to the sweep.
 #include "qp/qp_types.hpp"
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 
@@ -71,21 +73,27 @@ inline void axpy(double* __restrict y, double alpha, const double* __restrict x,
   if (even != n) y[even] += alpha * x[even];
 }
 
-/// True when every p[i], i < n, is finite: x - x is 0 for finite x and NaN otherwise.
+/// True when every p[i], i < n, is finite: 0 x is (+-)0 for finite x and NaN otherwise.
 inline bool all_finite(const double* p, int n) {
   Double2 s0 = {0.0, 0.0};
   Double2 s1 = {0.0, 0.0};
   int i = 0;
   for (; i + 4 <= n; i += 4) {
-    const Double2 a = load2(p + i);
-    const Double2 b = load2(p + i + 2);
-    s0 += a - a;
-    s1 += b - b;
+    s0 += load2(p + i) * 0.0;
+    s1 += load2(p + i + 2) * 0.0;
   }
   s0 += s1;
   double s = s0[0] + s0[1];
-  for (; i < n; ++i) s += p[i] - p[i];
+  for (; i < n; ++i) s += p[i] * 0.0;
   return s == 0.0;
+}
+
+/// True when a[i] and b[i], i < n, have the same bits: -0.0 against 0.0 counts as a change.
+inline bool same_bits(const double* a, const double* b, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
+  }
+  return true;
 }
 
 }  // namespace detail
@@ -375,7 +383,7 @@ class QpSolver {
   /// has a non-finite entry (checked only when A changed: the cached copy was checked).
   bool update_structure(const Problem& qp) {
     if constexpr (M > 0) {
-      if (structure_valid_ && std::memcmp(a_cache_.data(), qp.A.data(), sizeof(double) * kM * kN) == 0) return true;
+      if (structure_valid_ && detail::same_bits(a_cache_.data(), qp.A.data(), M * N)) return true;
       structure_valid_ = false;
       if (!detail::all_finite(qp.A.data(), M * N)) return false;
       a_cache_ = qp.A;

@@ -11,6 +11,7 @@
 /// Constraints are numbered 0..N-1 for the bounds on x[0..N-1] and N..N+M-1 for the rows.
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -48,9 +49,7 @@ struct QpWorkingSet {
   void clear() { side.fill(QpActive::inactive); }
   /// Number of constraints that are not inactive.
   int size() const {
-    int count = 0;
-    for (const QpActive s : side) count += (s != QpActive::inactive) ? 1 : 0;
-    return count;
+    return static_cast<int>(std::count_if(side.begin(), side.end(), [](QpActive s) { return s != QpActive::inactive; }));
   }
 };
 
