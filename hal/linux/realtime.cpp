@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -12,7 +13,7 @@
 namespace usv::hal {
 namespace {
 
-constexpr std::size_t kPrefaultChunkBytes = 16 * 1024;
+constexpr std::size_t kPrefaultChunkBytes = std::size_t{16} * 1024;
 
 RealtimeStepResult skipped(const char* step) {
   RealtimeStepResult result;
@@ -57,13 +58,15 @@ RealtimeStepResult pin_to_cpu(int cpu) {
 
 // One chunk per frame, recursing for the rest: the depth is bounded by the capped size, and
 // the volatile writes make the pages resident (and locked, after mlockall MCL_FUTURE).
-[[gnu::noinline]] void touch_stack(std::size_t remaining_bytes, std::size_t page_bytes) {
-  volatile std::uint8_t chunk[kPrefaultChunkBytes];
+[[gnu::noinline]] void touch_stack(std::size_t remaining_bytes, std::size_t page_bytes) {  // NOLINT(misc-no-recursion): depth <= kMaxPrefaultStackBytes / kPrefaultChunkBytes = 512 frames, by design
+  std::array<volatile std::uint8_t, kPrefaultChunkBytes> chunk;  // not zeroed: one write per page is enough
   for (std::size_t i = 0; i < kPrefaultChunkBytes; i += page_bytes) chunk[i] = 0;
   if (remaining_bytes > kPrefaultChunkBytes) {
     touch_stack(remaining_bytes - kPrefaultChunkBytes, page_bytes);
   }
-  chunk[0] = chunk[0];  // keeps the frame alive across the call, so it is not a tail call
+  // A write after the call keeps the frame alive across it, so it is not a tail call.
+  // cppcheck-suppress unreadVariable ; the element is volatile: the write itself is the point
+  chunk[0] = 0;
 }
 
 RealtimeStepResult prefault_stack(std::size_t bytes) {

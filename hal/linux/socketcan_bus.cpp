@@ -1,5 +1,7 @@
 #include "hal/socketcan_bus.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -46,8 +48,8 @@ bool SocketCanBus::open(const std::string& interface_name, const SocketCanOption
     error = "invalid CAN interface name '" + interface_name + "'";
     return false;
   }
-  std::memset(name_, 0, sizeof name_);
-  std::memcpy(name_, interface_name.data(), interface_name.size());
+  name_.fill('\0');
+  std::memcpy(name_.data(), interface_name.data(), interface_name.size());
   options_ = options;
   return open_socket(&error);
 }
@@ -56,27 +58,27 @@ bool SocketCanBus::open_socket(std::string* error) {
   close_socket();
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd < 0) {
-    if (error) *error = std::string("cannot open a CAN socket (") + std::strerror(errno) + "): does this kernel have CAN support?";
+    if (error != nullptr) *error = std::string("cannot open a CAN socket (") + std::strerror(errno) + "): does this kernel have CAN support?";
     return false;
   }
-  const unsigned index = if_nametoindex(name_);
+  const unsigned index = if_nametoindex(name_.data());
   if (index == 0) {
-    if (error) *error = std::string("no such CAN interface '") + name_ + "'";
+    if (error != nullptr) *error = std::string("no such CAN interface '") + name_.data() + "'";
     ::close(fd);
     return false;
   }
   ifreq ifr{};
-  std::memcpy(ifr.ifr_name, name_, sizeof ifr.ifr_name < sizeof name_ ? sizeof ifr.ifr_name : sizeof name_);
+  std::memcpy(ifr.ifr_name, name_.data(), sizeof ifr.ifr_name < name_.size() ? sizeof ifr.ifr_name : name_.size());
   if (::ioctl(fd, SIOCGIFFLAGS, &ifr) == 0 && (ifr.ifr_flags & IFF_UP) == 0) {
-    if (error) *error = std::string("CAN interface '") + name_ + "' is down";
+    if (error != nullptr) *error = std::string("CAN interface '") + name_.data() + "' is down";
     ::close(fd);
     return false;
   }
   if (options_.pgn_count > 0) {
-    can_filter filters[16];
-    const int n = options_.pgn_count > 16 ? 16 : options_.pgn_count;
-    for (int i = 0; i < n; ++i) pgn_filter(options_.pgns[static_cast<std::size_t>(i)], filters[i]);
-    ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters, static_cast<socklen_t>(n * sizeof(can_filter)));
+    std::array<can_filter, 16> filters{};  // as many as SocketCanOptions::pgns
+    const std::size_t n = std::min(static_cast<std::size_t>(options_.pgn_count), filters.size());
+    for (std::size_t i = 0; i < n; ++i) pgn_filter(options_.pgns[i], filters[i]);
+    ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(), static_cast<socklen_t>(n * sizeof(can_filter)));
   }
   const can_err_mask_t err_mask = CAN_ERR_MASK;
   ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask);
@@ -87,8 +89,9 @@ bool SocketCanBus::open_socket(std::string* error) {
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = static_cast<int>(index);
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-reinterpret-cast): bind() takes the generic sockaddr; sockaddr_can is its CAN form
   if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    if (error) *error = std::string("cannot bind to CAN interface '") + name_ + "' (" + std::strerror(errno) + ")";
+    if (error != nullptr) *error = std::string("cannot bind to CAN interface '") + name_.data() + "' (" + std::strerror(errno) + ")";
     ::close(fd);
     return false;
   }
@@ -126,18 +129,18 @@ CanStatus SocketCanBus::send(const CanFrame& frame) {
 
 void SocketCanBus::count_error_frame(std::uint32_t can_id, const std::uint8_t* data) {
   CanErrorCounters& e = counters_.errors;
-  if (can_id & CAN_ERR_BUSOFF) ++e.bus_off;
-  if (can_id & CAN_ERR_LOSTARB) ++e.lost_arbitration;
-  if (can_id & CAN_ERR_CRTL) {
-    if (data[1] & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) ++e.error_passive;
-    else if (data[1] & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) ++e.error_warning;
+  if ((can_id & CAN_ERR_BUSOFF) != 0) ++e.bus_off;
+  if ((can_id & CAN_ERR_LOSTARB) != 0) ++e.lost_arbitration;
+  if ((can_id & CAN_ERR_CRTL) != 0) {
+    if ((data[1] & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0) ++e.error_passive;
+    else if ((data[1] & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) != 0) ++e.error_warning;
     else ++e.controller;
   }
-  if (can_id & CAN_ERR_PROT) ++e.protocol;
-  if (can_id & CAN_ERR_TRX) ++e.transceiver;
-  if (can_id & CAN_ERR_ACK) ++e.no_ack;
-  if (can_id & CAN_ERR_BUSERROR) ++e.bus_error;
-  if (can_id & CAN_ERR_RESTARTED) ++e.restarted;
+  if ((can_id & CAN_ERR_PROT) != 0) ++e.protocol;
+  if ((can_id & CAN_ERR_TRX) != 0) ++e.transceiver;
+  if ((can_id & CAN_ERR_ACK) != 0) ++e.no_ack;
+  if ((can_id & CAN_ERR_BUSERROR) != 0) ++e.bus_error;
+  if ((can_id & CAN_ERR_RESTARTED) != 0) ++e.restarted;
   if ((can_id & (CAN_ERR_BUSOFF | CAN_ERR_LOSTARB | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_TRX | CAN_ERR_ACK |
                  CAN_ERR_BUSERROR | CAN_ERR_RESTARTED)) == 0) {
     ++e.other;
@@ -150,12 +153,12 @@ CanStatus SocketCanBus::receive(ReceivedFrame& out) {
   for (int attempt = 0; attempt < 16; ++attempt) {
     can_frame f{};
     iovec iov{&f, sizeof f};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval))];
+    alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timeval))> control{};
     msghdr msg{};
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof control;
+    msg.msg_control = control.data();
+    msg.msg_controllen = control.size();
     const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) return CanStatus::kEmpty;
@@ -170,7 +173,7 @@ CanStatus SocketCanBus::receive(ReceivedFrame& out) {
       ++counters_.rx_errors;
       continue;
     }
-    if (f.can_id & CAN_ERR_FLAG) {
+    if ((f.can_id & CAN_ERR_FLAG) != 0) {
       count_error_frame(f.can_id, f.data);
       continue;
     }

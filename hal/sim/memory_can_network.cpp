@@ -32,7 +32,8 @@ MemoryCanNetwork::MemoryCanNetwork(const Clock& clock, std::size_t endpoint_coun
 }
 
 CanBus& MemoryCanNetwork::endpoint(std::size_t index) {
-  return index < endpoint_count_ ? static_cast<CanBus&>(endpoints_[index]) : dead_endpoint_;
+  if (index < endpoint_count_) return endpoints_[index];
+  return dead_endpoint_;
 }
 
 bool MemoryCanNetwork::set_down(std::size_t index, bool down) {

@@ -17,9 +17,9 @@ namespace usv::can::detail {
 // A numeric field: raw = round(value / resolution) in `bits` bits. The top three raw values are
 // reserved (not available, error, reserved); [lo, hi] is the physical domain beyond the raw range.
 struct FieldSpec {
-  double resolution;
-  unsigned bits;  // 2..32
-  bool is_signed;
+  double resolution = 1.0;
+  unsigned bits = 8;  // 2..32
+  bool is_signed = false;
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
 };
@@ -34,7 +34,7 @@ constexpr std::int64_t min_raw(const FieldSpec& f) { return f.is_signed ? -(std:
 inline void put_bits(std::uint8_t* data, std::size_t pos, unsigned width, std::uint64_t raw) {
   for (unsigned i = 0; i < width; ++i, ++pos) {
     const auto mask = static_cast<std::uint8_t>(1u << (pos % 8u));
-    if ((raw >> i) & 1u) {
+    if (((raw >> i) & 1u) != 0) {
       data[pos / 8u] = static_cast<std::uint8_t>(data[pos / 8u] | mask);
     } else {
       data[pos / 8u] = static_cast<std::uint8_t>(data[pos / 8u] & ~mask);
@@ -45,7 +45,7 @@ inline void put_bits(std::uint8_t* data, std::size_t pos, unsigned width, std::u
 inline std::uint64_t get_bits(const std::uint8_t* data, std::size_t pos, unsigned width) {
   std::uint64_t raw = 0;
   for (unsigned i = 0; i < width; ++i, ++pos) {
-    if ((data[pos / 8u] >> (pos % 8u)) & 1u) raw |= std::uint64_t{1} << i;
+    if (((data[pos / 8u] >> (pos % 8u)) & 1u) != 0) raw |= std::uint64_t{1} << i;
   }
   return raw;
 }
@@ -86,7 +86,7 @@ class FieldWriter {
   void put_raw(std::size_t bit_pos, unsigned width, std::uint64_t raw) { put_bits(data_, bit_pos, width, raw); }
   // Records kOutOfRange when an integer field does not fit its width.
   void put_checked(std::size_t bit_pos, unsigned width, std::uint64_t raw) {
-    if (raw >> width) fail(CodecStatus::kOutOfRange);
+    if ((raw >> width) != 0) fail(CodecStatus::kOutOfRange);
     put_bits(data_, bit_pos, width, raw);
   }
   void fail(CodecStatus s) {
@@ -110,8 +110,7 @@ inline CodecStatus check_pgn(const Identifier& id, std::uint32_t pgn) {
 
 // Builds an 8-byte single frame; data starts as all 0xFF (unused bytes and reserved bits 1).
 struct SingleFrame {
-  std::array<std::uint8_t, 8> data;
-  SingleFrame() { data.fill(0xFF); }
+  std::array<std::uint8_t, 8> data{0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
 };
 
 inline CodecStatus finish_single(const FieldWriter& w, const SingleFrame& f, const Identifier& id,

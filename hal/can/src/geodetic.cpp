@@ -18,17 +18,24 @@ struct Ecef {
 };
 
 Ecef to_ecef(double lat_rad, double lon_rad) {
-  const double s = std::sin(lat_rad), c = std::cos(lat_rad);
+  const double s = std::sin(lat_rad);
+  const double c = std::cos(lat_rad);
   const double n = kA / std::sqrt(1.0 - kE2 * s * s);  // prime-vertical radius of curvature
   return {n * c * std::cos(lon_rad), n * c * std::sin(lon_rad), n * (1.0 - kE2) * s};
 }
 
 void enu(const GeoOrigin& o, double lat_rad, double lon_rad, double& north, double& east) {
-  const double lat0 = o.latitude_deg * kDegToRad, lon0 = o.longitude_deg * kDegToRad;
+  const double lat0 = o.latitude_deg * kDegToRad;
+  const double lon0 = o.longitude_deg * kDegToRad;
   const Ecef p0 = to_ecef(lat0, lon0);
   const Ecef p = to_ecef(lat_rad, lon_rad);
-  const double dx = p.x - p0.x, dy = p.y - p0.y, dz = p.z - p0.z;
-  const double sl = std::sin(lat0), cl = std::cos(lat0), so = std::sin(lon0), co = std::cos(lon0);
+  const double dx = p.x - p0.x;
+  const double dy = p.y - p0.y;
+  const double dz = p.z - p0.z;
+  const double sl = std::sin(lat0);
+  const double cl = std::cos(lat0);
+  const double so = std::sin(lon0);
+  const double co = std::cos(lon0);
   east = -so * dx + co * dy;
   north = -sl * co * dx - sl * so * dy + cl * dz;
 }
@@ -50,7 +57,8 @@ void local_to_geodetic(const GeoOrigin& origin, double x_north_m, double y_east_
   double lat = lat0 + x_north_m / m0;
   double lon = origin.longitude_deg * kDegToRad + y_east_m / n0_cos;
   for (int i = 0; i < kInverseIterations; ++i) {
-    double north = 0, east = 0;
+    double north = 0;
+    double east = 0;
     enu(origin, lat, lon, north, east);
     lat += (x_north_m - north) / m0;
     lon += (y_east_m - east) / n0_cos;

@@ -1,14 +1,14 @@
 // Fast-packet reassembly: one slot per message in progress; strict in-order frames, bounded loops.
 #include "can/reassembler.hpp"
 
+#include <algorithm>
+
 #include "can/identifier.hpp"
 
 namespace usv::can {
 
 std::size_t FastPacketReassembler::in_progress() const {
-  std::size_t n = 0;
-  for (const Slot& s : slots_) n += s.active ? 1u : 0u;
-  return n;
+  return static_cast<std::size_t>(std::count_if(slots_.begin(), slots_.end(), [](const Slot& s) { return s.active; }));
 }
 
 void FastPacketReassembler::reset() {
@@ -26,14 +26,14 @@ void FastPacketReassembler::expire(std::int64_t time_ns) {
 
 FastPacketReassembler::Slot* FastPacketReassembler::find(std::uint32_t pgn, std::uint8_t source,
                                                          std::uint8_t sequence) {
-  for (Slot& s : slots_) {
-    if (s.active && s.pgn == pgn && s.source == source && s.sequence == sequence) return &s;
-  }
-  return nullptr;
+  auto* const it = std::find_if(slots_.begin(), slots_.end(), [&](const Slot& s) {
+    return s.active && s.pgn == pgn && s.source == source && s.sequence == sequence;
+  });
+  return it == slots_.end() ? nullptr : it;
 }
 
 FastPacketReassembler::Slot* FastPacketReassembler::acquire(std::int64_t time_ns) {
-  Slot* oldest = &slots_[0];
+  Slot* oldest = slots_.data();
   for (Slot& s : slots_) {
     if (!s.active) return &s;
     if (s.last_ns < oldest->last_ns) oldest = &s;

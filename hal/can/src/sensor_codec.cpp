@@ -1,4 +1,5 @@
 // Sensor PGNs: 129025, 127257, 127251, 130578 (standard) and our roll rate (proprietary single).
+#include <array>
 #include <cstring>
 
 #include "can/codec.hpp"
@@ -84,8 +85,8 @@ CodecStatus decode(const std::uint8_t* payload, std::size_t length, RollRate& ou
 }
 
 CodecStatus encode_payload(const SpeedComponents& msg, std::uint8_t* out, std::size_t& length) {
-  std::uint8_t data[kSpeedComponentsBytes];
-  detail::FieldWriter w(data);
+  std::array<std::uint8_t, kSpeedComponentsBytes> data{};
+  detail::FieldWriter w(data.data());
   w.put(0, kSpeedS16, msg.water_longitudinal_mps);
   w.put(16, kSpeedS16, msg.water_transverse_mps);
   w.put(32, kSpeedS16, msg.ground_longitudinal_mps);
@@ -93,7 +94,7 @@ CodecStatus encode_payload(const SpeedComponents& msg, std::uint8_t* out, std::s
   w.put(64, kSpeedS16, msg.stern_water_mps);
   w.put(80, kSpeedS16, msg.stern_ground_mps);
   if (w.status() != CodecStatus::kOk) return w.status();
-  std::memcpy(out, data, kSpeedComponentsBytes);
+  std::memcpy(out, data.data(), kSpeedComponentsBytes);
   length = kSpeedComponentsBytes;
   return CodecStatus::kOk;
 }
@@ -101,12 +102,12 @@ CodecStatus encode_payload(const SpeedComponents& msg, std::uint8_t* out, std::s
 CodecStatus encode(const SpeedComponents& msg, const Identifier& id, std::uint8_t sequence,
                    FastPacketFrames& out) {
   if (const auto s = detail::check_pgn(id, kPgnSpeedComponents); s != CodecStatus::kOk) return s;
-  std::uint8_t data[kSpeedComponentsBytes];
+  std::array<std::uint8_t, kSpeedComponentsBytes> data{};
   std::size_t length = 0;
-  if (const auto s = encode_payload(msg, data, length); s != CodecStatus::kOk) return s;
+  if (const auto s = encode_payload(msg, data.data(), length); s != CodecStatus::kOk) return s;
   Identifier full = id;
   full.pgn = kPgnSpeedComponents;
-  return encode_fast_packet(pack_identifier(full), sequence, data, length, out);
+  return encode_fast_packet(pack_identifier(full), sequence, data.data(), length, out);
 }
 
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, SpeedComponents& out) {

@@ -1,4 +1,5 @@
 // The leader's assumed trajectory (proprietary fast-packet): header, time, stride, flags, count, points.
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -33,9 +34,9 @@ CodecStatus heading_to_raw(double heading_rad, std::int64_t& raw) {
 // Writes the common part of a point (velocity, acceleration, heading terms), 14 bytes.
 void put_dynamics(detail::FieldWriter& w, std::size_t bit, const TrajectoryPoint& p) {
   std::int64_t raw = 0;
-  const double values[4] = {p.vx_mps, p.vy_mps, p.ax_mps2, p.ay_mps2};
-  const FieldSpec* specs[4] = {&kVelocity, &kVelocity, &kAccel, &kAccel};
-  for (int i = 0; i < 4; ++i, bit += 16) {
+  const std::array<double, 4> values = {p.vx_mps, p.vy_mps, p.ax_mps2, p.ay_mps2};
+  const std::array<const FieldSpec*, 4> specs = {&kVelocity, &kVelocity, &kAccel, &kAccel};
+  for (std::size_t i = 0; i < values.size(); ++i, bit += 16) {
     w.fail(detail::value_to_raw(values[i], *specs[i], raw));
     w.put_raw(bit, 16, static_cast<std::uint64_t>(raw));
   }
@@ -67,18 +68,20 @@ bool get_dynamics(const std::uint8_t* data, std::size_t bit, TrajectoryPoint& p)
 
 CodecStatus encode_payload(const LeaderTrajectory& msg, std::uint8_t* out, std::size_t& length) {
   if (msg.count > kTrajectoryMaxPoints) return CodecStatus::kOutOfRange;
-  std::uint8_t data[kFastPacketMaxBytes];
-  detail::put_proprietary_header(data);
-  detail::FieldWriter w(data);
+  std::array<std::uint8_t, kFastPacketMaxBytes> data{};
+  detail::put_proprietary_header(data.data());
+  detail::FieldWriter w(data.data());
   w.put_raw(16, 32, msg.time_ms);
   w.put_raw(48, 8, msg.stride_steps);
   w.put_raw(56, 8, msg.flags);
   w.put_raw(64, 8, msg.count);
   std::size_t byte = kHeaderBytes;
-  std::int64_t x0 = 0, y0 = 0;
+  std::int64_t x0 = 0;
+  std::int64_t y0 = 0;
   for (std::uint8_t i = 0; i < msg.count; ++i) {
     const TrajectoryPoint& p = msg.points[i];
-    std::int64_t x = 0, y = 0;
+    std::int64_t x = 0;
+    std::int64_t y = 0;
     w.fail(detail::value_to_raw(p.x_m, kAbsPosition, x));
     w.fail(detail::value_to_raw(p.y_m, kAbsPosition, y));
     if (i == 0) {
@@ -89,7 +92,8 @@ CodecStatus encode_payload(const LeaderTrajectory& msg, std::uint8_t* out, std::
       byte += 8;
     } else {
       // Offsets in raw units so every point is quantized exactly like point 0.
-      const std::int64_t dx = x - x0, dy = y - y0;
+      const std::int64_t dx = x - x0;
+      const std::int64_t dy = y - y0;
       if (dx < detail::min_raw(kRelPosition) || dx > detail::max_raw(kRelPosition) ||
           dy < detail::min_raw(kRelPosition) || dy > detail::max_raw(kRelPosition)) {
         w.fail(CodecStatus::kOutOfRange);
@@ -110,12 +114,12 @@ CodecStatus encode_payload(const LeaderTrajectory& msg, std::uint8_t* out, std::
 CodecStatus encode(const LeaderTrajectory& msg, const Identifier& id, std::uint8_t sequence,
                    FastPacketFrames& out) {
   if (const auto s = detail::check_pgn(id, kPgnLeaderTrajectory); s != CodecStatus::kOk) return s;
-  std::uint8_t data[kFastPacketMaxBytes];
+  std::array<std::uint8_t, kFastPacketMaxBytes> data{};
   std::size_t length = 0;
-  if (const auto s = encode_payload(msg, data, length); s != CodecStatus::kOk) return s;
+  if (const auto s = encode_payload(msg, data.data(), length); s != CodecStatus::kOk) return s;
   Identifier full = id;
   full.pgn = kPgnLeaderTrajectory;
-  return encode_fast_packet(pack_identifier(full), sequence, data, length, out);
+  return encode_fast_packet(pack_identifier(full), sequence, data.data(), length, out);
 }
 
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, LeaderTrajectory& out) {

@@ -28,6 +28,14 @@ class CanBus {
   virtual CanStatus send(const CanFrame& frame) = 0;
   // Never blocks; kEmpty when nothing is pending.
   virtual CanStatus receive(ReceivedFrame& out) = 0;
+
+ protected:
+  // Copies only as a whole implementation, never sliced to the interface.
+  CanBus() = default;
+  CanBus(const CanBus&) = default;
+  CanBus& operator=(const CanBus&) = default;
+  CanBus(CanBus&&) = default;
+  CanBus& operator=(CanBus&&) = default;
 };
 
 }  // namespace usv::hal

@@ -15,7 +15,7 @@ struct RealtimeOptions {
   int fifo_priority = 0;    // SCHED_FIFO priority; 0: skip
   int cpu = -1;             // pin to this CPU; -1: skip
   // Stack touched now so that it never faults later; 0: skip.
-  std::size_t prefault_stack_bytes = 256 * 1024;
+  std::size_t prefault_stack_bytes = std::size_t{256} * 1024;
 };
 
 struct RealtimeStepResult {
@@ -32,7 +32,7 @@ struct RealtimeReport {
 
 // Largest stack pre-fault (also capped at half the stack rlimit): keeps a typo from faulting
 // the whole address space.
-inline constexpr std::size_t kMaxPrefaultStackBytes = 8 * 1024 * 1024;
+inline constexpr std::size_t kMaxPrefaultStackBytes = std::size_t{8} * 1024 * 1024;
 
 RealtimeReport setup_realtime(const RealtimeOptions& options);
 

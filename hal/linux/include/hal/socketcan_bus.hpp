@@ -45,8 +45,10 @@ class SocketCanBus final : public CanBus {
  public:
   SocketCanBus() = default;
   ~SocketCanBus() override;
-  SocketCanBus(const SocketCanBus&) = delete;
+  SocketCanBus(const SocketCanBus&) = delete;  // owns the socket
   SocketCanBus& operator=(const SocketCanBus&) = delete;
+  SocketCanBus(SocketCanBus&&) = delete;
+  SocketCanBus& operator=(SocketCanBus&&) = delete;
 
   /// Opens and binds; false with a one-line reason (e.g. "no such CAN interface 'vcan0'") on failure.
   bool open(const std::string& interface_name, const SocketCanOptions& options, std::string& error);
@@ -63,7 +65,7 @@ class SocketCanBus final : public CanBus {
   void count_error_frame(std::uint32_t can_id, const std::uint8_t* data);
 
   int fd_ = -1;
-  char name_[32] = {};
+  std::array<char, 32> name_{};  ///< NUL-terminated interface name
   SocketCanOptions options_{};
   SocketCanCounters counters_{};
 };

@@ -40,8 +40,11 @@ class MemoryCanNetwork {
   // endpoint_count is clamped to [1, kMaxEndpoints]; unused endpoints would only fill up.
   explicit MemoryCanNetwork(const Clock& clock, std::size_t endpoint_count = kMaxEndpoints,
                             std::uint64_t seed = 1);
+  ~MemoryCanNetwork() = default;
   MemoryCanNetwork(const MemoryCanNetwork&) = delete;  // endpoints point back at the network
   MemoryCanNetwork& operator=(const MemoryCanNetwork&) = delete;
+  MemoryCanNetwork(MemoryCanNetwork&&) = delete;
+  MemoryCanNetwork& operator=(MemoryCanNetwork&&) = delete;
 
   std::size_t endpoint_count() const { return endpoint_count_; }
   // Out of range: a bus that answers kDown to everything.
