@@ -81,14 +81,14 @@ class HilLoop {
   /// Publishes vessel i's sensors for the current state (simulation time t_s).
   void publish(int i, double t_s) {
     const State& chi = states_[static_cast<std::size_t>(i)];
-    hal::CanFrame frames[kMaxSensorFrames];
+    SensorFrames frames{};
     int failures = 0;
     const std::uint8_t sid = sid_[static_cast<std::size_t>(i)];
     const std::uint8_t source = sensor_address(i);
     const double wall = realtime_s();
     const int n = sensor_frames(chi, source, sid, kOriginLatitudeDeg, kOriginLongitudeDeg, SensorSelection{},
                                 fast_seq_[static_cast<std::size_t>(i)], frames, failures);
-    for (int k = 0; k < n; ++k) send(frames[k]);
+    for (int k = 0; k < n; ++k) send(frames[static_cast<std::size_t>(k)]);
     c_.sensor_encode_failures += failures;
     ++c_.vessels[static_cast<std::size_t>(i)].sensor_messages;
     if (failures == 0) {

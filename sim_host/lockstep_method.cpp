@@ -102,12 +102,12 @@ void LockstepMethod::publish_sensors(double t_s, const std::array<State, kVessel
       if (f.kind == FaultKind::kAttitudeOutage) select.attitude = false;
       if (f.kind == FaultKind::kNan) select.not_available = true;
     }
-    hal::CanFrame frames[kMaxSensorFrames];
+    SensorFrames frames{};
     int failures = 0;
     const int n = sensor_frames(states[static_cast<std::size_t>(i)], sensor_address(i), sid_, kOriginLatitudeDeg,
                                 kOriginLongitudeDeg, select, fast_sequence_, frames, failures);
     sensor_encode_failures_ += failures;
-    for (int k = 0; k < n; ++k) bus.send(frames[k]);
+    for (int k = 0; k < n; ++k) bus.send(frames[static_cast<std::size_t>(k)]);
   }
   for (const LockstepFault& f : options_.faults) {
     if (f.kind != FaultKind::kUnknownSource || !active(f, t_s, 0)) continue;
@@ -117,11 +117,11 @@ void LockstepMethod::publish_sensors(double t_s, const std::array<State, kVessel
     wild[kY] = -5000.0;
     wild[kPsi] = 2.0;
     wild[kR] = 1.0;
-    hal::CanFrame frames[kMaxSensorFrames];
+    SensorFrames frames{};
     int failures = 0;
     const int n = sensor_frames(wild, kUnknownSource, sid_, kOriginLatitudeDeg, kOriginLongitudeDeg, SensorSelection{},
                                 fast_sequence_, frames, failures);
-    for (int k = 0; k < n; ++k) bus.send(frames[k]);
+    for (int k = 0; k < n; ++k) bus.send(frames[static_cast<std::size_t>(k)]);
   }
   sid_ = static_cast<std::uint8_t>((sid_ + 1) % 250);
   fast_sequence_ = static_cast<std::uint8_t>((fast_sequence_ + 1) & 7u);

@@ -7,6 +7,7 @@ namespace usv::sim {
 
 using fw::kMaxSensorFrames;
 using fw::sensor_frames;
+using fw::SensorFrames;
 using fw::SensorSelection;
 
 }  // namespace usv::sim

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -31,8 +32,8 @@ Distribution distribution(std::vector<std::int64_t>& ns) {
     const std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(ns.size()))) - 1;
     return 1e-3 * static_cast<double>(ns[std::min(k, ns.size() - 1)]);
   };
-  double sum = 0.0;
-  for (std::int64_t v : ns) sum += static_cast<double>(v);
+  const double sum =
+      std::accumulate(ns.begin(), ns.end(), 0.0, [](double acc, std::int64_t v) { return acc + static_cast<double>(v); });
   d.min_us = 1e-3 * static_cast<double>(ns.front());
   d.median_us = at(0.5);
   d.p99_us = at(0.99);
@@ -70,7 +71,9 @@ int run_bench_loop(const BenchLoopOptions& options, std::FILE* out) {
     return 2;
   }
   // Every sample buffer is sized here, before the loop: the loop itself never allocates.
-  std::vector<std::int64_t> wake(cycles), cycle(cycles), plant(cycles);
+  std::vector<std::int64_t> wake(cycles);
+  std::vector<std::int64_t> cycle(cycles);
+  std::vector<std::int64_t> plant(cycles);
   std::array<std::vector<std::int64_t>, FormationRig::kVessels> vessel;
   for (auto& v : vessel) v.resize(cycles);
   std::vector<std::int64_t> vessels_total(cycles);

@@ -1,5 +1,6 @@
 #include "firmware_config.hpp"
 
+#include <array>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -108,14 +109,18 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   if (!f.failed() && !c.is_leader() && c.can.leader == c.can.controller) {
     f.fail("can.leader_address", "must differ from can.controller_address");
   }
-  const struct {
+  struct KeyedValue {
     const char* key;
     double* value;
-  } timeouts[] = {{"timeout.position_s", &c.timeouts.position_s},   {"timeout.attitude_s", &c.timeouts.attitude_s},
-                  {"timeout.rate_of_turn_s", &c.timeouts.rate_of_turn_s}, {"timeout.speed_s", &c.timeouts.speed_s},
-                  {"timeout.roll_rate_s", &c.timeouts.roll_rate_s}, {"timeout.leader_s", &c.timeouts.leader_s},
-                  {"failsafe.hold_s", &c.failsafe_hold_s}};
-  for (const auto& t : timeouts) {
+  };
+  const std::array<KeyedValue, 7> timeouts = {{{"timeout.position_s", &c.timeouts.position_s},
+                                               {"timeout.attitude_s", &c.timeouts.attitude_s},
+                                               {"timeout.rate_of_turn_s", &c.timeouts.rate_of_turn_s},
+                                               {"timeout.speed_s", &c.timeouts.speed_s},
+                                               {"timeout.roll_rate_s", &c.timeouts.roll_rate_s},
+                                               {"timeout.leader_s", &c.timeouts.leader_s},
+                                               {"failsafe.hold_s", &c.failsafe_hold_s}}};
+  for (const KeyedValue& t : timeouts) {
     if (!f.failed()) f.number_in(t.key, false, 0.0, 60.0, *t.value);
   }
   if (!f.failed()) f.number_in("origin.latitude_deg", true, -89.0, 89.0, c.origin_latitude_deg);

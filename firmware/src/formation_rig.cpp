@@ -19,7 +19,7 @@ State at_rest(double x_m, double y_m) {
 
 }  // namespace
 
-FormationRig::FormationRig(Token, const hal::Clock& clock)
+FormationRig::FormationRig(Token /*token*/, const hal::Clock& clock)
     : network_(std::make_unique<hal::MemoryCanNetwork>(clock, kVessels + 1)) {}
 
 std::unique_ptr<FormationRig> FormationRig::create(const hal::Clock& clock, std::string& error) {
@@ -35,11 +35,11 @@ std::unique_ptr<FormationRig> FormationRig::create(const hal::Clock& clock, std:
   rig->period_s_ = rig->configs_[0].control.period_s;
   for (int i = 0; i < kVessels; ++i) {
     rig->apps_[static_cast<std::size_t>(i)] = VesselApp::create(
-        rig->configs_[static_cast<std::size_t>(i)], rig->network_->endpoint(static_cast<std::size_t>(i + 1)), clock);
+        rig->configs_[static_cast<std::size_t>(i)], rig->network_->endpoint(static_cast<std::size_t>(i) + 1), clock);
   }
   // Case 3 (docs/scenarios.md): at rest at (3, 10), (4, 14), (6, 3).
   rig->states_ = {at_rest(3.0, 10.0), at_rest(4.0, 14.0), at_rest(6.0, 3.0)};
-  for (Input& t : rig->tau_) t = Input::Zero();
+  rig->tau_.fill(Input::Zero());
   return rig;
 }
 
@@ -47,11 +47,11 @@ void FormationRig::publish_sensors() {
   hal::CanBus& bus = network_->endpoint(0);
   for (int i = 0; i < kVessels; ++i) {
     const FirmwareConfig& c = configs_[static_cast<std::size_t>(i)];
-    hal::CanFrame frames[kMaxSensorFrames];
+    SensorFrames frames{};
     int failures = 0;
     const int n = sensor_frames(states_[static_cast<std::size_t>(i)], c.can.sensors, sid_, c.origin_latitude_deg,
                                 c.origin_longitude_deg, SensorSelection{}, fast_sequence_, frames, failures);
-    for (int k = 0; k < n; ++k) bus.send(frames[k]);
+    for (int k = 0; k < n; ++k) bus.send(frames[static_cast<std::size_t>(k)]);
   }
   sid_ = static_cast<std::uint8_t>((sid_ + 1) % 250);
   fast_sequence_ = static_cast<std::uint8_t>((fast_sequence_ + 1) & 7u);

@@ -31,7 +31,7 @@ class FormationRig {
     friend class FormationRig;
     Token() = default;
   };
-  FormationRig(Token, const hal::Clock& clock);
+  FormationRig(Token /*token*/, const hal::Clock& clock);
 
   /// The plant's sensor frames for every vessel, sent now (no heap).
   void publish_sensors();

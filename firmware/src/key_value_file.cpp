@@ -1,5 +1,6 @@
 #include "key_value_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +16,14 @@ std::string trim(const std::string& s) {
   if (b == std::string::npos) return "";
   const auto e = s.find_last_not_of(" \t\r");
   return s.substr(b, e - b + 1);
+}
+
+/// The parts one after the other, in one string (no temporaries per part).
+template <class... Parts>
+std::string concat(const Parts&... parts) {
+  std::string out;
+  ((out += parts), ...);
+  return out;
 }
 
 std::string join(const std::set<std::string>& words) {
@@ -52,19 +61,19 @@ std::optional<KeyValueFile> KeyValueFile::parse(const std::string& text, const s
     const std::string line = trim(raw.substr(0, raw.find('#')));
     if (line.empty()) continue;
     const auto eq = line.find('=');
-    const std::string where = name + ":" + std::to_string(line_no) + ": ";
+    const std::string where = concat(name, ":", std::to_string(line_no), ": ");
     if (eq == std::string::npos) {
-      error = where + "expected 'key = value', got '" + line + "'";
+      error = concat(where, "expected 'key = value', got '", line, "'");
       return std::nullopt;
     }
     const std::string key = trim(line.substr(0, eq));
-    if (known_keys.count(key) == 0) {
-      error = where + "unknown key '" + key + "'";
+    if (!known_keys.contains(key)) {
+      error = concat(where, "unknown key '", key, "'");
       return std::nullopt;
     }
     const auto it = file.entries_.find(key);
     if (it != file.entries_.end()) {
-      error = where + "key '" + key + "' given twice (first on line " + std::to_string(it->second.line) + ")";
+      error = concat(where, "key '", key, "' given twice (first on line ", std::to_string(it->second.line), ")");
       return std::nullopt;
     }
     file.entries_[key] = Entry{trim(line.substr(eq + 1)), line_no};
@@ -109,11 +118,9 @@ bool KeyValueFile::numbers(const std::string& key, std::size_t count, bool requi
                   ", got '" + it->second.value + "'");
     return false;
   }
-  for (double x : out) {
-    if (positive && !(x > 0.0)) {
-      fail(key, "expected positive values, got '" + it->second.value + "'");
-      return false;
-    }
+  if (positive && !std::all_of(out.begin(), out.end(), [](double x) { return x > 0.0; })) {
+    fail(key, "expected positive values, got '" + it->second.value + "'");
+    return false;
   }
   return true;
 }
@@ -150,7 +157,7 @@ bool KeyValueFile::choice(const std::string& key, bool required, const std::set<
     return false;
   }
   const std::string value = text(key);
-  if (choices.count(value) == 0) {
+  if (!choices.contains(value)) {
     fail(key, "expected one of " + join(choices) + ", got '" + value + "'");
     return false;
   }

@@ -20,7 +20,7 @@ class KeyValueFile {
   static std::optional<KeyValueFile> load(const std::string& path, const std::set<std::string>& known_keys,
                                           std::string& error);
 
-  bool has(const std::string& key) const { return entries_.count(key) != 0; }
+  bool has(const std::string& key) const { return entries_.contains(key); }
   /// The raw text of a key ("" when absent).
   std::string text(const std::string& key) const;
 

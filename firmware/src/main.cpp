@@ -1,4 +1,7 @@
 // usv-fw: one vessel's controller on a CAN interface (docs/firmware.md).
+#include <array>
+#include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -16,9 +19,9 @@
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_stop = 0;  // NOLINT(cppcoreguidelines-avoid-non-const-global-variables): the signal handler can reach only a global
 
-void on_signal(int) { g_stop = 1; }
+void on_signal(int /*signal_number*/) { g_stop = 1; }
 
 const char* const kUsage =
     "usage: usv-fw --can IFACE --vessel {0|1|2} --config FILE [--cycles N] [--quiet]\n"
@@ -92,8 +95,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--bench-loop") == 0) return bench_loop_main(argc, argv);
   }
-  std::string iface, config_path;
-  long vessel = -1, cycles = 0;
+  std::string iface;
+  std::string config_path;
+  long vessel = -1;
+  long cycles = 0;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -101,7 +106,8 @@ int main(int argc, char** argv) {
     if (arg == "--help" || arg == "-h") {
       std::fputs(kUsage, stdout);
       return 0;
-    } else if (arg == "--quiet") {
+    }
+    if (arg == "--quiet") {
       quiet = true;
     } else if (arg == "--can" || arg == "--vessel" || arg == "--config" || arg == "--cycles") {
       if (!has_value) return usage_error("option " + arg + " needs a value");
@@ -138,7 +144,7 @@ int main(int argc, char** argv) {
   }
 
   usv::hal::SocketCanOptions can_options;
-  const std::uint32_t wanted[] = {usv::can::kPgnPositionRapid, usv::can::kPgnAttitude, usv::can::kPgnRateOfTurn,
+  const std::array<std::uint32_t, 6> wanted = {usv::can::kPgnPositionRapid, usv::can::kPgnAttitude, usv::can::kPgnRateOfTurn,
                                   usv::can::kPgnSpeedComponents, usv::can::kPgnRollRate,
                                   usv::can::kPgnLeaderTrajectory};
   for (std::uint32_t pgn : wanted) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
@@ -158,15 +164,18 @@ int main(int argc, char** argv) {
   const usv::hal::RealtimeReport report = usv::hal::setup_realtime(rt);
   usv::hal::print_realtime_report(report, stderr);
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  if (std::signal(SIGINT, on_signal) == SIG_ERR || std::signal(SIGTERM, on_signal) == SIG_ERR) {
+    // Without the handlers a stop would skip the zero commands: refuse to start.
+    std::fprintf(stderr, "usv-fw: cannot install the SIGINT/SIGTERM handlers: %s\n", std::strerror(errno));
+    return 1;
+  }
   if (!quiet) {
     std::fprintf(stderr, "usv-fw: vessel %ld (%s) on %s, period %.3f s, horizon %d\n", vessel,
                  config->is_leader() ? "leader" : "follower", iface.c_str(), config->control.period_s,
                  app->horizon());
   }
 
-  usv::hal::LoopTimer timer(clock, static_cast<std::int64_t>(config->control.period_s * 1e9 + 0.5));
+  usv::hal::LoopTimer timer(clock, static_cast<std::int64_t>(std::llround(config->control.period_s * 1e9)));
   usv::hal::LoopWake wake;
   bool reported_down = false;
   for (long n = 0; g_stop == 0 && (cycles == 0 || n < cycles); ++n) {

@@ -22,16 +22,19 @@ bool read_leader_path(KeyValueFile& f, LeaderPath& path) {
     return false;
   }
   if (kind == "line") {
-    std::vector<double> origin, vel;
+    std::vector<double> origin;
+    std::vector<double> vel;
     if (!f.numbers("path.origin_m", 2, true, false, origin) || !f.numbers("path.velocity_mps", 2, true, false, vel)) {
       return false;
     }
     path = LeaderPath::line(Eigen::Vector2d(origin[0], origin[1]), Eigen::Vector2d(vel[0], vel[1]));
     return true;
   }
-  std::vector<double> omega, phase{0.0};
+  std::vector<double> omega;
+  std::vector<double> phase{0.0};
   if (kind == "circle") {
-    std::vector<double> centre, radius;
+    std::vector<double> centre;
+    std::vector<double> radius;
     if (!f.numbers("path.centre_m", 2, true, false, centre) || !f.numbers("path.radius_m", 1, true, true, radius) ||
         !f.numbers("path.omega_radps", 1, true, false, omega)) {
       return false;
@@ -40,7 +43,9 @@ bool read_leader_path(KeyValueFile& f, LeaderPath& path) {
     path = LeaderPath::circle(Eigen::Vector2d(centre[0], centre[1]), radius[0], omega[0], phase[0]);
     return true;
   }
-  std::vector<double> origin, speed, amp;
+  std::vector<double> origin;
+  std::vector<double> speed;
+  std::vector<double> amp;
   if (!f.numbers("path.origin_m", 2, true, false, origin) || !f.numbers("path.speed_x_mps", 1, true, false, speed) ||
       !f.numbers("path.amplitude_m", 1, true, false, amp) || !f.numbers("path.omega_radps", 1, true, false, omega)) {
     return false;

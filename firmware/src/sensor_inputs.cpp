@@ -19,19 +19,19 @@ SensorInputs::SensorInputs(const FirmwareConfig& config, const SensorLimits& lim
 }
 
 void SensorInputs::accept(Sensor s, std::int64_t rx_ns) {
-  Slot& slot = slots_[static_cast<int>(s)];
+  Slot& slot = slots_[static_cast<std::size_t>(s)];
   slot.valid = true;
   slot.accepted_ns = rx_ns;
   slot.problem = FailsafeReason::kNone;
 }
 
 void SensorInputs::reject(Sensor s, FailsafeReason why) {
-  slots_[static_cast<int>(s)].problem = why;
+  slots_[static_cast<std::size_t>(s)].problem = why;
   ++rejected_;
 }
 
 double SensorInputs::since_s(Sensor s, std::int64_t rx_ns) const {
-  const Slot& slot = slots_[static_cast<int>(s)];
+  const Slot& slot = slots_[static_cast<std::size_t>(s)];
   return slot.valid ? 1e-9 * static_cast<double>(rx_ns - slot.accepted_ns) : 1e9;
 }
 
@@ -41,13 +41,14 @@ void SensorInputs::on_position(const can::PositionRapid& msg, std::int64_t rx_ns
     reject(Sensor::kPosition, FailsafeReason::kSensorNotFinite);
     return;
   }
-  double x = 0.0, y = 0.0;
+  double x = 0.0;
+  double y = 0.0;
   can::geodetic_to_local(origin_, *msg.latitude_deg, *msg.longitude_deg, x, y);
   const double jump_m = std::hypot(x - x_m_, y - y_m_);
   const double allowed_m =
       limits_.max_position_jump_m + limits_.max_speed_mps * since_s(Sensor::kPosition, rx_ns);
   if (!std::isfinite(x) || !std::isfinite(y) || std::hypot(x, y) > limits_.max_distance_from_origin_m ||
-      (slots_[static_cast<int>(Sensor::kPosition)].valid && jump_m > allowed_m)) {
+      (slots_[static_cast<std::size_t>(Sensor::kPosition)].valid && jump_m > allowed_m)) {
     reject(Sensor::kPosition, FailsafeReason::kSensorOutOfRange);
     return;
   }
@@ -62,7 +63,7 @@ void SensorInputs::on_attitude(const can::Attitude& msg, std::int64_t rx_ns) {
     return;
   }
   const double allowed = limits_.max_attitude_jump_rad + limits_.max_rate_radps * since_s(Sensor::kAttitude, rx_ns);
-  const bool had = slots_[static_cast<int>(Sensor::kAttitude)].valid;
+  const bool had = slots_[static_cast<std::size_t>(Sensor::kAttitude)].valid;
   if (std::abs(*msg.roll_rad) > limits_.max_roll_rad ||
       (had && (std::abs(wrap_angle_rad(*msg.yaw_rad - yaw_rad_)) > allowed ||
                std::abs(*msg.roll_rad - roll_rad_) > allowed))) {
@@ -118,17 +119,19 @@ void SensorInputs::on_roll_rate(const can::RollRate& msg, std::int64_t rx_ns) {
 }
 
 can::FailsafeReason SensorInputs::assemble(std::int64_t now_ns, State& chi) const {
-  const struct {
+  struct FreshnessCheck {
     Sensor sensor;
     double timeout_s;
     FailsafeReason stale;
-  } checks[kSensorCount] = {{Sensor::kPosition, timeouts_.position_s, FailsafeReason::kPositionStale},
-                            {Sensor::kAttitude, timeouts_.attitude_s, FailsafeReason::kAttitudeStale},
-                            {Sensor::kRateOfTurn, timeouts_.rate_of_turn_s, FailsafeReason::kRateOfTurnStale},
-                            {Sensor::kSpeed, timeouts_.speed_s, FailsafeReason::kSpeedStale},
-                            {Sensor::kRollRate, timeouts_.roll_rate_s, FailsafeReason::kRollRateStale}};
-  for (const auto& c : checks) {
-    const Slot& slot = slots_[static_cast<int>(c.sensor)];
+  };
+  const std::array<FreshnessCheck, kSensorCount> checks = {
+      {{Sensor::kPosition, timeouts_.position_s, FailsafeReason::kPositionStale},
+       {Sensor::kAttitude, timeouts_.attitude_s, FailsafeReason::kAttitudeStale},
+       {Sensor::kRateOfTurn, timeouts_.rate_of_turn_s, FailsafeReason::kRateOfTurnStale},
+       {Sensor::kSpeed, timeouts_.speed_s, FailsafeReason::kSpeedStale},
+       {Sensor::kRollRate, timeouts_.roll_rate_s, FailsafeReason::kRollRateStale}}};
+  for (const FreshnessCheck& c : checks) {
+    const Slot& slot = slots_[static_cast<std::size_t>(c.sensor)];
     if (slot.problem != FailsafeReason::kNone) return slot.problem;
     // In integer nanoseconds, so a sample exactly one timeout old is still fresh.
     if (!slot.valid || now_ns - slot.accepted_ns > static_cast<std::int64_t>(std::llround(c.timeout_s * 1e9))) {

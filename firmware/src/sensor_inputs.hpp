@@ -1,6 +1,7 @@
 #pragma once
 /// The vessel's measurements as the loop sees them: the latest accepted value of each sensor with
 /// its receive time, and the latest problem found in a sample (docs/firmware.md, "Sensor checks").
+#include <array>
 #include <cstdint>
 
 #include "can/geodetic.hpp"
@@ -26,7 +27,7 @@ inline constexpr int kSensorCount = 5;
 
 class SensorInputs {
  public:
-  SensorInputs(const FirmwareConfig& config, const SensorLimits& limits = {});
+  explicit SensorInputs(const FirmwareConfig& config, const SensorLimits& limits = {});
 
   void on_position(const can::PositionRapid& msg, std::int64_t rx_ns);
   void on_attitude(const can::Attitude& msg, std::int64_t rx_ns);
@@ -54,7 +55,7 @@ class SensorInputs {
   SensorTimeouts timeouts_;
   SensorLimits limits_;
   can::GeoOrigin origin_;
-  Slot slots_[kSensorCount];
+  std::array<Slot, kSensorCount> slots_{};
   double x_m_ = 0.0, y_m_ = 0.0, roll_rad_ = 0.0, yaw_rad_ = 0.0, yaw_rate_radps_ = 0.0;
   double surge_mps_ = 0.0, sway_mps_ = 0.0, roll_rate_radps_ = 0.0;
   std::uint32_t rejected_ = 0;

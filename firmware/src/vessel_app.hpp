@@ -21,7 +21,7 @@ class VesselApp {
     friend class VesselApp;
     Token() = default;
   };
-  explicit VesselApp(Token) {}
+  explicit VesselApp(Token /*token*/) {}
 
   /// One loop cycle (no heap).
   const CycleReport& step(std::uint32_t overrun_count = 0, bool bus_down = false);

@@ -39,12 +39,12 @@ struct Bench {
   void cycle() {
     hal::CanBus& plant = network->endpoint(0);
     for (int i = 0; i < 3; ++i) {
-      hal::CanFrame frames[sim::kMaxSensorFrames];
+      sim::SensorFrames frames{};
       int failures = 0;
       const int n = sim::sensor_frames(states[static_cast<std::size_t>(i)], sim::sensor_address(i), sid,
                                        sim::kOriginLatitudeDeg, sim::kOriginLongitudeDeg, sim::SensorSelection{},
                                        static_cast<std::uint8_t>(sid & 7u), frames, failures);
-      for (int k = 0; k < n; ++k) plant.send(frames[k]);
+      for (int k = 0; k < n; ++k) plant.send(frames[static_cast<std::size_t>(k)]);
     }
     ++sid;
     for (auto& app : apps) app->step();
