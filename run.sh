@@ -5,6 +5,7 @@
 #   ./run.sh test-cross  aarch64 and armhf cross builds, their tests under qemu user emulation
 #   ./run.sh fuzz TARGET SECONDS  libFuzzer run of one target (or all) from its corpus (docs/quality.md)
 #   ./run.sh tsan   ThreadSanitizer build and run of the threaded parts (the sweep)
+#   ./run.sh lint   clang-tidy and cppcheck on control/, hal/, firmware/: zero findings or exit 1
 #   ./run.sh test-hil    only the hardware-in-the-loop tests on SocketCAN in a qemu VM (docs/hil.md)
 #   ./run.sh build PRESET   configure and build one preset (debug, release, asan, aarch64, armhf)
 #   ./run.sh build-aarch64  cross-build a stripped usv-fw for 64-bit ARM: build/aarch64/bin/usv-fw
@@ -112,6 +113,11 @@ case "$cmd" in
     ensure_packages "${BUILD_PACKAGES[@]}"
     build_preset tsan
     ctest --preset tsan
+    ;;
+  lint)
+    # clang-tidy (.clang-tidy) and cppcheck over control/, hal/ and firmware/ (docs/quality.md).
+    ensure_packages "${BUILD_PACKAGES[@]}" clang-tidy cppcheck clang
+    tests/lint/run_lint.sh
     ;;
   test-hil)
     # HIL in a VM alone (docs/hil.md, tests/hil); part of `./run.sh test`.
