@@ -11,29 +11,29 @@ namespace {
 
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-double sway_residual(const VesselParams& params, double speed_mps, double yaw_rate_radps, double d_v_n, double v) {
+double sway_residual(const VesselParams& q, double speed_mps, double yaw_rate_radps, double d_v_n, double v) {
   const double u = std::sqrt(std::max(speed_mps * speed_mps - v * v, 0.0));
-  return -params.m11() * u * yaw_rate_radps - (params.y_v_kgps + params.y_vv_kgpm * std::abs(v)) * v + d_v_n;
+  return -q.m11() * u * yaw_rate_radps - (q.y_v_kgps + q.y_vv_kgpm * std::abs(v)) * v + d_v_n;
 }
 
 }  // namespace
 
-double steady_sway_mps(const VesselParams& params, double speed_mps, double yaw_rate_radps, double d_v_n,
+double steady_sway_mps(const VesselParams& q, double speed_mps, double yaw_rate_radps, double d_v_n,
                        double max_drift_rad) {
   if (!(speed_mps > 0.0)) {
     return 0.0;
   }
   double lo = -speed_mps * std::sin(max_drift_rad);
   double hi = -lo;
-  double g_lo = sway_residual(params, speed_mps, yaw_rate_radps, d_v_n, lo);
-  const double g_hi = sway_residual(params, speed_mps, yaw_rate_radps, d_v_n, hi);
+  double g_lo = sway_residual(q, speed_mps, yaw_rate_radps, d_v_n, lo);
+  const double g_hi = sway_residual(q, speed_mps, yaw_rate_radps, d_v_n, hi);
   if (g_lo * g_hi > 0.0) {
     return std::abs(g_lo) < std::abs(g_hi) ? lo : hi;
   }
   constexpr int kMaxBisections = 80;  // interval shrinks by 2^-80: far below double resolution
   for (int i = 0; i < kMaxBisections && hi - lo > 1e-15; ++i) {
     const double mid = 0.5 * (lo + hi);
-    const double g_mid = sway_residual(params, speed_mps, yaw_rate_radps, d_v_n, mid);
+    const double g_mid = sway_residual(q, speed_mps, yaw_rate_radps, d_v_n, mid);
     if ((g_mid > 0.0) == (g_lo > 0.0)) {
       lo = mid;
       g_lo = g_mid;
@@ -44,7 +44,7 @@ double steady_sway_mps(const VesselParams& params, double speed_mps, double yaw_
   return 0.5 * (lo + hi);
 }
 
-DesiredState desired_state_at(const VesselParams& params, const PathKinematics& path, double sway_mps,
+DesiredState desired_state_at(const VesselParams& q, const PathKinematics& path, double sway_mps,
                               const Disturbance& d_hat, double heading_hint_rad, const DesiredStateSettings& settings) {
   DesiredState out;
   out.chi[kX] = path.pos_m.x();
@@ -74,12 +74,12 @@ DesiredState desired_state_at(const VesselParams& params, const PathKinematics& 
 
   // Sway along the path: m22 v' = -m11 u r - D(v) v + d_v with r = psi_d' = c' - beta', and
   // beta' = v'/u - v U'/(u U); solving for v' leaves the mass (m22 - m11) > 0 in front of it.
-  const double m11 = params.m11();
-  const double m22 = params.m22();
-  const double m44 = params.m44();
+  const double m11 = q.m11();
+  const double m22 = q.m22();
+  const double m44 = q.m44();
   const double k_sway = m22 - m11;
-  const double damping = params.y_v_kgps + params.y_vv_kgpm * std::abs(v);
-  const double damping_slope = params.y_v_kgps + 2.0 * params.y_vv_kgpm * std::abs(v);
+  const double damping = q.y_v_kgps + q.y_vv_kgpm * std::abs(v);
+  const double damping_slope = q.y_v_kgps + 2.0 * q.y_vv_kgpm * std::abs(v);
   const double v1 = (-m11 * u * c1 - m11 * v * u1_speed / speed - damping * v + d_hat[kDv]) / k_sway;
   const double du = (speed * u1_speed - v * v1) / u;
   const double v2 = (-m11 * (du * c1 + u * c2) -
@@ -102,9 +102,9 @@ DesiredState desired_state_at(const VesselParams& params, const PathKinematics& 
   out.sway_rate_mps2 = out.drift_clipped ? 0.0 : v1;
   out.yaw_accel_radps2 = dr;
   // Inverse dynamics of the actuated DOF; roll equilibrium at phi_d = 0.
-  out.tau[kTauU] = m11 * du - m22 * v * r + (params.x_u_kgps + params.x_uu_kgpm * std::abs(u)) * u - d_hat[kDu];
+  out.tau[kTauU] = m11 * du - m22 * v * r + (q.x_u_kgps + q.x_uu_kgpm * std::abs(u)) * u - d_hat[kDu];
   out.tau[kTauP] = -d_hat[kDp];
-  out.tau[kTauR] = m44 * dr - (m11 - m22) * u * v + (params.n_r_kgm2ps + params.n_rr_kgm2 * std::abs(r)) * r - d_hat[kDr];
+  out.tau[kTauR] = m44 * dr - (m11 - m22) * u * v + (q.n_r_kgm2ps + q.n_rr_kgm2 * std::abs(r)) * r - d_hat[kDr];
   return out;
 }
 

@@ -28,13 +28,13 @@ struct DesiredState {
 /// Steady sway on a path of constant curvature: the root v of
 /// 0 = -m11 u r - (Y_v + Y_vv |v|) v + d_v with u = sqrt(U^2 - v^2), |v| <= U sin(max_drift).
 /// Bisection with a fixed iteration bound; returns the closer end of the interval when no root exists.
-double steady_sway_mps(const VesselParams& params, double speed_mps, double yaw_rate_radps, double d_v_n,
+double steady_sway_mps(const VesselParams& q, double speed_mps, double yaw_rate_radps, double d_v_n,
                        double max_drift_rad);
 
 /// The desired state at one path sample for a given desired sway v_d (analytic in the path's
 /// velocity, acceleration and jerk; d_hat is held constant). heading_hint_rad picks the branch of
 /// psi_d (and is the heading at standstill).
-DesiredState desired_state_at(const VesselParams& params, const PathKinematics& path, double sway_mps,
+DesiredState desired_state_at(const VesselParams& q, const PathKinematics& path, double sway_mps,
                               const Disturbance& d_hat, double heading_hint_rad, const DesiredStateSettings& settings);
 
 /// Builds desired states along a sampled path, carrying the desired sway as a state so that the
