@@ -59,7 +59,7 @@ RealtimeStepResult pin_to_cpu(int cpu) {
 // One chunk per frame, recursing for the rest: the depth is bounded by the capped size, and
 // the volatile writes make the pages resident (and locked, after mlockall MCL_FUTURE).
 [[gnu::noinline]] void touch_stack(std::size_t remaining_bytes, std::size_t page_bytes) {  // NOLINT(misc-no-recursion): depth <= kMaxPrefaultStackBytes / kPrefaultChunkBytes = 512 frames, by design
-  std::array<volatile std::uint8_t, kPrefaultChunkBytes> chunk;  // not zeroed: one write per page is enough
+  std::array<volatile std::uint8_t, kPrefaultChunkBytes> chunk{};  // the volatile page writes below are the touch
   for (std::size_t i = 0; i < kPrefaultChunkBytes; i += page_bytes) chunk[i] = 0;
   if (remaining_bytes > kPrefaultChunkBytes) {
     touch_stack(remaining_bytes - kPrefaultChunkBytes, page_bytes);
