@@ -78,7 +78,7 @@ class LeaderController {
       }
     }
 
-    const mpc::MpcStepReport report = mpc_.step(chi, tau_prev, ref_, d_hat);
+    mpc::MpcStepReport report = mpc_.step(chi, tau_prev, ref_, d_hat);
 
     // The assumed trajectory over the horizon (Eq. 5-6).
     std::array<State, Np + 1> assumed_states;
@@ -121,7 +121,9 @@ class LeaderController {
       const TrackingDifferentiator::Output smooth = td.step(sl[kPsi]);
       if (s == 0) differentiator_ = td;  // carry the differentiator by one control step
       bool use_alternative = false;
-      double alt_heading = 0.0, alt_rate = 0.0, alt_accel = 0.0;
+      double alt_heading = 0.0;
+      double alt_rate = 0.0;
+      double alt_accel = 0.0;
       if (ours) {
         use_alternative = use_smoothed_heading(distance_m, settings_.td_trigger_m);
         alt_heading = unwrap_near_rad(true_ref.chi[s][kPsi], sl[kPsi]);
