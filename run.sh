@@ -5,6 +5,7 @@
 #   ./run.sh test-cross  aarch64 and armhf cross builds, their tests under qemu user emulation
 #   ./run.sh fuzz TARGET SECONDS  libFuzzer run of one target (or all) from its corpus (docs/quality.md)
 #   ./run.sh tsan   ThreadSanitizer build and run of the threaded parts (the sweep)
+#   ./run.sh coverage  line and branch coverage of the native tests (gcovr): results/coverage/, thresholds
 #   ./run.sh test-hil    only the hardware-in-the-loop tests on SocketCAN in a qemu VM (docs/hil.md)
 #   ./run.sh build PRESET   configure and build one preset (debug, release, asan, aarch64, armhf)
 #   ./run.sh build-aarch64  cross-build a stripped usv-fw for 64-bit ARM: build/aarch64/bin/usv-fw
@@ -112,6 +113,14 @@ case "$cmd" in
     ensure_packages "${BUILD_PACKAGES[@]}"
     build_preset tsan
     ctest --preset tsan
+    ;;
+  coverage)
+    # Line and branch coverage of control/, hal/, firmware/ by the native tests (no HIL), gcovr
+    # report in results/coverage/; fails below 90 % lines or 75 % branches in control/ or
+    # hal/can/ (docs/quality.md, "Coverage").
+    ensure_packages "${BUILD_PACKAGES[@]}" gcovr
+    build_preset coverage
+    tests/coverage/run_coverage.sh --no-build --jobs "$JOBS"
     ;;
   test-hil)
     # HIL in a VM alone (docs/hil.md, tests/hil); part of `./run.sh test`.

@@ -3,6 +3,9 @@
 add_library(usv_alloc_counter STATIC alloc_counter.cpp)
 target_include_directories(usv_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(usv_alloc_counter PRIVATE usv_warnings)
+# Its operator new throws std::bad_alloc, also in the coverage build, which compiles everything
+# else with -fno-exceptions (CMakePresets.json, docs/quality.md "Coverage").
+target_compile_options(usv_alloc_counter PRIVATE -fexceptions)
 
 # usv_test_support: header-only helpers (subprocess.hpp for CLI tests).
 add_library(usv_test_support INTERFACE)
