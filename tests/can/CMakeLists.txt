@@ -7,5 +7,6 @@ usv_add_gtest(test_can
   test_fast_packet.cpp
   test_reassembler.cpp
   test_geodetic.cpp
-  test_can_alloc.cpp)
+  test_can_alloc.cpp
+  test_codec_errors.cpp)
 target_link_libraries(test_can PRIVATE usv_can usv_alloc_counter)

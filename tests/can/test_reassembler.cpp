@@ -206,5 +206,86 @@ TEST(CanReassembler, RejectsSingleFramePgnsAndBadFrames) {
   EXPECT_EQ(r.counters().rejected, 4u);
 }
 
+TEST(CanReassembler, ResetDropsEveryPartialMessage) {
+  const Message a = make(0x10, 1, 0), b = make(0x11, 2, 40);
+  FastPacketReassembler r;
+  FastPacketReassembler::Completed done{};
+  EXPECT_EQ(feed(r, a, 0, 2, 0, done), CodecStatus::kIncomplete);
+  EXPECT_EQ(feed(r, b, 0, 3, 0, done), CodecStatus::kIncomplete);
+  ASSERT_EQ(r.in_progress(), 2u);
+  r.reset();
+  EXPECT_EQ(r.in_progress(), 0u);
+  // Their next frames have no message to join any more.
+  EXPECT_EQ(r.push(a.frames.frames[2], kMs, done), CodecStatus::kSequenceError);
+  EXPECT_EQ(r.push(b.frames.frames[3], kMs, done), CodecStatus::kSequenceError);
+  EXPECT_EQ(r.counters().orphans, 2u);
+  // A message sent after the reset completes as usual.
+  EXPECT_EQ(feed(r, a, 0, a.frames.count, 2 * kMs, done), CodecStatus::kOk);
+  expect_payload(done, a, 0x10);
+}
+
+TEST(CanReassembler, EvictsTheLeastRecentlyFedMessageNotTheFirstSlot) {
+  FastPacketReassembler r;
+  FastPacketReassembler::Completed done{};
+  std::vector<Message> messages;
+  for (std::uint8_t s = 0; s < FastPacketReassembler::kSlots + 1; ++s) messages.push_back(make(s, 0, s));
+  for (std::size_t k = 0; k < FastPacketReassembler::kSlots; ++k) {
+    ASSERT_EQ(r.push(messages[k].frames.frames[0], static_cast<std::int64_t>(k) * kMs, done),
+              CodecStatus::kIncomplete);
+  }
+  // Source 0 (first slot) is fed again, so source 1 is now the least recently fed.
+  ASSERT_EQ(r.push(messages[0].frames.frames[1], 10 * kMs, done), CodecStatus::kIncomplete);
+  ASSERT_EQ(r.push(messages.back().frames.frames[0], 11 * kMs, done), CodecStatus::kIncomplete);
+  EXPECT_EQ(r.counters().evicted, 1u);
+  EXPECT_EQ(r.in_progress(), FastPacketReassembler::kSlots);
+  EXPECT_EQ(r.push(messages[1].frames.frames[1], 12 * kMs, done), CodecStatus::kSequenceError);  // evicted
+  EXPECT_EQ(r.counters().orphans, 1u);
+  EXPECT_EQ(feed(r, messages[0], 2, messages[0].frames.count, 13 * kMs, done), CodecStatus::kOk);
+  expect_payload(done, messages[0], 0);
+  EXPECT_EQ(feed(r, messages[2], 1, messages[2].frames.count, 14 * kMs, done), CodecStatus::kOk);
+  expect_payload(done, messages[2], 2);
+}
+
+TEST(CanReassembler, FrameZeroAfterLaterFramesOrWithAnotherLengthRestarts) {
+  // Frame 0 again after frame 1 is not "right after itself": the sender restarted the message.
+  const Message m = make(0x10, 6, 3);
+  FastPacketReassembler r;
+  FastPacketReassembler::Completed done{};
+  EXPECT_EQ(feed(r, m, 0, 2, 0, done), CodecStatus::kIncomplete);
+  EXPECT_EQ(r.push(m.frames.frames[0], kMs, done), CodecStatus::kIncomplete);
+  EXPECT_EQ(r.counters().restarts, 1u);
+  EXPECT_EQ(r.counters().duplicates, 0u);
+  EXPECT_EQ(feed(r, m, 1, m.frames.count, 2 * kMs, done), CodecStatus::kOk);
+  expect_payload(done, m, 0x10);
+
+  // Same key and the same first bytes but another declared length: a new message, not a duplicate.
+  const Message longer = make(0x10, 2, 0, 30), shorter = make(0x10, 2, 0, 20);
+  EXPECT_EQ(r.push(longer.frames.frames[0], 3 * kMs, done), CodecStatus::kIncomplete);
+  EXPECT_EQ(r.push(shorter.frames.frames[0], 3 * kMs, done), CodecStatus::kIncomplete);
+  EXPECT_EQ(r.counters().restarts, 2u);
+  EXPECT_EQ(feed(r, shorter, 1, shorter.frames.count, 4 * kMs, done), CodecStatus::kOk);
+  expect_payload(done, shorter, 0x10);
+
+  // Same length, a different byte in frame 0: also a restart, and the new bytes are kept.
+  const Message first = make(0x10, 3, 0), second = make(0x10, 3, 1);
+  EXPECT_EQ(r.push(first.frames.frames[0], 5 * kMs, done), CodecStatus::kIncomplete);
+  EXPECT_EQ(r.push(second.frames.frames[0], 5 * kMs, done), CodecStatus::kIncomplete);
+  EXPECT_EQ(r.counters().restarts, 3u);
+  EXPECT_EQ(feed(r, second, 1, second.frames.count, 6 * kMs, done), CodecStatus::kOk);
+  expect_payload(done, second, 0x10);
+  EXPECT_EQ(r.counters().duplicates, 0u);
+}
+
+TEST(CanReassembler, RejectsFramesLongerThanEightBytes) {
+  const Message m = make(0x10, 1, 0);
+  FastPacketReassembler r;
+  FastPacketReassembler::Completed done{};
+  hal::CanFrame f = m.frames.frames[0];
+  f.length = 9;  // a corrupted length field from a driver
+  EXPECT_EQ(r.push(f, 0, done), CodecStatus::kBadLength);
+  EXPECT_EQ(r.counters().rejected, 1u);
+  EXPECT_EQ(r.in_progress(), 0u);
+}
+
 }  // namespace
 }  // namespace usv::can
