@@ -4,6 +4,7 @@
 /// the terminal region. Fixed-size, allocation-free, every loop bounded.
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <Eigen/LU>
 
 namespace usv::mpc {
@@ -44,7 +45,9 @@ MatrixEquationStatus solve_dare(const Eigen::Matrix<double, Nx, Nx>& a, const Ei
       status = MatrixEquationStatus::kNotFinite;
       break;
     }
-    if (change <= tol * hk.norm()) {
+    // norm() overflows to inf once |X| exceeds ~1e154 (its square does): no convergence then.
+    const double scale = hk.norm();
+    if (std::isfinite(scale) && change <= tol * scale) {
       status = MatrixEquationStatus::kConverged;
       break;
     }

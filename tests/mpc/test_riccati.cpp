@@ -97,5 +97,21 @@ TEST(TerminalLevel, EllipsoidTouchesTheClosestFace) {
   }
 }
 
+using Mat1 = Eigen::Matrix<double, 1, 1>;
+
+TEST(Dare, AnUnstabilizableSystemIsNotReportedConverged) {
+  // a = 2 with no input (b = 0): the cost of every initial state is infinite. The doubling's
+  // H_k = q (1 + 4)(1 + 4^2)(1 + 4^4)... grows past 1e154, where H_k.norm() overflows; the
+  // relative-change test must not read that as convergence (it did: kConverged, X = 6e307).
+  Mat1 x, k;
+  EXPECT_EQ((solve_dare<1, 1>(Mat1(2.0), Mat1(0.0), Mat1(1.0), Mat1(1.0), x, k)), MatrixEquationStatus::kNotFinite);
+  // With b != 0 the same plant is stabilizable and the DARE converges.
+  EXPECT_EQ((solve_dare<1, 1>(Mat1(2.0), Mat1(1.0), Mat1(1.0), Mat1(1.0), x, k)), MatrixEquationStatus::kConverged);
+  // Closed form: x^2 - 4x - 1 = 0, k = -2x / (1 + x), closed loop a + b k = 0.38.
+  EXPECT_NEAR(x(0, 0), 2.0 + std::sqrt(5.0), 1e-12 * x(0, 0));
+  EXPECT_NEAR(k(0, 0), -2.0 * x(0, 0) / (1.0 + x(0, 0)), 1e-12);
+  EXPECT_LT(std::fabs(2.0 + k(0, 0)), 1.0);
+}
+
 }  // namespace
 }  // namespace usv::mpc
