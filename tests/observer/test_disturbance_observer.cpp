@@ -65,5 +65,35 @@ TEST(DisturbanceObserver, RejectsNonFiniteMeasurements) {
   EXPECT_TRUE(observer.estimate().allFinite());
 }
 
+TEST(DisturbanceObserver, RejectsNonFiniteInputsAndNonPositiveSteps) {
+  // A rejected update changes nothing: the estimate is held exactly and the next good update
+  // continues as if the bad one had not happened.
+  const VesselParams params;
+  DisturbanceObserver observer(params, ObserverGains{});
+  DisturbanceObserver reference(params, ObserverGains{});
+  State chi = State::Zero();
+  chi[kU] = 0.8;
+  observer.reset(chi);
+  reference.reset(chi);
+  const Input tau(12.0, 0.5, -1.0);
+  for (int k = 0; k < 20; ++k) {
+    chi[kU] += 0.001;
+    observer.update(chi, tau, 0.1);
+    reference.update(chi, tau, 0.1);
+  }
+  const Disturbance held = observer.estimate();
+  Input bad_tau = tau;
+  bad_tau[1] = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(observer.update(chi, bad_tau, 0.1), held);
+  EXPECT_EQ(observer.update(chi, tau, 0.0), held);
+  EXPECT_EQ(observer.update(chi, tau, -0.1), held);
+  EXPECT_EQ(observer.update(chi, tau, nan), held);
+  EXPECT_EQ(observer.rejected_updates(), 4);
+  EXPECT_EQ(reference.rejected_updates(), 0);
+  chi[kU] += 0.001;
+  EXPECT_EQ(observer.update(chi, tau, 0.1), reference.update(chi, tau, 0.1));
+}
+
 }  // namespace
 }  // namespace usv

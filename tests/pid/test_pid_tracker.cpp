@@ -1,0 +1,52 @@
+// PidTracker (Method 2, control/pid): reset() clears the integrators, and the output respects
+// the input limits. The closed-loop runs are in tests/sim/test_pid_runs.cpp.
+#include <gtest/gtest.h>
+
+#include "formation/desired_state.hpp"
+#include "formation/input_limits.hpp"
+#include "pid/pid_tracker.hpp"
+
+namespace usv {
+namespace {
+
+DesiredState desired_on_a_line() {
+  const VesselParams params;
+  DesiredStateGenerator gen(params);
+  PathKinematics path;
+  path.pos_m = Eigen::Vector2d(10.0, 5.0);
+  path.vel_mps = Eigen::Vector2d(0.8, 0.3);
+  return gen.reset(path, Disturbance::Zero(), 0.3);
+}
+
+TEST(PidTracker, ResetMakesItBehaveLikeAFreshTracker) {
+  const VesselParams params;
+  const PidGains gains;
+  const InputLimits limits;
+  const DesiredState desired = desired_on_a_line();
+  // A vessel 3 m off its desired point with a heading and roll error: every integrator moves.
+  State chi = desired.chi;
+  chi[kX] -= 2.0;
+  chi[kY] += 2.0;
+  chi[kPsi] += 0.2;
+  chi[kPhi] = 0.05;
+  PidTracker used(params, gains, limits, 0.1);
+  Input tau = desired.tau;
+  for (int k = 0; k < 100; ++k) {
+    const Input next = used.step(chi, tau, desired);
+    ASSERT_TRUE(within_input_limits(limits, next, tau, 1e-12)) << k;
+    tau = next;
+  }
+  PidTracker fresh(params, gains, limits, 0.1);
+  const Input from_fresh = fresh.step(chi, tau, desired);
+  PidTracker copy = used;
+  const Input with_integrals = copy.step(chi, tau, desired);
+  // The accumulated integrals change the command (so the comparison below can fail) ...
+  EXPECT_GT((with_integrals - from_fresh).lpNorm<Eigen::Infinity>(), 1e-6);
+  // ... and after reset() the command is exactly that of a fresh tracker.
+  used.reset();
+  const Input after_reset = used.step(chi, tau, desired);
+  EXPECT_EQ(after_reset, from_fresh);
+}
+
+}  // namespace
+}  // namespace usv

@@ -1,0 +1,148 @@
+// Solver paths the MPC relies on but the other QP tests reach rarely: the iteration cap at every
+// value (and clamped outside [0, 100000]), convexity refusals on the warm-start shortcut, the
+// refinement of an ill-conditioned unconstrained solution, and the status names.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <climits>
+#include <cmath>
+
+#include "qp_test_support.hpp"
+
+namespace usv::qp::test {
+namespace {
+
+TEST(QpPaths, EveryIterationCapStopsOnADualFeasibleIterate) {
+  // Whatever the cap, the result is optimal within the cap or the last iterate of exactly `cap`
+  // working-set changes: x is the projection onto the final working set (every constraint of it
+  // holds with equality) and satisfies stationarity with the reported multipliers, whether the cap
+  // falls on an addition, a removal or a step along a dual ray. (The multipliers are those of the
+  // equality-constrained problem on that set and may have the wrong sign: see docs/quality.md.)
+  std::mt19937_64 rng(31);
+  RandomOptions opt;
+  opt.equality_share = 0.15;
+  QpProblem<10, 20> qp;
+  QpSolver<10, 20> s;
+  QpSolver<10, 20> reference;
+  int capped = 0;
+  for (int k = 0; k < 60; ++k) {
+    random_qp<10, 20>(rng, opt, qp);
+    ASSERT_EQ(reference.solve(qp), QpStatus::optimal) << k;
+    for (int cap = 1; cap <= reference.iterations(); ++cap) {
+      QpSettings settings;
+      settings.max_iterations = cap;
+      const QpStatus st = s.solve(qp, settings);
+      if (st == QpStatus::optimal) {
+        EXPECT_LE(s.iterations(), cap);
+        EXPECT_LE((s.x() - reference.x()).lpNorm<Eigen::Infinity>(), 1e-9) << k << " cap " << cap;
+        continue;
+      }
+      ASSERT_EQ(st, QpStatus::iteration_limit) << k << " cap " << cap;
+      ++capped;
+      EXPECT_EQ(s.iterations(), cap);
+      EXPECT_TRUE(s.x().allFinite());
+      EXPECT_LE(kkt(qp, s).stationarity, 1e-9) << k << " cap " << cap;
+      EXPECT_LE(s.working_set().size(), 10);
+      const Eigen::Matrix<double, 20, 1> ax = qp.A * s.x();
+      for (int i = 0; i < 30; ++i) {
+        const QpActive side = s.working_set().side[static_cast<std::size_t>(i)];
+        if (side == QpActive::inactive) continue;
+        const double value = i < 10 ? s.x()(i) : ax(i - 10);
+        const double lo = i < 10 ? qp.lb(i) : qp.lbA(i - 10);
+        const double hi = i < 10 ? qp.ub(i) : qp.ubA(i - 10);
+        const double bound = side == QpActive::lower ? lo : hi;
+        EXPECT_NEAR(value, bound, 1e-9 * (1.0 + std::fabs(bound))) << k << " cap " << cap << " constraint " << i;
+      }
+    }
+  }
+  EXPECT_GT(capped, 200);
+}
+
+TEST(QpPaths, IterationCapIsClampedToZeroAndToTheHardCap) {
+  std::mt19937_64 rng(32);
+  RandomOptions opt;
+  QpProblem<10, 20> qp;
+  QpSolver<10, 20> s;
+  QpSolver<10, 20> reference;
+  do {
+    random_qp<10, 20>(rng, opt, qp);
+    ASSERT_EQ(reference.solve(qp), QpStatus::optimal);
+  } while (reference.iterations() < 3);
+  QpSettings settings;
+  settings.max_iterations = -7;  // as 0: no working-set change at all
+  EXPECT_EQ(s.solve(qp, settings), QpStatus::iteration_limit);
+  EXPECT_EQ(s.iterations(), 0);
+  EXPECT_EQ(s.working_set().size(), 0);
+  settings.max_iterations = INT_MAX;  // as 100000; a cap + 1 loop bound must not overflow
+  ASSERT_EQ(s.solve(qp, settings), QpStatus::optimal);
+  EXPECT_EQ(s.iterations(), reference.iterations());
+  EXPECT_LE((s.x() - reference.x()).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_EQ((QpSolver<10, 20>::kIterationHardCap), 100000);
+}
+
+TEST(QpPaths, EmptyWarmStartRefusesANonConvexHessianLikeAColdSolve) {
+  // The warm-start shortcut factors H by Cholesky first: the same refusals as the sweep.
+  QpProblem<4, 2> qp;
+  qp.g << 1, -2, 0.5, 3;
+  qp.lb.setConstant(-1.0);
+  qp.ub.setConstant(1.0);
+  qp.A << 1, 1, 0, 0, 0, 0, 1, -1;
+  qp.lbA.setConstant(-0.5);
+  qp.ubA.setConstant(0.5);
+  QpWorkingSet<4, 2> empty;
+  empty.clear();
+  QpSolver<4, 2> s;
+  const Eigen::Matrix4d good = Eigen::Vector4d(4, 3, 2, 1).asDiagonal();
+  Eigen::Matrix4d indefinite = good;
+  indefinite(1, 1) = -3.0;
+  Eigen::Matrix4d singular = good;
+  singular(2, 2) = 0.0;
+  Eigen::Matrix4d no_positive_diagonal = -good;
+  for (const Eigen::Matrix4d& h : {Eigen::Matrix4d(Eigen::Matrix4d::Zero()), no_positive_diagonal, indefinite, singular}) {
+    qp.H = h;
+    EXPECT_EQ(s.solve(qp, empty), QpStatus::not_convex);
+    EXPECT_EQ(s.x(), Eigen::Vector4d::Zero());
+    EXPECT_TRUE(std::isnan(s.objective()));
+    EXPECT_EQ(s.working_set().size(), 0);
+    EXPECT_EQ(s.solve(qp), QpStatus::not_convex);  // cold: the same answer
+  }
+  qp.H = good;
+  ASSERT_EQ(s.solve(qp, empty), QpStatus::optimal);
+  EXPECT_LE(kkt(qp, s).worst(), 1e-12);
+}
+
+TEST(QpPaths, ShortcutRefinesAnIllConditionedUnconstrainedSolution) {
+  // cond(H) = 1e12, no finite bound: the empty warm start takes the Cholesky shortcut and
+  // iterative refinement brings the backward error down to rounding level.
+  std::mt19937_64 rng(33);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  QpSolver<8, 0> s;
+  QpWorkingSet<8, 0> empty;
+  empty.clear();
+  for (int k = 0; k < 20; ++k) {
+    QpProblem<8, 0> qp;
+    qp.H = random_spd<8>(rng, 1e12);
+    for (int i = 0; i < 8; ++i) qp.g(i) = normal(rng);
+    ASSERT_EQ(s.solve(qp, empty), QpStatus::optimal) << k;
+    EXPECT_EQ(s.iterations(), 0);
+    const Eigen::Matrix<double, 8, 1> residual = qp.H * s.x() + qp.g;
+    const double scale = qp.H.lpNorm<Eigen::Infinity>() * s.x().lpNorm<Eigen::Infinity>() +
+                         qp.g.lpNorm<Eigen::Infinity>();
+    EXPECT_LE(residual.lpNorm<Eigen::Infinity>(), 1e-14 * scale) << k;
+    // Forward error within cond(H) x rounding of the closed form -H^-1 g (LDL' by Eigen).
+    const Eigen::Matrix<double, 8, 1> closed = -qp.H.ldlt().solve(qp.g);
+    EXPECT_LE((s.x() - closed).lpNorm<Eigen::Infinity>(), 1e-3 * closed.lpNorm<Eigen::Infinity>()) << k;
+    // objective() is 1/2 x'Hx + g'x at the returned x.
+    const double quadratic = 0.5 * s.x().dot(qp.H * s.x());
+    const double linear = qp.g.dot(s.x());
+    EXPECT_NEAR(s.objective(), quadratic + linear, 1e-9 * (std::fabs(quadratic) + std::fabs(linear)) + 1e-12);
+  }
+}
+
+TEST(QpPaths, StatusNameOfAValueOutsideTheEnumerationIsNeverNull) {
+  EXPECT_STREQ(to_string(static_cast<QpStatus>(77)), "invalid");
+  EXPECT_STREQ(to_string(QpStatus::invalid), "invalid");
+}
+
+}  // namespace
+}  // namespace usv::qp::test
