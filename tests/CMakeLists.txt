@@ -10,11 +10,17 @@ if(CMAKE_CROSSCOMPILING)
   endif()
 endif()
 
+option(USV_UNITY_TESTS "Compile each test program as one translation unit" ON)
+
 # usv_add_gtest(<target> [LABEL <label>] <sources>...): one GoogleTest executable, registered with
 # CTest, its tests labelled with the folder they come from (model, qp, mpc, ...) or <label>.
 function(usv_add_gtest target)
   cmake_parse_arguments(arg "" "LABEL" "" ${ARGN})
   add_executable(${target} ${arg_UNPARSED_ARGUMENTS})
+  # One translation unit per test program: the test files of a program share most of their
+  # headers (GoogleTest, Eigen) and template instances (solver shapes, the MPC), which otherwise
+  # compile once per file; the suite is compile-bound (docs/quality.md, "Suite time").
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ${USV_UNITY_TESTS})
   target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main usv_warnings)
   get_filename_component(part ${CMAKE_CURRENT_SOURCE_DIR} NAME)
   if(arg_LABEL)

@@ -13,7 +13,7 @@ namespace {
 
 using test::expect_near;
 using test::frame;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNanValue = std::numeric_limits<double>::quiet_NaN();
 const Identifier kSrc23Prio2{2, 0, 0x23, 255};
 const Identifier kSrc23Prio3{3, 0, 0x23, 255};
 
@@ -33,7 +33,7 @@ TEST(CanPosition, LimitsNotAvailableAndNaN) {
   EXPECT_EQ(encode(PositionRapid{-90.0, -180.0}, {}, f), CodecStatus::kOk);
   EXPECT_EQ(encode(PositionRapid{90.0000001, 0.0}, {}, f), CodecStatus::kOutOfRange);
   EXPECT_EQ(encode(PositionRapid{0.0, -180.0000001}, {}, f), CodecStatus::kOutOfRange);
-  EXPECT_EQ(encode(PositionRapid{kNaN, 0.0}, {}, f), CodecStatus::kNotFinite);
+  EXPECT_EQ(encode(PositionRapid{kNanValue, 0.0}, {}, f), CodecStatus::kNotFinite);
   EXPECT_EQ(encode(PositionRapid{0.0, std::numeric_limits<double>::infinity()}, {}, f), CodecStatus::kNotFinite);
   ASSERT_EQ(encode(PositionRapid{}, {}, f), CodecStatus::kOk);
   EXPECT_EQ(f, frame(pack_identifier({6, kPgnPositionRapid, 254, 255}),
@@ -68,7 +68,7 @@ TEST(CanAttitude, LimitsNotAvailableAndNaN) {
   EXPECT_FALSE(back.roll_rad.has_value());
   EXPECT_EQ(encode(Attitude{0, 3.2765, 0.0, 0.0}, {}, f), CodecStatus::kOutOfRange);
   EXPECT_EQ(encode(Attitude{0, 0.0, -3.2769, 0.0}, {}, f), CodecStatus::kOutOfRange);
-  EXPECT_EQ(encode(Attitude{0, 0.0, 0.0, kNaN}, {}, f), CodecStatus::kNotFinite);
+  EXPECT_EQ(encode(Attitude{0, 0.0, 0.0, kNanValue}, {}, f), CodecStatus::kNotFinite);
   // Error (0x7FFE) and reserved (0x7FFD) raw values are not numbers either.
   const hal::CanFrame raw = frame(0, {0x01, 0xFE, 0x7F, 0xFD, 0x7F, 0xFC, 0x7F, 0xFF});
   ASSERT_EQ(decode(raw.data.data(), raw.length, back), CodecStatus::kOk);
@@ -91,7 +91,7 @@ TEST(CanRateOfTurn, ByteExactAndLimits) {
   expect_near(back.rate_radps, min, 1e-12);
   EXPECT_EQ(encode(RateOfTurn{0, max + 3.125e-8}, {}, f), CodecStatus::kOutOfRange);
   EXPECT_EQ(encode(RateOfTurn{0, min - 3.125e-8}, {}, f), CodecStatus::kOutOfRange);
-  EXPECT_EQ(encode(RateOfTurn{0, kNaN}, {}, f), CodecStatus::kNotFinite);
+  EXPECT_EQ(encode(RateOfTurn{0, kNanValue}, {}, f), CodecStatus::kNotFinite);
   ASSERT_EQ(encode(RateOfTurn{}, {}, f), CodecStatus::kOk);
   ASSERT_EQ(decode(f.data.data(), f.length, back), CodecStatus::kOk);
   EXPECT_EQ(back.sid, 255);
@@ -129,7 +129,7 @@ TEST(CanSpeedComponents, RoundTripLimitsAndNaN) {
   EXPECT_EQ(encode(msg, {}, 0, frames), CodecStatus::kOutOfRange);
   msg.ground_longitudinal_mps = -32.769;
   EXPECT_EQ(encode(msg, {}, 0, frames), CodecStatus::kOutOfRange);
-  msg.ground_longitudinal_mps = kNaN;
+  msg.ground_longitudinal_mps = kNanValue;
   EXPECT_EQ(encode(msg, {}, 0, frames), CodecStatus::kNotFinite);
   EXPECT_EQ(frames.count, 0);  // untouched on failure
   EXPECT_EQ(encode(SpeedComponents{}, {}, 8, frames), CodecStatus::kOutOfRange);
@@ -149,7 +149,7 @@ TEST(CanRollRate, ProprietaryRoundTripAndHeader) {
   const double max = 2147483644.0 * 3.125e-8;
   EXPECT_EQ(encode(RollRate{0, max}, {}, f), CodecStatus::kOk);
   EXPECT_EQ(encode(RollRate{0, max + 3.125e-8}, {}, f), CodecStatus::kOutOfRange);
-  EXPECT_EQ(encode(RollRate{0, kNaN}, {}, f), CodecStatus::kNotFinite);
+  EXPECT_EQ(encode(RollRate{0, kNanValue}, {}, f), CodecStatus::kNotFinite);
   ASSERT_EQ(encode(RollRate{}, {}, f), CodecStatus::kOk);
   ASSERT_EQ(decode(f.data.data(), f.length, back), CodecStatus::kOk);
   EXPECT_FALSE(back.roll_rate_radps.has_value());

@@ -10,7 +10,7 @@ namespace usv::fw {
 namespace {
 
 using can::FailsafeReason;
-constexpr std::int64_t kMs = 1000000;
+constexpr std::int64_t kNsPerMs = 1000000;
 
 FirmwareConfig config() {
   FirmwareConfig c;
@@ -51,7 +51,7 @@ TEST(SensorInputs, AssemblesTheStateFromFreshSamples) {
   State chi;
   EXPECT_EQ(s.assemble(0, chi), FailsafeReason::kPositionStale);  // nothing received yet
   feed_all(s, 0);
-  ASSERT_EQ(s.assemble(100 * kMs, chi), FailsafeReason::kNone);
+  ASSERT_EQ(s.assemble(100 * kNsPerMs, chi), FailsafeReason::kNone);
   EXPECT_NEAR(chi[kX], 3.0, 1e-6);
   EXPECT_NEAR(chi[kY], -2.0, 1e-6);
   EXPECT_DOUBLE_EQ(chi[kPhi], 0.1);
@@ -67,10 +67,10 @@ TEST(SensorInputs, EachStaleSensorIsNamedAfterItsTimeout) {
   SensorInputs s(c);
   feed_all(s, 0);
   State chi;
-  EXPECT_EQ(s.assemble(350 * kMs, chi), FailsafeReason::kNone);
-  EXPECT_EQ(s.assemble(351 * kMs, chi), FailsafeReason::kPositionStale);
-  s.on_position(position_at(3.1, -2.0), 340 * kMs);
-  EXPECT_EQ(s.assemble(351 * kMs, chi), FailsafeReason::kAttitudeStale);
+  EXPECT_EQ(s.assemble(350 * kNsPerMs, chi), FailsafeReason::kNone);
+  EXPECT_EQ(s.assemble(351 * kNsPerMs, chi), FailsafeReason::kPositionStale);
+  s.on_position(position_at(3.1, -2.0), 340 * kNsPerMs);
+  EXPECT_EQ(s.assemble(351 * kNsPerMs, chi), FailsafeReason::kAttitudeStale);
 }
 
 TEST(SensorInputs, NotAvailableOutOfRangeAndImplausibleSamplesAreRejected) {
@@ -78,21 +78,21 @@ TEST(SensorInputs, NotAvailableOutOfRangeAndImplausibleSamplesAreRejected) {
   feed_all(s, 0);
   State chi;
   can::PositionRapid absent;  // a GNSS without a fix sends not-available
-  s.on_position(absent, 100 * kMs);
-  EXPECT_EQ(s.assemble(100 * kMs, chi), FailsafeReason::kSensorNotFinite);
-  s.on_position(position_at(3.1, -2.0), 200 * kMs);
-  EXPECT_EQ(s.assemble(200 * kMs, chi), FailsafeReason::kNone);
-  s.on_position(position_at(40.0, -2.0), 300 * kMs);  // a 37 m jump in 0.1 s
-  EXPECT_EQ(s.assemble(300 * kMs, chi), FailsafeReason::kSensorOutOfRange);
+  s.on_position(absent, 100 * kNsPerMs);
+  EXPECT_EQ(s.assemble(100 * kNsPerMs, chi), FailsafeReason::kSensorNotFinite);
+  s.on_position(position_at(3.1, -2.0), 200 * kNsPerMs);
+  EXPECT_EQ(s.assemble(200 * kNsPerMs, chi), FailsafeReason::kNone);
+  s.on_position(position_at(40.0, -2.0), 300 * kNsPerMs);  // a 37 m jump in 0.1 s
+  EXPECT_EQ(s.assemble(300 * kNsPerMs, chi), FailsafeReason::kSensorOutOfRange);
   EXPECT_NEAR(chi[kX], 3.1, 1e-6);  // the state keeps the last accepted fix
   can::SpeedComponents fast;
   fast.water_longitudinal_mps = 12.0;
   fast.water_transverse_mps = 0.0;
-  s.on_speed(fast, 300 * kMs);
+  s.on_speed(fast, 300 * kNsPerMs);
   can::Attitude rolled;
   rolled.yaw_rad = 0.5;
   rolled.roll_rad = 1.2;
-  s.on_attitude(rolled, 300 * kMs);
+  s.on_attitude(rolled, 300 * kNsPerMs);
   EXPECT_EQ(s.rejected(), 4u);
 }
 
@@ -102,9 +102,9 @@ TEST(SensorInputs, TheHeadingStaysContinuousAcrossPi) {
   can::Attitude a;
   a.yaw_rad = -3.1;  // crossed +pi: 0.083 rad later
   a.roll_rad = 0.1;
-  s.on_attitude(a, 100 * kMs);
+  s.on_attitude(a, 100 * kNsPerMs);
   State chi;
-  ASSERT_EQ(s.assemble(100 * kMs, chi), FailsafeReason::kNone);
+  ASSERT_EQ(s.assemble(100 * kNsPerMs, chi), FailsafeReason::kNone);
   EXPECT_NEAR(chi[kPsi], 2.0 * M_PI - 3.1, 1e-12);
 }
 

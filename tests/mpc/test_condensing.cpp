@@ -101,11 +101,11 @@ TEST(StructuredCondensing, EqualsTheDenseConstructionWithMoveBlocking) {
   expect_structured_equals_dense<6, 1>(7);
 }
 
-constexpr int kNp = 7;
-using Mpc = QihMpc<kNp, kNp>;
+constexpr int kCondensingNp = 7;
+using Mpc = QihMpc<kCondensingNp, kCondensingNp>;
 
 Mpc::Reference circle_reference(double t0, double speed_scale) {
-  return test::reference_along<kNp>(LeaderPath::circle(Eigen::Vector2d(0.0, 0.0), 8.0, 0.1 * speed_scale, 0.0), t0);
+  return test::reference_along<kCondensingNp>(LeaderPath::circle(Eigen::Vector2d(0.0, 0.0), 8.0, 0.1 * speed_scale, 0.0), t0);
 }
 
 MpcSettings settings_with(TerminalReuse reuse) {

@@ -50,14 +50,14 @@ TEST(TerminalLevelPaths, RowsWithoutSpreadDoNotLimitAndANonPositiveBoundGivesZer
   EXPECT_EQ(ellipsoid_level_from_spreads<3>(spreads, bounds), 0.0);
 }
 
-constexpr int kNp = 7;
-using Mpc = QihMpc<kNp, kNp>;
+constexpr int kPathsNp = 7;
+using Mpc = QihMpc<kPathsNp, kPathsNp>;
 
 TEST(QihMpcPaths, FallsBackToTheTerminalLawWhenTheQpIsNotSolved) {
   const VesselParams params;
   MpcSettings settings;
   settings.q_diagonal << 1000, 1000, 1000, 1000, 100, 100, 100, 100;
-  const Mpc::Reference ref = test::reference_along<kNp>(
+  const Mpc::Reference ref = test::reference_along<kPathsNp>(
       LeaderPath::line(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32)), 10.0);
   State chi = ref.chi[0];
   chi[kX] += 8.0;  // far off: the unconstrained optimum violates the increment bounds

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <random>
 
 #include "alloc_counter.hpp"
@@ -8,6 +7,7 @@
 #include "formation/leader_path.hpp"
 #include "mpc/qih_mpc.hpp"
 #include "mpc_test_reference.hpp"
+#include "test_linalg.hpp"
 
 namespace usv::mpc {
 namespace {
@@ -123,7 +123,7 @@ TEST(TerminalIngredients, ResidualsStabilityAndConsistencyOnTheVesselModel) {
       a.transpose() * p * a - p - a.transpose() * p * b * (r + b.transpose() * p * b).inverse() * b.transpose() * p * a + q_bar;
   EXPECT_LT(dare.norm() / p.norm(), 1e-9);
   // ... and a stable closed loop.
-  const double rho = Eigen::EigenSolver<Eigen::Matrix<double, kXiDim, kXiDim>>(closed).eigenvalues().cwiseAbs().maxCoeff();
+  const double rho = usv::test::spectral_radius(closed);
   EXPECT_LT(rho, 1.0);
 }
 

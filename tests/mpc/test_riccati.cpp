@@ -1,17 +1,15 @@
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Dense>
 #include <random>
 
 #include "mpc/riccati.hpp"
+#include "test_linalg.hpp"
 
 namespace usv::mpc {
 namespace {
 
-template <int N>
-double spectral_radius(const Eigen::Matrix<double, N, N>& a) {
-  return Eigen::EigenSolver<Eigen::Matrix<double, N, N>>(a).eigenvalues().cwiseAbs().maxCoeff();
-}
+using usv::test::spectral_radius;
 
 TEST(Dare, ScalarCaseMatchesClosedForm) {
   // x = a^2 x - a^2 b^2 x^2 / (r + b^2 x) + q  <=>  b^2 x^2 + (r - a^2 r - q b^2) x - q r = 0.
@@ -45,7 +43,7 @@ TEST(Dare, RandomSystemsHaveSmallResidualAndStableClosedLoop) {
     const Eigen::Matrix<double, 11, 11> residual =
         a.transpose() * x * a - x - a.transpose() * x * b * (r + b.transpose() * x * b).inverse() * b.transpose() * x * a + q;
     EXPECT_LT(residual.norm() / x.norm(), 1e-9) << trial;
-    EXPECT_LT(spectral_radius<11>(a + b * k), 1.0) << trial;
+    EXPECT_LT(spectral_radius(a + b * k), 1.0) << trial;
   }
 }
 

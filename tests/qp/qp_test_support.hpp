@@ -8,6 +8,7 @@
 #include <random>
 
 #include "qp/qp_solver.hpp"
+#include "test_linalg.hpp"
 
 namespace usv::qp::test {
 
@@ -25,22 +26,12 @@ struct RandomOptions {
   bool box_on_all = false;       ///< every variable gets finite bounds
 };
 
-/// Random SPD matrix with eigenvalues spread log-uniformly over [1, condition].
+/// Random SPD matrix with eigenvalues spread log-uniformly over [1, condition] (test_linalg.hpp).
 template <int N>
 Eigen::Matrix<double, N, N> random_spd(std::mt19937_64& rng, double condition) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::Matrix<double, N, N> q;
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) q(i, j) = normal(rng);
-  const Eigen::HouseholderQR<Eigen::Matrix<double, N, N>> qr(q);
-  const Eigen::Matrix<double, N, N> orth = qr.householderQ();
-  Eigen::Matrix<double, N, 1> eig;
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int i = 0; i < N; ++i) eig(i) = std::pow(condition, N == 1 ? 0.0 : unit(rng));
-  eig(0) = 1.0;
-  if (N > 1) eig(N - 1) = condition;
-  Eigen::Matrix<double, N, N> h = orth * eig.asDiagonal() * orth.transpose();
-  return 0.5 * (h + h.transpose());
+  Eigen::Matrix<double, N, N> h;
+  usv::test::random_spd_into(rng, condition, h);
+  return h;
 }
 
 /// A random strictly convex QP that is feasible by construction (x0 satisfies every constraint).
