@@ -19,7 +19,9 @@ BUILD_PACKAGES=(cmake make g++ libeigen3-dev libgtest-dev libbenchmark-dev)
 DEMO_PACKAGES=(python3-matplotlib)
 # The asan preset and the fuzz targets are built by Clang (libFuzzer, and half GCC's compile time).
 SANITIZER_PACKAGES=(clang libclang-rt-14-dev)
-CROSS_PACKAGES=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user googletest)
+# aarch64 (in `test`) and armhf (in `test-cross` only).
+AARCH64_PACKAGES=(g++-aarch64-linux-gnu qemu-user googletest)
+CROSS_PACKAGES=("${AARCH64_PACKAGES[@]}" g++-arm-linux-gnueabihf)
 HIL_PACKAGES=(qemu-system-x86 busybox-static cpio can-utils iproute2 xz-utils)
 JOBS="$(nproc 2>/dev/null || echo 2)"
 
@@ -87,13 +89,21 @@ case "$cmd" in
     # (with 10 s of each fuzz target, label fuzz: docs/quality.md), and the aarch64 unit tests
     # under qemu with the case 3 comparison against release (docs/cross.md). The whole cross
     # suites are `./run.sh test-cross`.
-    ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}" "${CROSS_PACKAGES[@]}"
+    ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}" "${AARCH64_PACKAGES[@]}"
     ensure_hil_packages
     build_preset release
     ctest --preset release -j"$JOBS" -LE hil
     install_decoder
-    ctest --preset release -L hil
-    build_preset asan
+    # The suite is compile-bound and the HIL VM runs on the real clock, leaving most of the CPU
+    # idle: the asan tree builds meanwhile at the lowest priority (docs/quality.md, "Suite time").
+    ( renice -n 19 "$BASHPID" >/dev/null; build_preset asan ) &
+    asan_build=$!
+    hil_status=0
+    ctest --preset release -L hil || hil_status=$?
+    asan_status=0
+    wait "$asan_build" || asan_status=$?
+    [ "$hil_status" -eq 0 ] || { echo "run.sh: the HIL tests failed" >&2; exit "$hil_status"; }
+    [ "$asan_status" -eq 0 ] || { echo "run.sh: the asan build failed" >&2; exit "$asan_status"; }
     ctest --preset asan -j"$JOBS" -LE hil
     build_preset aarch64 aarch64-unit
     ctest --preset aarch64-unit -j"$JOBS"

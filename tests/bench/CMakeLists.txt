@@ -5,7 +5,9 @@ find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 
 # The closed-loop run of case 3 the MPC and formation benchmarks replay.
-add_library(usv_bench_harness STATIC bench_harness.cpp)
+# Not part of `all` (EXCLUDE_FROM_ALL): the test suite never runs them, and they are a tenth of
+# the release build. ./run.sh bench builds them by name.
+add_library(usv_bench_harness STATIC EXCLUDE_FROM_ALL bench_harness.cpp)
 target_include_directories(usv_bench_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(usv_bench_harness PUBLIC usv_sim usv_control PRIVATE usv_warnings)
 
@@ -16,11 +18,11 @@ set(USV_BENCH_SOURCES
   bench_can.cpp
 )
 
-add_executable(usv-bench ${USV_BENCH_SOURCES})
+add_executable(usv-bench EXCLUDE_FROM_ALL ${USV_BENCH_SOURCES})
 target_link_libraries(usv-bench PRIVATE benchmark::benchmark_main usv_qp_io usv_control usv_bench_harness usv_fw_rig
                                         usv_can usv_warnings)
 target_compile_definitions(usv-bench PRIVATE USV_QP_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data/qp")
 
-add_executable(usv-bench-driver bench_driver.cpp)
+add_executable(usv-bench-driver EXCLUDE_FROM_ALL bench_driver.cpp)
 target_link_libraries(usv-bench-driver PRIVATE usv_bench_harness usv_fw_rig usv_alloc_counter Threads::Threads
                                                usv_warnings)
