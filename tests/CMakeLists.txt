@@ -45,3 +45,11 @@ endforeach()
 if(USV_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# usv-unit-tests: usv-fw and the unit-test programs the aarch64-unit presets build and run (the
+# compare test's usv-trace-case3 included). One make goal, so that its targets build in parallel:
+# the Makefile generator builds the goals of `--target a b c` one after another.
+set(USV_UNIT_TEST_TARGETS usv-fw test_vessel_model test_formation test_observer test_controller usv_qp_tests
+    usv_qp_alloc_tests test_mpc test_can test_hal_sim test_hal_sim_alloc test_firmware usv-trace-case3)
+add_custom_target(usv-unit-tests)
+add_dependencies(usv-unit-tests ${USV_UNIT_TEST_TARGETS})
