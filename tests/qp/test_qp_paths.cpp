@@ -12,7 +12,7 @@
 namespace usv::qp::test {
 namespace {
 
-TEST(QpPaths, EveryIterationCapStopsOnADualFeasibleIterate) {
+TEST(QpPaths, EveryIterationCapStopsOnTheProjectionOntoItsWorkingSet) {
   // Whatever the cap, the result is optimal within the cap or the last iterate of exactly `cap`
   // working-set changes: x is the projection onto the final working set (every constraint of it
   // holds with equality) and satisfies stationarity with the reported multipliers, whether the cap
