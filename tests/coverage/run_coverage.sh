@@ -10,9 +10,10 @@ usage() {
 usage: tests/coverage/run_coverage.sh [--no-build] [--jobs N]
        tests/coverage/run_coverage.sh --help
 
-Builds the \`coverage\` preset (gcc, --coverage -O0 -g -DNDEBUG) unless --no-build, deletes the
-counters of any earlier run (*.gcda), runs every native test (ctest --preset coverage -LE hil
--jN; the hil tests need the qemu virtual machine and are left out), then gcovr over control/,
+Builds the \`coverage\` preset (gcc, --coverage -O0 -g -DNDEBUG -fno-exceptions) unless
+--no-build, deletes the counters of any earlier run (*.gcda), runs every native test (ctest
+--preset coverage -LE hil -jN; the hil tests need the qemu virtual machine and are left out),
+then gcovr over control/,
 hal/ and firmware/ (tests/, sim_host/ and /usr excluded; unreachable and exception-only branches
 excluded, see docs/quality.md) and writes
 
