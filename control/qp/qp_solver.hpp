@@ -136,7 +136,8 @@ class QpSolver {
   QpStatus status() const { return status_; }
   /// Primal solution of the last solve (N). optimal: the minimizer. iteration_limit or
   /// infeasible: the last iterate, H^-1-projection of the unconstrained minimizer onto the
-  /// final working set (dual feasible, possibly primal infeasible). not_convex/invalid: zero.
+  /// final working set (possibly primal infeasible; its multipliers satisfy stationarity but may
+  /// have the wrong sign when the stop fell on a pending removal). not_convex/invalid: zero.
   const VectorN& x() const { return x_; }
   /// Multipliers of the bounds (N): > 0 at an active upper bound, < 0 at an active lower
   /// bound, 0 when inactive, so that H x + g + lambda_bounds + A' lambda_rows = 0 at optimum.
