@@ -12,33 +12,61 @@ namespace usv::mpc {
 /// Outcome of an iterative matrix-equation solve.
 enum class MatrixEquationStatus { kConverged, kNotConverged, kNotFinite };
 
+/// In place: b <- W^-1 b with W's PartialPivLU, on a row-major right-hand side, row by row
+/// (each step an axpy of a whole row). For 11 x 11 with 22 columns this takes 0.43 us against
+/// 1.0 us for Eigen's solve(), whose blocked triangular kernel is built for large matrices
+/// (docs/benchmarks.md).
+template <int Nx, int Cols>
+void lu_solve_rows(const Eigen::PartialPivLU<Eigen::Matrix<double, Nx, Nx>>& w,
+                   Eigen::Matrix<double, Nx, Cols, Eigen::RowMajor>& b) {
+  b = w.permutationP() * b;
+  const Eigen::Matrix<double, Nx, Nx>& lu = w.matrixLU();
+  for (int k = 0; k < Nx; ++k) {
+    for (int i = k + 1; i < Nx; ++i) b.row(i) -= lu(i, k) * b.row(k);
+  }
+  for (int k = Nx - 1; k >= 0; --k) {
+    b.row(k) *= 1.0 / lu(k, k);
+    for (int i = 0; i < k; ++i) b.row(i) -= lu(i, k) * b.row(k);
+  }
+}
+
 /// Solves X = A'XA - A'XB (R + B'XB)^-1 B'XA + Q with the structured doubling algorithm
 /// (Chu, Fan, Lin and Wang 2004), quadratically convergent: at most max_iterations doublings,
-/// stopping when the relative change of X is below tol. Returns the gain K = -(R + B'XB)^-1 B'XA
-/// of the control law u = K x. Needs (A, B) stabilizable and (A, Q^1/2) detectable.
+/// stopping when the relative change of X is below tol, or when its square is (the next change
+/// of the doubling is about the square of this one, times 0.1 to 0.3 here: docs/mpc.md). Returns
+/// the gain K = -(R + B'XB)^-1 B'XA of the control law u = K x. Needs (A, B) stabilizable and
+/// (A, Q^1/2) detectable.
 template <int Nx, int Nu>
 MatrixEquationStatus solve_dare(const Eigen::Matrix<double, Nx, Nx>& a, const Eigen::Matrix<double, Nx, Nu>& b,
                                 const Eigen::Matrix<double, Nx, Nx>& q, const Eigen::Matrix<double, Nu, Nu>& r,
                                 Eigen::Matrix<double, Nx, Nx>& x, Eigen::Matrix<double, Nu, Nx>& k,
                                 int max_iterations = 60, double tol = 1e-13) {
   using MatX = Eigen::Matrix<double, Nx, Nx>;
+  using RowMatX = Eigen::Matrix<double, Nx, Nx, Eigen::RowMajor>;
   const Eigen::Matrix<double, Nu, Nu> r_inv = r.inverse();
   MatX ak = a;
+  MatX akt = a.transpose();  // A_k' kept too: every product below is then (row-major) x (column-major)
   MatX gk = b * r_inv * b.transpose();
   MatX hk = q;
   MatrixEquationStatus status = MatrixEquationStatus::kNotConverged;
   for (int it = 0; it < max_iterations; ++it) {
-    const Eigen::PartialPivLU<MatX> w(MatX::Identity() + gk.lazyProduct(hk));
-    const MatX w_a = w.solve(ak);                 // (I + G H)^-1 A
-    const MatX w_g = w.solve(gk);                 // (I + G H)^-1 G
-    // Coefficient-based products (lazyProduct): for these small fixed sizes Eigen's general
-    // GEMM kernel costs more in packing than it saves (docs/benchmarks.md).
-    const MatX at_h = ak.transpose().lazyProduct(hk);
-    const MatX h_next = hk + at_h.lazyProduct(w_a);
-    const MatX a_wg = ak.lazyProduct(w_g);
-    gk = gk + a_wg.lazyProduct(ak.transpose());
-    const MatX a_next = ak.lazyProduct(w_a);
-    ak = a_next;
+    // Coefficient-based products (lazyProduct) of a row-major left factor (a transposed view of
+    // a column-major matrix) and a column-major right one: contiguous inner products, 0.23 us at
+    // 11 x 11 against 0.31 us column x column; Eigen's GEMM kernel costs more in packing than it
+    // saves at these sizes (docs/benchmarks.md). G and H are kept symmetric, so G' H = G H.
+    const Eigen::PartialPivLU<MatX> w(MatX::Identity() + gk.transpose().lazyProduct(hk));
+    Eigen::Matrix<double, Nx, 2 * Nx, Eigen::RowMajor> w_ag;  // (I + G H)^-1 [A G]
+    w_ag << ak, gk;
+    lu_solve_rows<Nx, 2 * Nx>(w, w_ag);
+    const MatX w_a = w_ag.template leftCols<Nx>();
+    const MatX w_g = w_ag.template rightCols<Nx>();
+    const MatX h_a = hk.transpose().lazyProduct(ak);                 // H A
+    const MatX h_next = hk + h_a.transpose().lazyProduct(w_a);       // H + A' H W^-1 A
+    const RowMatX a_wg = akt.transpose().lazyProduct(w_g);           // A W^-1 G
+    const MatX g_next = gk + a_wg.lazyProduct(akt);                  // G + A W^-1 G A'
+    gk = 0.5 * (g_next + g_next.transpose());
+    ak = akt.transpose().lazyProduct(w_a);                           // A W^-1 A
+    akt = ak.transpose();
     const double change = (h_next - hk).norm();
     hk = 0.5 * (h_next + h_next.transpose());
     if (!hk.allFinite()) {
@@ -47,7 +75,8 @@ MatrixEquationStatus solve_dare(const Eigen::Matrix<double, Nx, Nx>& a, const Ei
     }
     // norm() overflows to inf once |X| exceeds ~1e154 (its square does): no convergence then.
     const double scale = hk.norm();
-    if (std::isfinite(scale) && change <= tol * scale) {
+    const double relative = scale > 0.0 ? change / scale : __builtin_huge_val();
+    if (std::isfinite(scale) && (change <= tol * scale || relative * relative <= tol)) {
       status = MatrixEquationStatus::kConverged;
       break;
     }

@@ -6,23 +6,25 @@
 /// every loop has a compile-time or settings-given bound. See docs/qp.md for the method.
 ///
 /// Method in brief. With the constraint normals stacked as Abar = [I; A] ((N + M) x N), the
-/// solver inverts H once per solve (symmetric sweep, i.e. Gauss-Jordan on the SPD matrix, whose
-/// pivots are the LDL' pivots and so double as the convexity test), forms rows of the Gram
-/// matrix G = Abar H^-1 Abar' ((N + M) x (N + M)) as needed, and then works entirely in
+/// solver factors H = L L' once per solve (Cholesky, whose pivots are the LDL' pivots and so
+/// double as the convexity test), forms rows of the Gram matrix G = Abar H^-1 Abar'
+/// ((N + M) x (N + M)) as needed, and then works entirely in
 /// constraint space: for a working set W with
 /// orientations s (+1 upper, -1 lower) it keeps G_WW = L_W D_W L_W' (unit lower L_W,
 /// diagonal D_W) and updates that factor in O(|W|^2) per added or removed constraint.
 /// Rows of A that are cumulative sums (row = earlier row + unit vector, as in the condensed
 /// MPC) are detected once per distinct A and give G in O((N + M)^2) instead of O(M N^2).
 ///
-/// Shortcut: a warm start with an empty working set predicts an unconstrained solution, so then
-/// a Cholesky factor of H (N^3 / 6, a third of the sweep) gives the unconstrained minimizer
-/// first. When it satisfies every bound and row it is the solution of the strictly convex QP
-/// (zero multipliers) and the sweep and the Gram matrix are skipped: the common step of a
-/// tracking MPC. Cold solves and non-empty warm starts go straight to the sweep.
+/// Gram rows: a solve that starts with at most kLazyGramLimit working-set entries computes each
+/// row it touches from the factor, H^-1 abar_i by two triangular solves (O(N^2) a row), so a
+/// solve with few active-set changes never forms H^-1 (N^3 / 2). A larger warm start inverts H
+/// up front by the symmetric sweep (Gauss-Jordan on the SPD matrix) and takes every row from it.
+///
+/// Shortcut: when the unconstrained minimizer -H^-1 g satisfies every bound and row of a warm
+/// solve with an empty working set, it is the solution of the strictly convex QP (zero
+/// multipliers) and no Gram row is formed: the common step of a tracking MPC.
 #include "qp/qp_types.hpp"
 
-#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -73,6 +75,23 @@ inline void axpy(double* __restrict y, double alpha, const double* __restrict x,
   if (even != n) y[even] += alpha * x[even];
 }
 
+/// y0[i] += a0 x[i] and y1[i] += a1 x[i] for i < n: one load of x for two columns.
+inline void axpy2(double* __restrict y0, double a0, double* __restrict y1, double a1, const double* __restrict x,
+                  int n) {
+  const Double2 v0 = {a0, a0};
+  const Double2 v1 = {a1, a1};
+  int i = 0;
+  for (; i + 2 <= n; i += 2) {
+    const Double2 xi = load2(x + i);
+    store2(y0 + i, load2(y0 + i) + v0 * xi);
+    store2(y1 + i, load2(y1 + i) + v1 * xi);
+  }
+  if (i < n) {
+    y0[i] += a0 * x[i];
+    y1[i] += a1 * x[i];
+  }
+}
+
 /// True when every p[i], i < n, is finite: 0 x is (+-)0 for finite x and NaN otherwise.
 inline bool all_finite(const double* p, int n) {
   Double2 s0 = {0.0, 0.0};
@@ -88,18 +107,10 @@ inline bool all_finite(const double* p, int n) {
   return s == 0.0;
 }
 
-/// True when a[i] and b[i], i < n, have the same bits: -0.0 against 0.0 counts as a change.
-inline bool same_bits(const double* a, const double* b, int n) {
-  for (int i = 0; i < n; ++i) {
-    if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
-  }
-  return true;
-}
-
 }  // namespace detail
 
 /// The QP workspace and solver for N variables and M general rows (see qp_types.hpp).
-/// Size: about 8 ((N + M)^2 + 4 N^2 + M N) bytes; keep it static or as a long-lived member.
+/// Size: about 8 ((N + M)^2 + 6 N^2 + 2 M N) bytes; keep it static or as a long-lived member.
 /// Not thread-safe: one object per concurrent solve.
 template <int N, int M>
 class QpSolver {
@@ -154,6 +165,15 @@ class QpSolver {
   bool cycle_detected() const { return cycle_detected_; }
   /// Number of rows of the last A recognised as cumulative-sum chains (0..M).
   int structured_rows() const { return structured_rows_; }
+  /// True when the last solve inverted H by the sweep (a warm start of more than
+  /// kLazyGramLimit entries), false when it took Gram rows from the Cholesky factor.
+  bool inverted_hessian() const { return inverted_; }
+
+  /// Largest warm start whose Gram rows are computed one by one from the Cholesky factor:
+  /// kLazyGramLimit rows of N^2 cost about what the sweep's N^3 / 2 does. In the MPC (N = 60)
+  /// the row-by-row path was also faster for warm starts of 23 to 35 entries: it touches only the
+  /// rows it needs, where the sweep streams 60 x 60 and 120 x 60 matrices (docs/qp.md).
+  static constexpr int kLazyGramLimit = N / 2;
 
  private:
   static constexpr int C = N + M;
@@ -168,24 +188,28 @@ class QpSolver {
   double& gram(int i, int j) { return gram_[at(i) * kG + at(j)]; }
   double* gram_row(int i) { return &gram_[at(i) * kG]; }
   double* ldl_row(int q) { return &ldl_l_[at(q) * kN]; }
-  double* chol_row(int i) { return &chol_[at(i) * kN]; }
+  double* chol_col(int j) { return &chol_[at(j) * kN]; }
+  double* chol_row(int i) { return &chol_rows_[at(i) * kN]; }
 
   QpStatus solve_impl(const Problem& qp, const QpSettings& settings, bool warm) {
     iterations_ = 0;
     cycle_detected_ = false;
     k_ = 0;
     pos_.fill(-1);
+    inverted_ = false;
     if (!validate(qp) || !update_structure(qp)) return fail(QpStatus::invalid);
-    if (warm && warm_.size() == 0) {
-      if (!cholesky(qp, settings)) return fail(QpStatus::not_convex);
-      if (unconstrained_feasible(qp, settings)) {
-        finish_unconstrained(qp);
-        return status_;
-      }
-    }
-    if (!factor(qp, settings)) return fail(QpStatus::not_convex);
-    build_gram();
+    if (!cholesky(qp, settings)) return fail(QpStatus::not_convex);
     unconstrained(qp);
+    if (warm && warm_.size() == 0 && unconstrained_feasible(settings)) {
+      finish_unconstrained(qp);
+      return status_;
+    }
+    if (warm && warm_.size() > kLazyGramLimit) {
+      // The sweep's pivots are the Cholesky's, already tested: it cannot fail on a finite SPD H.
+      if (!factor(qp, settings)) return fail(QpStatus::not_convex);
+      build_gram();
+      inverted_ = true;
+    }
     row_ready_.fill(false);
     if (warm) load_working_set(settings);
     iterate(settings);
@@ -223,56 +247,87 @@ class QpSolver {
     return true;
   }
 
-  /// H = L L' (row-major lower L in chol_, rows contiguous for the dot products); the pivots
-  /// L(i, i)^2 are the LDL' pivots of H, tested against convexity_tol * max diag(H) exactly
-  /// as in factor(). Cost about N^3 / 6 multiply-adds.
+  /// H = L L' (column-major lower L in chol_: column j holds L(j..N-1, j) contiguously; a
+  /// row-major copy in chol_rows_ for the solves). Left-
+  /// looking, two columns per pass: each earlier column is loaded once for both, and every
+  /// update is an axpy on contiguous two-lane vectors (no dot-product reductions, which cost
+  /// about four times as much at N = 60). The pivots L(j, j)^2 are the LDL' pivots of H, tested
+  /// against convexity_tol * max diag(H) exactly as in factor(). About N^3 / 6 multiply-adds.
   bool cholesky(const Problem& qp, const QpSettings& settings) {
     double max_diag = 0.0;
     for (int i = 0; i < N; ++i) max_diag = qp.H(i, i) > max_diag ? qp.H(i, i) : max_diag;
     if (!(max_diag > 0.0)) return false;
     const double pivot_floor = settings.convexity_tol * max_diag;
-    for (int i = 0; i < N; ++i) {
-      double* li = chol_row(i);
-      for (int j = 0; j < i; ++j) {
-        li[j] = (qp.H(i, j) - detail::dot(li, chol_row(j), j)) * chol_inv_diag_[at(j)];
+    for (int j = 0; j < N; ++j) {
+      const double* h = qp.H.data() + at(j) * kN;  // column j of H (its lower part is used)
+      double* c = chol_col(j);
+      for (int i = j; i < N; ++i) c[i] = h[i];
+    }
+    for (int j = 0; j < N; j += 2) {
+      double* c0 = chol_col(j);
+      if (j + 1 < N) {
+        double* c1 = chol_col(j + 1);
+        for (int k = 0; k < j; ++k) {
+          const double* lk = chol_col(k);
+          c0[j] -= lk[j] * lk[j];
+          detail::axpy2(c0 + j + 1, -lk[j], c1 + j + 1, -lk[j + 1], lk + j + 1, N - j - 1);
+        }
+      } else {
+        for (int k = 0; k < j; ++k) c0[j] -= chol_col(k)[j] * chol_col(k)[j];
       }
-      const double pivot = qp.H(i, i) - detail::dot(li, li, i);
-      if (!(pivot > pivot_floor)) return false;
-      li[i] = std::sqrt(pivot);
-      chol_inv_diag_[at(i)] = 1.0 / li[i];
+      if (!scale_pivot_column(j, pivot_floor)) return false;
+      if (j + 1 < N) {
+        double* c1 = chol_col(j + 1);
+        detail::axpy(c1 + j + 1, -c0[j + 1], c0 + j + 1, N - j - 1);
+        if (!scale_pivot_column(j + 1, pivot_floor)) return false;
+      }
     }
     return true;
   }
 
-  /// In place: b <- H^-1 b with the Cholesky factor (O(N^2)).
+  /// Column j of L from its updated column: pivot test, L(j, j) = sqrt(pivot), L(i, j) /= L(j, j).
+  bool scale_pivot_column(int j, double pivot_floor) {
+    double* c = chol_col(j);
+    const double pivot = c[j];
+    if (!(pivot > pivot_floor)) return false;
+    c[j] = std::sqrt(pivot);
+    const double inv = 1.0 / c[j];
+    chol_inv_diag_[at(j)] = inv;
+    for (int i = j + 1; i < N; ++i) c[i] *= inv;
+    for (int i = j; i < N; ++i) chol_row(i)[j] = c[i];
+    return true;
+  }
+
+  /// In place: b <- H^-1 b with the row-major copy of the factor (O(N^2)): L y = b by dot
+  /// products with the rows, L' x = y by axpys with them, all from aligned row starts.
   void cholesky_solve(double* b) {
     for (int i = 0; i < N; ++i) b[i] = (b[i] - detail::dot(chol_row(i), b, i)) * chol_inv_diag_[at(i)];
+    cholesky_back(b);
+  }
+
+  /// In place: b <- L^-T b.
+  void cholesky_back(double* b) {
     for (int i = N - 1; i >= 0; --i) {
       b[i] *= chol_inv_diag_[at(i)];
       detail::axpy(b, -b[i], chol_row(i), i);
     }
   }
 
-  /// x_unc = -H^-1 g by the Cholesky factor, with the values of every bound and row at it;
-  /// true when none is violated by more than primal_tol (the test of iterate() on an empty W).
-  bool unconstrained_feasible(const Problem& qp, const QpSettings& settings) {
-    for (int i = 0; i < N; ++i) x_unc_[at(i)] = -qp.g(i);
-    cholesky_solve(x_unc_.data());
-    for (int i = 0; i < N; ++i) {
-      const double v = x_unc_[at(i)];
+  /// b <- H^-1 e_i (b is overwritten). The forward solve starts at row i, where L^-1 e_i has
+  /// its first nonzero.
+  void cholesky_solve_unit(int i, double* b) {
+    for (int j = 0; j < i; ++j) b[j] = 0.0;
+    b[i] = chol_inv_diag_[at(i)];
+    for (int j = i + 1; j < N; ++j) b[j] = -detail::dot(chol_row(j) + i, b + i, j - i) * chol_inv_diag_[at(j)];
+    cholesky_back(b);
+  }
+
+  /// True when no bound or row is violated by more than primal_tol at x_unc (the test of
+  /// iterate() on an empty W).
+  bool unconstrained_feasible(const QpSettings& settings) const {
+    for (int i = 0; i < C; ++i) {
+      const double v = v_unc_[at(i)];
       if (v - hi_[at(i)] > settings.primal_tol || lo_[at(i)] - v > settings.primal_tol) return false;
-    }
-    for (int r = 0; r < M; ++r) {
-      const int unit = row_unit_[at(r)];
-      double v = 0.0;
-      if (unit >= 0) {
-        const int parent = row_parent_[at(r)];
-        v = (parent >= 0 ? v_unc_[at(N + parent)] : 0.0) + x_unc_[at(unit)];
-      } else {
-        v = detail::dot(&a_rows_[at(r) * kN], x_unc_.data(), N);
-      }
-      v_unc_[at(N + r)] = v;
-      if (v - hi_[at(N + r)] > settings.primal_tol || lo_[at(N + r)] - v > settings.primal_tol) return false;
     }
     return true;
   }
@@ -384,7 +439,9 @@ class QpSolver {
   /// has a non-finite entry (checked only when A changed: the cached copy was checked).
   bool update_structure(const Problem& qp) {
     if constexpr (M > 0) {
-      if (structure_valid_ && detail::same_bits(a_cache_.data(), qp.A.data(), M * N)) return true;
+      // Bitwise, so -0.0 against 0.0 counts as a change (libc's vectorized memcmp: 0.2 us at
+      // 60 x 60 against 1 us for an element loop).
+      if (structure_valid_ && std::memcmp(a_cache_.data(), qp.A.data(), sizeof(double) * kM * kN) == 0) return true;
       structure_valid_ = false;
       if (!detail::all_finite(qp.A.data(), M * N)) return false;
       a_cache_ = qp.A;
@@ -440,8 +497,9 @@ class QpSolver {
     return true;
   }
 
-  /// Fills the first N columns of G = Abar H^-1 Abar' for the rows: G(N + r, 0:N) = a_r' H^-1
-  /// (O(N) per cumulative row, O(N^2) per dense row). The top-left block is already H^-1.
+  /// Fills the first N columns of G = Abar H^-1 Abar' for the rows from the sweep's H^-1:
+  /// G(N + r, 0:N) = a_r' H^-1 (O(N) per cumulative row, O(N^2) per dense row). The top-left
+  /// block is already H^-1.
   void build_gram() {
     if constexpr (M > 0) {
       for (int r = 0; r < M; ++r) {
@@ -467,13 +525,23 @@ class QpSolver {
     }
   }
 
-  /// Completes row i of G (columns N..N+M-1, G(i, N + s) = G(i, 0:N) a_s) the first time it is
-  /// needed in a solve: O(M) for cumulative rows, O(N) per dense row.
+  /// Completes row i of G the first time it is needed in a solve: without the sweep, columns
+  /// 0..N-1 as H^-1 abar_i from the Cholesky factor (O(N^2)); then columns N..N+M-1,
+  /// G(i, N + s) = G(i, 0:N) a_s (O(M) for cumulative rows, O(N) per dense row).
   const double* full_row(int i) {
     double* gi = gram_row(i);
+    if (row_ready_[at(i)]) return gi;
+    row_ready_[at(i)] = true;
+    if (!inverted_) {
+      if (i < N) {
+        cholesky_solve_unit(i, gi);
+      } else if constexpr (M > 0) {
+        const double* a = &a_rows_[at(i - N) * kN];
+        for (int j = 0; j < N; ++j) gi[j] = a[j];
+        cholesky_solve(gi);
+      }
+    }
     if constexpr (M > 0) {
-      if (row_ready_[at(i)]) return gi;
-      row_ready_[at(i)] = true;
       // Cumulative rows in increasing order (a parent precedes its children), branch-free.
       for (int t = 0; t < chain_count_; ++t) {
         const int s = chain_rows_[at(t)];
@@ -487,15 +555,11 @@ class QpSolver {
     return gi;
   }
 
-  /// x_unc = -H^-1 g and the constraint values Abar x_unc.
+  /// x_unc = -H^-1 g by the Cholesky factor and the constraint values Abar x_unc.
   void unconstrained(const Problem& qp) {
-    rhs_.setZero();
-    rhs_.template head<N>() = qp.g;
-    xp_.noalias() = sweep_ * rhs_;  // -H^-1 g (padding entries stay 0)
-    for (int i = 0; i < N; ++i) {
-      x_unc_[at(i)] = xp_(i);
-      v_unc_[at(i)] = xp_(i);
-    }
+    for (int i = 0; i < N; ++i) x_unc_[at(i)] = -qp.g(i);
+    cholesky_solve(x_unc_.data());
+    for (int i = 0; i < N; ++i) v_unc_[at(i)] = x_unc_[at(i)];
     for (int r = 0; r < M; ++r) {
       const int unit = row_unit_[at(r)];
       if (unit >= 0) {
@@ -775,16 +839,17 @@ class QpSolver {
         for (int j = 0; j < N; ++j) rhs_(j) += lam * a[j];
       }
     }
-    xp_.noalias() = sweep_ * rhs_;
-    x_ = xp_.template head<N>();
+    xp_ = rhs_;
+    cholesky_solve(xp_.data());
+    x_ = -xp_.template head<N>();
     const double scale = 1.0 + rhs_.template lpNorm<Eigen::Infinity>();
     hx_.noalias() = qp.H * x_;
     for (int pass = 0; pass < kRefinements; ++pass) {
       resid_.setZero();
       resid_.template head<N>() = hx_ + rhs_.template head<N>();
       if (!(resid_.template lpNorm<Eigen::Infinity>() > kRefineThreshold * scale)) return;
-      xp_.noalias() = sweep_ * resid_;
-      x_ += xp_.template head<N>();
+      cholesky_solve(resid_.data());
+      x_ -= resid_.template head<N>();
       hx_.noalias() = qp.H * x_;
     }
   }
@@ -844,7 +909,8 @@ class QpSolver {
   static constexpr double kRefineThreshold = 1e-13;  ///< relative residual that triggers a refinement
 
   // ---- factors of H (per solve) ----
-  std::array<double, kN * kN> chol_{};       ///< Cholesky factor L of H, row-major lower, N x N
+  std::array<double, kN * kN> chol_{};       ///< Cholesky factor L of H, column-major lower, N x N (factoring)
+  alignas(16) std::array<double, kN * kN> chol_rows_{};  ///< the same L row-major, N x N (solves)
   std::array<double, kN> chol_inv_diag_{};   ///< 1 / L(i, i), N
   using MatrixP = Eigen::Matrix<double, kPad, kPad>;
   using VectorP = Eigen::Matrix<double, kPad, 1>;
@@ -854,7 +920,7 @@ class QpSolver {
   std::array<double, kP> pair_d0_{};        ///< sweep: first column of C B^-1, P
   std::array<double, kP> pair_d1_{};        ///< sweep: second column of C B^-1, P
   VectorP rhs_ = VectorP::Zero();            ///< g + Abar_W' lambda (padded), P
-  VectorP xp_ = VectorP::Zero();             ///< padded products with sweep_, P
+  VectorP xp_ = VectorP::Zero();             ///< H^-1 (g + Abar_W' lambda) by the factor (padded), P
   VectorP resid_ = VectorP::Zero();          ///< stationarity residual (padded), P
   VectorN hx_ = VectorN::Zero();             ///< H x at the returned x, N
   std::array<double, kN> x_unc_{};      ///< unconstrained minimizer -H^-1 g, N
@@ -903,6 +969,7 @@ class QpSolver {
   int iterations_ = 0;                      ///< working-set changes of the last solve
   double objective_ = 0.0;                  ///< objective at x_
   bool cycle_detected_ = false;             ///< iteration_limit came from the cycle guard
+  bool inverted_ = false;                   ///< this solve took its Gram rows from the sweep's H^-1
 };
 
 }  // namespace usv::qp

@@ -1,6 +1,7 @@
 // Solver paths the MPC relies on but the other QP tests reach rarely: the iteration cap at every
 // value (and clamped outside [0, 100000]), convexity refusals on the warm-start shortcut, the
-// refinement of an ill-conditioned unconstrained solution, and the status names.
+// refinement of an ill-conditioned unconstrained solution, the two ways of forming Gram rows, and
+// the status names.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -137,6 +138,51 @@ TEST(QpPaths, ShortcutRefinesAnIllConditionedUnconstrainedSolution) {
     const double linear = qp.g.dot(s.x());
     EXPECT_NEAR(s.objective(), quadratic + linear, 1e-9 * (std::fabs(quadratic) + std::fabs(linear)) + 1e-12);
   }
+}
+
+TEST(QpPaths, GramRowsFromTheFactorAndFromTheSweepGiveTheSameSolution) {
+  // A warm start of at most kLazyGramLimit entries takes its Gram rows one by one from the
+  // Cholesky factor, a larger one from the sweep's H^-1: both must reach the KKT point of a cold
+  // solve, from the same wrong-ish warm starts (the optimal set plus or minus some entries).
+  std::mt19937_64 rng(37);
+  RandomOptions opt;
+  opt.rows = RowKind::cumulative;
+  opt.box_on_all = true;
+  opt.equality_share = 0.0;
+  constexpr int kN = 12;
+  constexpr int kM = 12;
+  using Solver = QpSolver<kN, kM>;
+  QpProblem<kN, kM> qp;
+  Solver cold;
+  Solver warm;
+  int lazy = 0;
+  int swept = 0;
+  for (int k = 0; k < 400; ++k) {
+    random_qp<kN, kM>(rng, opt, qp);
+    // Tight bounds around the feasible point 0 and a far unconstrained minimizer: many active
+    // constraints, so both sizes of warm start occur.
+    qp.lb.setConstant(-0.1);
+    qp.ub.setConstant(0.1);
+    qp.lbA.setConstant(-0.3);
+    qp.ubA.setConstant(0.3);
+    qp.g *= k % 2 == 0 ? 10.0 : 0.3;
+    ASSERT_EQ(cold.solve(qp), QpStatus::optimal) << k;
+    EXPECT_FALSE(cold.inverted_hessian()) << k;  // a cold solve starts empty
+    QpWorkingSet<kN, kM> start = cold.working_set();
+    std::uniform_int_distribution<int> pick(0, kN + kM - 1);
+    for (int flips = 0; flips < 3; ++flips) {
+      auto& side = start.side[static_cast<std::size_t>(pick(rng))];
+      side = side == QpActive::inactive ? QpActive::upper : QpActive::inactive;
+    }
+    ASSERT_EQ(warm.solve(qp, start), QpStatus::optimal) << k;
+    const bool expect_sweep = start.size() > Solver::kLazyGramLimit;
+    EXPECT_EQ(warm.inverted_hessian(), expect_sweep) << k;
+    (expect_sweep ? swept : lazy) += 1;
+    EXPECT_LE(kkt(qp, warm).worst(), 1e-9) << k;
+    EXPECT_LE((warm.x() - cold.x()).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + cold.x().lpNorm<Eigen::Infinity>())) << k;
+  }
+  EXPECT_GT(lazy, 40);
+  EXPECT_GT(swept, 40);
 }
 
 TEST(QpPaths, StatusNameOfAValueOutsideTheEnumerationIsNeverNull) {
