@@ -92,6 +92,27 @@ inline void axpy2(double* __restrict y0, double a0, double* __restrict y1, doubl
   }
 }
 
+/// y0[i] += a0 xa[i] + b0 xb[i] and y1[i] += a1 xa[i] + b1 xb[i] for i < n: two columns
+/// updated by two vectors with one load and one store of each column per element pair.
+inline void axpy2x2(double* __restrict y0, double* __restrict y1, const double* __restrict xa, double a0, double a1,
+                    const double* __restrict xb, double b0, double b1, int n) {
+  const Double2 va0 = {a0, a0};
+  const Double2 va1 = {a1, a1};
+  const Double2 vb0 = {b0, b0};
+  const Double2 vb1 = {b1, b1};
+  int i = 0;
+  for (; i + 2 <= n; i += 2) {
+    const Double2 pa = load2(xa + i);
+    const Double2 pb = load2(xb + i);
+    store2(y0 + i, load2(y0 + i) + (va0 * pa + vb0 * pb));
+    store2(y1 + i, load2(y1 + i) + (va1 * pa + vb1 * pb));
+  }
+  if (i < n) {
+    y0[i] += a0 * xa[i] + b0 * xb[i];
+    y1[i] += a1 * xa[i] + b1 * xb[i];
+  }
+}
+
 /// True when every p[i], i < n, is finite: 0 x is (+-)0 for finite x and NaN otherwise.
 inline bool all_finite(const double* p, int n) {
   Double2 s0 = {0.0, 0.0};
@@ -248,10 +269,10 @@ class QpSolver {
   }
 
   /// H = L L' (column-major lower L in chol_: column j holds L(j..N-1, j) contiguously; a
-  /// row-major copy in chol_rows_ for the solves). Left-
-  /// looking, two columns per pass: each earlier column is loaded once for both, and every
-  /// update is an axpy on contiguous two-lane vectors (no dot-product reductions, which cost
-  /// about four times as much at N = 60). The pivots L(j, j)^2 are the LDL' pivots of H, tested
+  /// row-major copy in chol_rows_ for the solves). Left-looking, two columns per pass, updated
+  /// by two earlier columns at a time: each earlier column is loaded once for both, each updated
+  /// column stored once per two, and every update is on contiguous two-lane vectors (no
+  /// dot-product reductions). The pivots L(j, j)^2 are the LDL' pivots of H, tested
   /// against convexity_tol * max diag(H) exactly as in factor(). About N^3 / 6 multiply-adds.
   bool cholesky(const Problem& qp, const QpSettings& settings) {
     double max_diag = 0.0;
@@ -267,7 +288,15 @@ class QpSolver {
       double* c0 = chol_col(j);
       if (j + 1 < N) {
         double* c1 = chol_col(j + 1);
-        for (int k = 0; k < j; ++k) {
+        int k = 0;
+        for (; k + 1 < j; k += 2) {  // two earlier columns at a time: half the stores
+          const double* la = chol_col(k);
+          const double* lb = chol_col(k + 1);
+          c0[j] -= la[j] * la[j] + lb[j] * lb[j];
+          detail::axpy2x2(c0 + j + 1, c1 + j + 1, la + j + 1, -la[j], -la[j + 1], lb + j + 1, -lb[j], -lb[j + 1],
+                          N - j - 1);
+        }
+        if (k < j) {
           const double* lk = chol_col(k);
           c0[j] -= lk[j] * lk[j];
           detail::axpy2(c0 + j + 1, -lk[j], c1 + j + 1, -lk[j + 1], lk + j + 1, N - j - 1);
