@@ -54,20 +54,23 @@ void condensed_cost(const std::array<InputJacobian, Np + 1>& s, const State& q_d
   }
   // Terminal part: the sensitivity of xi(Np) to dtau_j is [S_{Np-j}; I]; P [S; I] is kept as
   // its 8 x 3 and 3 x 3 parts, plain fixed-size matrices (a product with a block of an 11 x 3
-  // went to Eigen's general GEMM kernel: 12 % of a formation step).
+  // went to Eigen's general GEMM kernel: 12 % of a formation step). Every product is a
+  // transposed (row-major) view times a column-major matrix, i.e. contiguous inner products:
+  // P's left columns are read as its top rows transposed (P is symmetric). That halved the
+  // terminal part against products with a column-major left factor (docs/benchmarks.md).
   std::array<InputJacobian, Nc> p_sens_top;
   std::array<InputBlock, Nc> p_sens_bottom;
   for (int j = 0; j < Nc; ++j) {
     const Eigen::Matrix<double, kXiDim, kInputDim> ps =
-        p.template leftCols<kStateDim>().lazyProduct(s[at(Np - j)]) + p.template rightCols<kInputDim>();
+        p.template topRows<kStateDim>().transpose().lazyProduct(s[at(Np - j)]) + p.template rightCols<kInputDim>();
     p_sens_top[at(j)] = ps.template topRows<kStateDim>();
     p_sens_bottom[at(j)] = ps.template bottomRows<kInputDim>();
   }
   for (int i = 0; i < Nc; ++i) {
-    const Eigen::Matrix<double, kInputDim, kStateDim> st = s[at(Np - i)].transpose();
+    const InputJacobian& si = s[at(Np - i)];
     for (int j = i; j < Nc; ++j) {
-      auto block = h.template block<kInputDim, kInputDim>(kInputDim * i, kInputDim * j);
-      block += st.lazyProduct(p_sens_top[at(j)]) + p_sens_bottom[at(j)];
+      const InputBlock block = si.transpose().lazyProduct(p_sens_top[at(j)]) + p_sens_bottom[at(j)];
+      h.template block<kInputDim, kInputDim>(kInputDim * i, kInputDim * j) += block;
     }
     for (int k = 0; k < kInputDim; ++k) h(kInputDim * i + k, kInputDim * i + k) += r_diagonal[k];
   }
