@@ -186,9 +186,16 @@ class QpSolver {
   bool cycle_detected() const { return cycle_detected_; }
   /// Number of rows of the last A recognised as cumulative-sum chains (0..M).
   int structured_rows() const { return structured_rows_; }
-  /// True when the last solve inverted H by the sweep (a warm start of more than
-  /// kLazyGramLimit entries), false when it took Gram rows from the Cholesky factor.
+  /// True when the last solve inverted H by the sweep (N < 40, or a warm start of more than
+  /// kLazyGramLimit entries), false when it took Gram rows from the Cholesky factor or stopped
+  /// at the unconstrained shortcut.
   bool inverted_hessian() const { return inverted_; }
+
+  /// Gram rows from the Cholesky factor at all (else always from the sweep): one row costs N^2
+  /// in short solves whose loop overhead dominates at small N. Measured on the shared QP
+  /// sequences (N = 21) the sweep path is faster (cold 8.3 against 10.4 us, warm 4.7 against
+  /// 5.8 us), in the MPC (N = 60) the factor path (docs/qp.md).
+  static constexpr bool kRowsFromFactor = N >= 40;
 
   /// Largest warm start whose Gram rows are computed one by one from the Cholesky factor:
   /// kLazyGramLimit rows of N^2 cost about what the sweep's N^3 / 2 does. In the MPC (N = 60)
@@ -219,17 +226,21 @@ class QpSolver {
     pos_.fill(-1);
     inverted_ = false;
     if (!validate(qp) || !update_structure(qp)) return fail(QpStatus::invalid);
-    if (!cholesky(qp, settings)) return fail(QpStatus::not_convex);
-    unconstrained(qp);
-    if (warm && warm_.size() == 0 && unconstrained_feasible(settings)) {
-      finish_unconstrained(qp);
-      return status_;
+    const bool shortcut = warm && warm_.size() == 0;
+    const bool from_factor = kRowsFromFactor && !(warm && warm_.size() > kLazyGramLimit);
+    if (shortcut || from_factor) {
+      if (!cholesky(qp, settings)) return fail(QpStatus::not_convex);
+      unconstrained(qp);
+      if (shortcut && unconstrained_feasible(settings)) {
+        finish_unconstrained(qp);
+        return status_;
+      }
     }
-    if (warm && warm_.size() > kLazyGramLimit) {
-      // The sweep's pivots are the Cholesky's, already tested: it cannot fail on a finite SPD H.
+    if (!from_factor) {
       if (!factor(qp, settings)) return fail(QpStatus::not_convex);
       build_gram();
       inverted_ = true;
+      unconstrained(qp);
     }
     row_ready_.fill(false);
     if (warm) load_working_set(settings);
@@ -584,10 +595,18 @@ class QpSolver {
     return gi;
   }
 
-  /// x_unc = -H^-1 g by the Cholesky factor and the constraint values Abar x_unc.
+  /// x_unc = -H^-1 g (by the sweep's inverse when there is one, else by the Cholesky factor)
+  /// and the constraint values Abar x_unc.
   void unconstrained(const Problem& qp) {
-    for (int i = 0; i < N; ++i) x_unc_[at(i)] = -qp.g(i);
-    cholesky_solve(x_unc_.data());
+    if (inverted_) {
+      rhs_.setZero();
+      rhs_.template head<N>() = qp.g;
+      xp_.noalias() = sweep_ * rhs_;  // -H^-1 g (padding entries stay 0)
+      for (int i = 0; i < N; ++i) x_unc_[at(i)] = xp_(i);
+    } else {
+      for (int i = 0; i < N; ++i) x_unc_[at(i)] = -qp.g(i);
+      cholesky_solve(x_unc_.data());
+    }
     for (int i = 0; i < N; ++i) v_unc_[at(i)] = x_unc_[at(i)];
     for (int r = 0; r < M; ++r) {
       const int unit = row_unit_[at(r)];
@@ -868,17 +887,26 @@ class QpSolver {
         for (int j = 0; j < N; ++j) rhs_(j) += lam * a[j];
       }
     }
-    xp_ = rhs_;
-    cholesky_solve(xp_.data());
-    x_ = -xp_.template head<N>();
+    if (inverted_) {
+      xp_.noalias() = sweep_ * rhs_;
+    } else {
+      xp_ = -rhs_;
+      cholesky_solve(xp_.data());
+    }
+    x_ = xp_.template head<N>();
     const double scale = 1.0 + rhs_.template lpNorm<Eigen::Infinity>();
     hx_.noalias() = qp.H * x_;
     for (int pass = 0; pass < kRefinements; ++pass) {
       resid_.setZero();
       resid_.template head<N>() = hx_ + rhs_.template head<N>();
       if (!(resid_.template lpNorm<Eigen::Infinity>() > kRefineThreshold * scale)) return;
-      cholesky_solve(resid_.data());
-      x_ -= resid_.template head<N>();
+      if (inverted_) {
+        xp_.noalias() = sweep_ * resid_;
+        x_ += xp_.template head<N>();
+      } else {
+        cholesky_solve(resid_.data());
+        x_ -= resid_.template head<N>();
+      }
       hx_.noalias() = qp.H * x_;
     }
   }

@@ -141,23 +141,24 @@ TEST(QpPaths, ShortcutRefinesAnIllConditionedUnconstrainedSolution) {
 }
 
 TEST(QpPaths, GramRowsFromTheFactorAndFromTheSweepGiveTheSameSolution) {
-  // A warm start of at most kLazyGramLimit entries takes its Gram rows one by one from the
-  // Cholesky factor, a larger one from the sweep's H^-1: both must reach the KKT point of a cold
-  // solve, from the same wrong-ish warm starts (the optimal set plus or minus some entries).
+  // From N = 40 up, a warm start of at most kLazyGramLimit entries takes its Gram rows one by
+  // one from the Cholesky factor, a larger one from the sweep's H^-1: both must reach the KKT
+  // point of a cold solve, from the same wrong-ish warm starts (the optimal set plus or minus
+  // some entries). Below N = 40 every solve past the shortcut takes the sweep.
   std::mt19937_64 rng(37);
   RandomOptions opt;
   opt.rows = RowKind::cumulative;
   opt.box_on_all = true;
   opt.equality_share = 0.0;
-  constexpr int kN = 12;
-  constexpr int kM = 12;
+  constexpr int kN = 40;
+  constexpr int kM = 40;
   using Solver = QpSolver<kN, kM>;
   QpProblem<kN, kM> qp;
-  Solver cold;
-  Solver warm;
+  static Solver cold;  // 230 KB each: not on the stack
+  static Solver warm;
   int lazy = 0;
   int swept = 0;
-  for (int k = 0; k < 400; ++k) {
+  for (int k = 0; k < 200; ++k) {
     random_qp<kN, kM>(rng, opt, qp);
     // Tight bounds around the feasible point 0 and a far unconstrained minimizer: many active
     // constraints, so both sizes of warm start occur.
@@ -165,7 +166,7 @@ TEST(QpPaths, GramRowsFromTheFactorAndFromTheSweepGiveTheSameSolution) {
     qp.ub.setConstant(0.1);
     qp.lbA.setConstant(-0.3);
     qp.ubA.setConstant(0.3);
-    qp.g *= k % 2 == 0 ? 10.0 : 0.3;
+    qp.g *= k % 2 == 0 ? 10.0 : 0.1;
     ASSERT_EQ(cold.solve(qp), QpStatus::optimal) << k;
     EXPECT_FALSE(cold.inverted_hessian()) << k;  // a cold solve starts empty
     QpWorkingSet<kN, kM> start = cold.working_set();
@@ -183,6 +184,13 @@ TEST(QpPaths, GramRowsFromTheFactorAndFromTheSweepGiveTheSameSolution) {
   }
   EXPECT_GT(lazy, 40);
   EXPECT_GT(swept, 40);
+  // Small N: the sweep, also for a cold solve.
+  QpProblem<12, 12> small;
+  QpSolver<12, 12> s;
+  random_qp<12, 12>(rng, opt, small);
+  ASSERT_EQ(s.solve(small), QpStatus::optimal);
+  EXPECT_TRUE(s.inverted_hessian());
+  EXPECT_LE(kkt(small, s).worst(), 1e-9);
 }
 
 TEST(QpPaths, StatusNameOfAValueOutsideTheEnumerationIsNeverNull) {
