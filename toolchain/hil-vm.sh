@@ -154,7 +154,7 @@ if [ "$ERROR_TESTS" = 1 ]; then
   ev=$d/events.txt
   # Probe: does a tiny txqueuelen alone give ENOBUFS on vcan0? (vcan transmits synchronously)
   /usr/sbin/ip link set vcan0 txqueuelen 1
-  cangen vcan0 -g 0 -n 20000 -L 8 -I 18FF0099 >$d/probe.txt 2>&1
+  cangen vcan0 -e -g 0 -n 20000 -L 8 -I 18FF0099 >$d/probe.txt 2>&1
   echo "cangen rc $? (txqueuelen 1)" >>$d/probe.txt
   /usr/sbin/ip -s link show vcan0 >>$d/probe.txt
   /usr/sbin/ip link set vcan0 txqueuelen 0
@@ -167,9 +167,16 @@ if [ "$ERROR_TESTS" = 1 ]; then
   stamp wrong-dlc sent 5 + 5
   sleep 2
   # transmit queue full: a 16 kbit/s token bucket with a 256-byte queue on vcan0 (about 120
-  # frames/s of the 550 offered): the rest is dropped at the qdisc and the senders get ENOBUFS
+  # frames/s of the 550 offered): the rest is dropped at the qdisc and the senders get ENOBUFS.
+  # A cangen stream (1 ms gap, its own ENOBUFS ignored) keeps the queue full at every phase of
+  # the 0.1 s cycle: without it a usv-fw whose sends fell just after the queue drained met no
+  # ENOBUFS in a whole window (one CI run, 2026-12-13).
   /usr/sbin/tc qdisc add dev vcan0 root tbf rate 16kbit burst 256 limit 256 && stamp tbf on
+  cangen vcan0 -e -g 1 -i -n 5000 -L 8 -I 18FF0099 >$d/flood.txt 2>&1 &
+  flood=$!
   sleep 2
+  kill $flood 2>/dev/null || true
+  wait $flood 2>/dev/null || true
   /usr/sbin/tc -s qdisc show dev vcan0 >>$ev
   /usr/sbin/tc qdisc del dev vcan0 root && stamp tbf off
   sleep 5

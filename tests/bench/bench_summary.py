@@ -2,7 +2,8 @@
 """Assembles results/bench.json from the outputs of ./run.sh bench and prints the summary table.
 
 usage: bench_summary.py OUTDIR MACHINE_TEXT
-OUTDIR holds usv-bench.json (Google Benchmark, repetitions), loop_0.1.json and loop_0.01.json
+OUTDIR holds usv-bench.json (Google Benchmark, repetitions), formation_cpu<i>.json (the formation
+step pinned to CPU i; optional), loop_0.1.json and loop_0.01.json
 (usv-fw --bench-loop --json), callgrind_<what>.out + callgrind_<what>.json (usv-bench-driver
 instructions), memory.json (usv-bench-driver memory), size.txt (size usv-fw).
 """
@@ -93,6 +94,17 @@ def main():
                              "qp_iterations": statistics.median(x["qp_iterations"] for x in runs[name])}
     can = {name: time_stat(name)["median"] * 1e3 for name in runs if name.startswith("BM_CAN_")}
 
+    pinned = {}  # formation step pinned to each CPU (run_bench.sh), p50 / p99 medians
+    cpu = 0
+    while os.path.exists(os.path.join(out, f"formation_cpu{cpu}.json")):
+        entries = bench_runs(load(os.path.join(out, f"formation_cpu{cpu}.json"))).get(
+            "BM_Formation_NmpcStep/manual_time", [])
+        if entries:
+            pinned[f"cpu{cpu}"] = {"p50_us": statistics.median(e["p50_us"] for e in entries),
+                                   "p99_us": statistics.median(e["p99_us"] for e in entries),
+                                   "repetitions": len(entries)}
+        cpu += 1
+
     instr = {}
     for what in ("mpc", "formation", "firmware"):
         calls = load(os.path.join(out, f"callgrind_{what}.json"))["calls"]
@@ -111,6 +123,7 @@ def main():
         "formation_step_median_us": figures["formation_step_p50_us"]["median"],
         "formation_step_p99_us": figures["formation_step_p99_us"]["median"],
         "formation_step_cpu_p99_us": figures["formation_step_cpu_p99_us"]["median"],
+        "formation_step_pinned": pinned,
         "mpc_step_instructions": round(instr["mpc"]["per_call"]),
         "formation_step_instructions": round(instr["formation"]["per_call"]),
         "firmware_cycle_instructions": round(instr["firmware"]["per_call"]),
@@ -146,6 +159,9 @@ def main():
               f"[p50 {s['min']:.2f} .. {s['max']:.2f}]")
     s, p, m = f["formation_step_cpu_p50_us"], f["formation_step_cpu_p99_us"], f["formation_step_cpu_max_us"]
     print(f"  {'  same, thread CPU time (p50/p99/max)':40s} {s['median']:9.2f} / {p['median']:.2f} / {m['median']:.2f}")
+    if pinned:
+        print("  " + "  same, pinned (p50 / p99):".ljust(40) + "  " +
+              "; ".join(f"{k} {v['p50_us']:.2f} / {v['p99_us']:.2f}" for k, v in pinned.items()))
     s, p = f["firmware_cycle_p50_us"], f["firmware_cycle_p99_us"]
     print(f"  {'firmware cycle, 3 VesselApp (p50 / p99)':40s} {s['median']:9.2f} / {p['median']:.2f}  "
           f"[p50 {s['min']:.2f} .. {s['max']:.2f}]")

@@ -2,6 +2,7 @@
 # ./run.sh bench (docs/benchmarks.md): builds usv-bench, usv-bench-driver and usv-fw in the
 # release preset (only those targets), then
 #   1. usv-bench, 5 repetitions, JSON              -> results/bench/usv-bench.json
+#      and the formation step pinned to each CPU    -> results/bench/formation_cpu<i>.json
 #   2. usv-fw --bench-loop at 0.1 s and at 0.01 s  -> results/bench/loop_*.json
 #   3. callgrind instruction counts (MPC step, formation step, firmware cycle)
 #   4. stack high-water and heap after start-up    -> results/bench/memory.json
@@ -33,6 +34,16 @@ echo "run.sh bench: usv-bench ($REPS repetitions)"
 "$BIN/usv-bench" --benchmark_repetitions="$REPS" --benchmark_min_time="$MIN_TIME" \
   --benchmark_display_aggregates_only=true --benchmark_out="$OUT/usv-bench.json" --benchmark_out_format=json \
   >"$OUT/usv-bench.txt"
+
+# The formation step again, pinned to each CPU in turn: on a shared host the vCPUs can run the
+# same instructions at different speeds (docs/benchmarks.md); this says how far apart they were
+# during this run. The acceptance figures stay those of the unpinned run above.
+for cpu in $(seq 0 $((JOBS - 1))); do
+  echo "run.sh bench: formation step pinned to CPU $cpu"
+  taskset -c "$cpu" "$BIN/usv-bench" --benchmark_filter='^BM_Formation_NmpcStep' --benchmark_repetitions=3 \
+    --benchmark_min_time="$MIN_TIME" --benchmark_out="$OUT/formation_cpu$cpu.json" --benchmark_out_format=json \
+    >/dev/null
+done
 
 echo "run.sh bench: usv-fw --bench-loop (${LOOP_SLOW} s at 0.1 s, ${LOOP_FAST} s at 0.01 s)"
 "$BIN/usv-fw" --bench-loop --period 0.1 --seconds "$LOOP_SLOW" --json >"$OUT/loop_0.1.json"
