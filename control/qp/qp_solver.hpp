@@ -481,6 +481,7 @@ class QpSolver {
     if constexpr (M > 0) {
       // Bitwise, so -0.0 against 0.0 counts as a change (libc's vectorized memcmp: 0.2 us at
       // 60 x 60 against 1 us for an element loop).
+      // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c): the bits are the test
       if (structure_valid_ && std::memcmp(a_cache_.data(), qp.A.data(), sizeof(double) * kM * kN) == 0) return true;
       structure_valid_ = false;
       if (!detail::all_finite(qp.A.data(), M * N)) return false;
