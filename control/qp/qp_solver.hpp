@@ -15,10 +15,11 @@
 /// Rows of A that are cumulative sums (row = earlier row + unit vector, as in the condensed
 /// MPC) are detected once per distinct A and give G in O((N + M)^2) instead of O(M N^2).
 ///
-/// Gram rows: a solve that starts with at most kLazyGramLimit working-set entries computes each
-/// row it touches from the factor, H^-1 abar_i by two triangular solves (O(N^2) a row), so a
-/// solve with few active-set changes never forms H^-1 (N^3 / 2). A larger warm start inverts H
-/// up front by the symmetric sweep (Gauss-Jordan on the SPD matrix) and takes every row from it.
+/// Gram rows: from N = 40 up (kRowsFromFactor), a solve that starts with at most kLazyGramLimit
+/// working-set entries computes each row it touches from the factor, H^-1 abar_i by two
+/// triangular solves (O(N^2) a row), so a solve with few active-set changes never forms H^-1
+/// (N^3 / 2). A larger warm start, and every solve below N = 40, inverts H up front by the
+/// symmetric sweep (Gauss-Jordan on the SPD matrix) and takes every row from it.
 ///
 /// Shortcut: when the unconstrained minimizer -H^-1 g satisfies every bound and row of a warm
 /// solve with an empty working set, it is the solution of the strictly convex QP (zero
@@ -978,7 +979,7 @@ class QpSolver {
   std::array<double, kP> pair_d0_{};        ///< sweep: first column of C B^-1, P
   std::array<double, kP> pair_d1_{};        ///< sweep: second column of C B^-1, P
   VectorP rhs_ = VectorP::Zero();            ///< g + Abar_W' lambda (padded), P
-  VectorP xp_ = VectorP::Zero();             ///< H^-1 (g + Abar_W' lambda) by the factor (padded), P
+  VectorP xp_ = VectorP::Zero();             ///< -H^-1 (g + Abar_W' lambda), by the sweep or the factor (padded), P
   VectorP resid_ = VectorP::Zero();          ///< stationarity residual (padded), P
   VectorN hx_ = VectorN::Zero();             ///< H x at the returned x, N
   std::array<double, kN> x_unc_{};      ///< unconstrained minimizer -H^-1 g, N
