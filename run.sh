@@ -55,9 +55,43 @@ build_preset() {
   local preset="$1"
   local build="${2:-$1}"
   echo "run.sh: configuring and building preset '$build'"
-  cmake --preset "$preset" >"build-$preset.log" 2>&1 || { cat "build-$preset.log"; exit 1; }
-  cmake --build --preset "$build" -j"$JOBS" >>"build-$preset.log" 2>&1 || { tail -n 60 "build-$preset.log"; exit 1; }
-  mkdir -p build && mv -f "build-$preset.log" "build/$preset.log"
+  mkdir -p build
+  cmake --preset "$preset" >"build/$preset.log" 2>&1 || { cat "build/$preset.log"; return 1; }
+  cmake --build --preset "$build" -j"$JOBS" >>"build/$preset.log" 2>&1 || { tail -n 60 "build/$preset.log"; return 1; }
+}
+
+# The stages of `test`: each one's result is kept for the summary, and the suite goes on.
+STAGES=()
+FAILED=0
+run_stage() {  # run_stage NAME COMMAND...: the command's output is shown and kept for the summary
+  local name=$1 status=0 log
+  shift
+  log=$(mktemp)
+  echo "run.sh: stage '$name': $*"
+  "$@" 2>&1 | tee "$log" || status=${PIPESTATUS[0]}
+  local counts
+  counts=$(grep -E '^[0-9]+% tests passed' "$log" | tail -n 1)
+  rm -f "$log"
+  if [ "$status" -eq 0 ]; then
+    STAGES+=("passed   $name${counts:+ ($counts)}")
+  else
+    STAGES+=("FAILED   $name${counts:+ ($counts)}")
+    FAILED=1
+  fi
+}
+skip_stage() {  # skip_stage NAME WHY
+  STAGES+=("NOT RUN  $1 ($2)")
+  FAILED=1
+}
+print_summary() {
+  echo
+  echo "run.sh test: summary"
+  printf '  %s\n' "${STAGES[@]}"
+  if [ "$FAILED" -ne 0 ]; then
+    echo "run.sh: the suite FAILED" >&2
+    exit 1
+  fi
+  echo "run.sh: the whole suite passed"
 }
 
 # The HIL virtual machine's packages (qemu, the initramfs tools) and node for the decoder. When
@@ -88,25 +122,39 @@ case "$cmd" in
     # The suite CI runs: release (with the HIL virtual machine, label hil: docs/hil.md), asan
     # (with 10 s of each fuzz target, label fuzz: docs/quality.md), and the aarch64 unit tests
     # under qemu with the case 3 comparison against release (docs/cross.md). The whole cross
-    # suites are `./run.sh test-cross`.
+    # suites are `./run.sh test-cross`. Every stage runs even when an earlier one failed (a stage
+    # whose build failed is not run); the summary at the end shows each, and the exit is non-zero
+    # when any failed.
     ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}" "${AARCH64_PACKAGES[@]}"
     ensure_hil_packages
-    build_preset release
-    ctest --preset release -j"$JOBS" -LE hil
-    install_decoder
+    release_built=0
+    build_preset release && release_built=1
+    if [ $release_built = 1 ]; then
+      run_stage "release tests" ctest --preset release -j"$JOBS" -LE hil
+      install_decoder
+    else
+      skip_stage "release tests" "the release build failed"
+    fi
     # The suite is compile-bound and the HIL VM runs on the real clock, leaving most of the CPU
     # idle: the asan tree builds meanwhile at the lowest priority (docs/quality.md, "Suite time").
     ( renice -n 19 "$BASHPID" >/dev/null; build_preset asan ) &
     asan_build=$!
-    hil_status=0
-    ctest --preset release -L hil || hil_status=$?
-    asan_status=0
-    wait "$asan_build" || asan_status=$?
-    [ "$hil_status" -eq 0 ] || { echo "run.sh: the HIL tests failed" >&2; exit "$hil_status"; }
-    [ "$asan_status" -eq 0 ] || { echo "run.sh: the asan build failed" >&2; exit "$asan_status"; }
-    ctest --preset asan -j"$JOBS" -LE hil
-    build_preset aarch64 aarch64-unit
-    ctest --preset aarch64-unit -j"$JOBS"
+    if [ $release_built = 1 ]; then
+      run_stage "HIL tests" ctest --preset release -L hil --output-on-failure
+    else
+      skip_stage "HIL tests" "the release build failed"
+    fi
+    if wait "$asan_build"; then
+      run_stage "asan tests" ctest --preset asan -j"$JOBS" -LE hil
+    else
+      skip_stage "asan tests" "the asan build failed (build/asan.log)"
+    fi
+    if build_preset aarch64 aarch64-unit; then
+      run_stage "aarch64 tests" ctest --preset aarch64-unit -j"$JOBS"
+    else
+      skip_stage "aarch64 tests" "the aarch64 build failed"
+    fi
+    print_summary
     ;;
   test-cross)
     # Cross builds under qemu (docs/cross.md): aarch64 (label cross, compared with release; the

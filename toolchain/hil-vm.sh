@@ -1,24 +1,31 @@
 #!/bin/bash
 # Hardware-in-the-loop on real SocketCAN inside a QEMU virtual machine (docs/hil.md).
 #
-#   toolchain/hil-vm.sh --bin DIR --out DIR [--work DIR] [--duration S] [--error-duration S] [--no-error-tests]
+#   toolchain/hil-vm.sh --bin DIR --out DIR [--work DIR] [--kernel-dir DIR] [--duration S]
+#                       [--error-duration S] [--no-error-tests] [--accel-only]
 #
 # Builds an initramfs (busybox-static, usv-sim and usv-fw from --bin with the shared libraries ldd
 # names, ip, tc, candump, cansend, cangen, the kernel modules can, can-raw, can-dev, vcan, sch_tbf
-# of Debian's linux-image-amd64), boots that kernel in qemu-system-x86_64 (TCG, no KVM needed) and,
-# inside: creates vcan0, logs it with candump -L, runs usv-sim hil --case 3 and three usv-fw, then
-# a second, shorter run with the SocketCAN error checks (queue full, interface down/up, wrong DLC).
-# The results come out over the second serial port as base64 of a tar.gz and land in --out:
+# of Debian's linux-image-amd64, kept in --kernel-dir, default WORK/kernel), boots that kernel in
+# qemu-system-x86_64 and, inside: creates vcan0, logs it with candump -L, runs usv-sim hil --case 3
+# and three usv-fw, then a second, shorter run with the SocketCAN error checks (queue full,
+# interface down/up, wrong DLC). The results come out over the second serial port as base64 of a
+# tar.gz and land in --out:
 #   main/{timeseries.csv,metrics.json,status.csv,hil_truth.csv,candump.log,usv-sim.log,fw*.log,*.rc,alive.txt}
 #   errors/{...same...,events.txt,probe.txt}
 #   console.log (the VM's console), timings.txt
-# Exit: 0 the VM ran and results came out; 77 qemu or the kernel cannot be had (skip); 1 otherwise.
+# Accelerator: KVM when a short probe boot under KVM reaches /init, else TCG; one line says which
+# and why. --accel-only stops after that line. Environment: HIL_ACCEL=auto|tcg|kvm (default auto;
+# kvm skips the probe), HIL_KVM_PROBE_S (probe limit, default 20), HIL_SILENCE_S (a console silent
+# this long is a hang, default 60), HIL_QEMU (the qemu binary), HIL_KVM_DEVICE (default /dev/kvm).
+# Exit: 0 the VM ran and results came out; 77 qemu or the kernel cannot be had (skip); 2 bad
+# arguments; 1 otherwise (a hang is reported with the console's last lines).
 set -euo pipefail
 
 die() { echo "hil-vm: $*" >&2; exit 1; }
 skip() { echo "hil-vm: SKIP: $*" >&2; exit 77; }
 
-bin="" out="" work="" duration=40 error_duration=30 error_tests=1
+bin="" out="" work="" kdir="" duration=40 error_duration=30 error_tests=1 accel_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --bin) bin=$2; shift 2 ;;
@@ -27,11 +34,25 @@ while [ $# -gt 0 ]; do
     --duration) duration=$2; shift 2 ;;
     --error-duration) error_duration=$2; shift 2 ;;
     --no-error-tests) error_tests=0; shift ;;
-    -h|--help) sed -n 2,16p "$0"; exit 0 ;;
-    *) die "unknown argument '$1'" ;;
+    --kernel-dir) kdir=$2; shift 2 ;;
+    --accel-only) accel_only=1; shift ;;
+    -h|--help) sed -n '2,/^set /{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "hil-vm: unknown argument '$1' (--help)" >&2; exit 2 ;;
   esac
 done
-[ -n "$bin" ] && [ -n "$out" ] || die "usage: $0 --bin DIR --out DIR [--work DIR] [--duration S]"
+qemu=${HIL_QEMU:-qemu-system-x86_64}
+kvm_device=${HIL_KVM_DEVICE:-/dev/kvm}
+accel_request=${HIL_ACCEL:-auto}
+probe_s=${HIL_KVM_PROBE_S:-20}
+silence_s=${HIL_SILENCE_S:-60}
+for v in probe_s silence_s; do
+  case "${!v}" in ''|*[!0-9]*|0) echo "hil-vm: HIL_KVM_PROBE_S and HIL_SILENCE_S must be whole seconds > 0" >&2; exit 2 ;; esac
+done
+case "$accel_request" in auto|tcg|kvm) ;; *) echo "hil-vm: HIL_ACCEL must be auto, tcg or kvm, got '$accel_request'" >&2; exit 2 ;; esac
+for v in duration error_duration; do
+  case "${!v}" in ''|*[!0-9]*) echo "hil-vm: --${v/_/-} must be whole seconds, got '${!v}'" >&2; exit 2 ;; esac
+done
+[ -n "$bin" ] && [ -n "$out" ] || { echo "hil-vm: --bin DIR and --out DIR are required (--help)" >&2; exit 2; }
 here=$(cd "$(dirname "$0")/.." && pwd)
 bin=$(cd "$bin" && pwd)
 mkdir -p "$out"; out=$(cd "$out" && pwd)
@@ -39,7 +60,7 @@ work=${work:-$out/work}
 mkdir -p "$work"; work=$(cd "$work" && pwd)
 for b in usv-sim usv-fw; do [ -x "$bin/$b" ] || die "$bin/$b not built"; done
 
-command -v qemu-system-x86_64 >/dev/null || skip "qemu-system-x86_64 not installed (Debian package qemu-system-x86)"
+command -v "$qemu" >/dev/null || skip "$qemu not installed (Debian package qemu-system-x86)"
 for tool in busybox cpio gzip candump cansend cangen ip tc ldd dpkg-deb; do
   command -v $tool >/dev/null || die "$tool not installed (see docs/hil.md for the packages)"
 done
@@ -47,7 +68,8 @@ busybox_bin=$(command -v busybox)
 ldd "$busybox_bin" >/dev/null 2>&1 && die "$busybox_bin is not static: install busybox-static"
 
 # --- the kernel: Debian's linux-image-amd64 and the versioned package it depends on ------------
-kdir=$work/kernel
+kdir=${kdir:-$work/kernel}
+mkdir -p "$kdir"; kdir=$(cd "$kdir" && pwd)
 if ! ls "$kdir"/x/boot/vmlinuz-* >/dev/null 2>&1; then
   mkdir -p "$kdir"
   ( cd "$kdir" && rm -f ./*.deb &&
@@ -62,21 +84,33 @@ kver=${vmlinuz##*/vmlinuz-}
 moddir=$kdir/x/lib/modules/$kver/kernel
 
 # --- the initramfs ------------------------------------------------------------------------------
-root=$work/root
-rm -rf "$root"
-mkdir -p "$root"/{bin,sbin,usr/bin,usr/sbin,lib,lib64,etc,proc,sys,dev,tmp,out,cfg,modules}
-cp "$busybox_bin" "$root/bin/busybox"
-for applet in $("$busybox_bin" --list); do
-  [ -e "$root/bin/$applet" ] || ln -s busybox "$root/bin/$applet"
-done
-copy_with_libs() {  # copy_with_libs FILE DEST: the binary and every library ldd lists
-  local file=$1 dest=$2
-  cp "$file" "$root/$dest"
-  ldd "$file" | grep -o '/[^ ]*' | while read -r lib; do
-    [ -e "$root$lib" ] && continue
-    mkdir -p "$root$(dirname "$lib")"
-    cp -L "$lib" "$root$lib"
+# Built once, when first needed: the probe boots it too.
+initramfs_built=0
+build_initramfs() {
+  [ $initramfs_built = 1 ] && return 0
+  # Reused from an earlier run in the same WORK when nothing it is made of has changed.
+  local stamp
+  stamp=$(cat "$0" "$bin/usv-sim" "$bin/usv-fw" "$busybox_bin" "$here"/firmware/config/case3/vessel*.conf |
+    md5sum | cut -d' ' -f1)-$kver-$duration-$error_duration-$error_tests
+  if [ -f "$work/initramfs.gz" ] && [ "$(cat "$work/initramfs.stamp" 2>/dev/null)" = "$stamp" ]; then
+    initramfs_built=1; return 0
+  fi
+  rm -f "$work/initramfs.stamp"
+  root=$work/root
+  rm -rf "$root"
+  mkdir -p "$root"/{bin,sbin,usr/bin,usr/sbin,lib,lib64,etc,proc,sys,dev,tmp,out,cfg,modules}
+  cp "$busybox_bin" "$root/bin/busybox"
+  for applet in $("$busybox_bin" --list); do
+    [ -e "$root/bin/$applet" ] || ln -s busybox "$root/bin/$applet"
   done
+  copy_with_libs() {  # copy_with_libs FILE DEST: the binary and every library ldd lists
+    local file=$1 dest=$2
+    cp "$file" "$root/$dest"
+    ldd "$file" | grep -o '/[^ ]*' | while read -r lib; do
+      [ -e "$root$lib" ] && continue
+      mkdir -p "$root$(dirname "$lib")"
+      cp -L "$lib" "$root$lib"
+    done
 }
 copy_with_libs "$bin/usv-sim" usr/bin/usv-sim
 copy_with_libs "$bin/usv-fw" usr/bin/usv-fw
@@ -106,7 +140,11 @@ mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
 mount -t tmpfs tmp /tmp
+# The accelerator probe (hil-vm.sh, choose_accel): reaching this line is the proof.
+if grep -q hil_probe=1 /proc/cmdline; then echo HIL-PROBE-OK; poweroff -f; fi
 echo "HIL: init at $(cut -d' ' -f1 /proc/uptime) s"
+# A heartbeat on the console: the host's watchdog takes 60 s of silence for a hang.
+( while :; do sleep 10; echo "HIL: alive at $(cut -d' ' -f1 /proc/uptime) s"; done ) &
 for m in can can-raw can-dev vcan sch_tbf; do insmod /modules/$m.ko || echo "HIL: insmod $m failed"; done
 /usr/sbin/ip link add dev vcan0 type vcan && /usr/sbin/ip link set up vcan0 || echo "HIL: vcan0 could not be created"
 /usr/sbin/ip -d link show vcan0
@@ -199,26 +237,114 @@ poweroff -f
 EOF
 chmod +x "$root/init"
 ( cd "$root" && find . | cpio -o -H newc --quiet | gzip -1 ) >"$work/initramfs.gz"
+initramfs_built=1
+}
 
-# --- boot --------------------------------------------------------------------------------------
-accel=tcg
-[ -w /dev/kvm ] && accel=kvm
+# --- the accelerator: KVM only where a probe boot proves it works -----------------------------
+# Some machines have a /dev/kvm that opens but hangs the guest (nested virtualization: the kernel
+# stops after "Probing EDD" and prints nothing more). So KVM is used only after a short boot of the
+# same kernel and initramfs (kernel argument hil_probe=1: /init prints HIL-PROBE-OK and powers off)
+# has printed its marker within HIL_KVM_PROBE_S seconds; otherwise TCG, and one line says why.
+choose_accel() {
+  case "$accel_request" in
+    tcg) accel=tcg; accel_why="HIL_ACCEL=tcg"; return 0 ;;
+    kvm)
+      [ -r "$kvm_device" ] && [ -w "$kvm_device" ] || die "HIL_ACCEL=kvm but $kvm_device cannot be opened read-write"
+      accel=kvm; accel_why="HIL_ACCEL=kvm (no probe)"; return 0 ;;
+    auto) ;;
+  esac
+  if [ ! -e "$kvm_device" ]; then
+    accel=tcg; accel_why="no $kvm_device"; return 0
+  fi
+  if ! [ -r "$kvm_device" ] || ! [ -w "$kvm_device" ]; then
+    accel=tcg; accel_why="$kvm_device is not read-write for this user"; return 0
+  fi
+  build_initramfs
+  local t0=$SECONDS st=0
+  run_vm kvm "hil_probe=1" "$work/probe-console.log" /dev/null "$probe_s" "$probe_s" || st=$?
+  if [ $st -eq 0 ] && grep -q HIL-PROBE-OK "$work/probe-console.log"; then
+    accel=kvm; accel_why="a probe boot under KVM reached /init in $((SECONDS - t0)) s"
+  elif [ $st -eq 2 ] || [ $st -eq 3 ]; then
+    accel=tcg
+    accel_why="$kvm_device is present but a probe boot under KVM did not reach /init in $probe_s s (last console line: $(last_line "$work/probe-console.log"))"
+  else
+    accel=tcg
+    accel_why="$kvm_device is present but qemu -accel kvm failed (exit $vm_rc: $(last_line "$work/qemu.log"))"
+  fi
+}
+
+last_line() {  # the last non-empty line of a file, printable characters only, or "none"
+  local l
+  l=$(tr -d '\r' <"$1" 2>/dev/null | tr -c '[:print:]\n' ' ' | sed '/^ *$/d' | tail -n 1)
+  echo "${l:-none}"
+}
+
+# run_vm ACCEL EXTRA_CMDLINE CONSOLE DATA BUDGET_S SILENCE_S
+# Boots the VM and watches its console: a console that stays silent SILENCE_S seconds (from the
+# start or from its last output; /init prints a heartbeat every 10 s) is a hang, killed at once.
+# Returns 0 powered off cleanly, 1 qemu failed (vm_rc), 2 hung (silent), 3 over BUDGET_S.
+run_vm() {
+  local accel=$1 extra=$2 console=$3 data=$4 budget=$5 silence=$6
+  rm -f "$console"; : >"$console"
+  [ "$data" = /dev/null ] || { rm -f "$data"; : >"$data"; }
+  "$qemu" -accel "$accel" -m 768M -smp 2 -nographic -no-reboot \
+    -kernel "$vmlinuz" -initrd "$work/initramfs.gz" \
+    -append "console=ttyS0 panic=-1 rdinit=/init $extra" \
+    -serial "file:$console" -serial "file:$data" -monitor none -display none \
+    -nic none </dev/null >"$work/qemu.log" 2>&1 &
+  local pid=$! start=$SECONDS last_change=$SECONDS size last_size=0
+  vm_rc=0
+  while kill -0 "$pid" 2>/dev/null; do
+    sleep 0.5
+    size=$(stat -c %s "$console" 2>/dev/null || echo 0)
+    if [ "$size" != "$last_size" ]; then last_size=$size; last_change=$SECONDS; fi
+    if [ $((SECONDS - last_change)) -ge "$silence" ]; then
+      kill -KILL "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+      vm_silent_s=$((SECONDS - last_change)); return 2
+    fi
+    if [ $((SECONDS - start)) -ge "$budget" ]; then
+      kill -KILL "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; return 3
+    fi
+  done
+  wait "$pid" || vm_rc=$?
+  [ "$vm_rc" -eq 0 ] || return 1
+  return 0
+}
+
+console_tail() {  # the last lines of the console, indented, control characters removed
+  tr -d '\r' <"$1" 2>/dev/null | tr -c '[:print:]\n' ' ' | sed '/^ *$/d' | tail -n 15 | sed 's/^/  | /' >&2
+}
+
+accel="" accel_why=""
+choose_accel
+echo "hil-vm: accelerator $accel ($accel_why)"
+[ "$accel_only" = 1 ] && exit 0
+
+# --- boot ----------------------------------------------------------------------------------------
+build_initramfs
 rm -f "$out/console.log" "$work/data.b64"
 budget=$((duration + error_duration + 240))
 t0=$(date +%s.%N)
-set +e
-timeout $budget qemu-system-x86_64 -accel $accel -m 768M -smp 2 -nographic -no-reboot \
-  -kernel "$vmlinuz" -initrd "$work/initramfs.gz" \
-  -append "console=ttyS0 quiet panic=-1 rdinit=/init" \
-  -serial "file:$out/console.log" -serial "file:$work/data.b64" -monitor none -display none \
-  -nic none </dev/null >"$work/qemu.log" 2>&1
-rc=$?
-set -e
+st=0
+run_vm "$accel" "" "$out/console.log" "$work/data.b64" "$budget" "$silence_s" || st=$?
+if [ $st -eq 2 ] && [ "$accel" = kvm ] && [ "$accel_request" = auto ]; then
+  echo "hil-vm: the VM hung under KVM (no console output for $vm_silent_s s after the probe had passed); again under TCG" >&2
+  console_tail "$out/console.log"
+  accel=tcg accel_why="KVM hung after a good probe"
+  t0=$(date +%s.%N) st=0
+  run_vm "$accel" "" "$out/console.log" "$work/data.b64" "$budget" "$silence_s" || st=$?
+fi
 t1=$(date +%s.%N)
-echo "qemu exit $rc, wall $(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.1f", b-a}') s (accel $accel, kernel $kver)" >"$out/timings.txt"
-grep '^HIL:' "$out/console.log" >>"$out/timings.txt" || true
-[ $rc -eq 0 ] || { cat "$work/qemu.log" >&2; die "qemu failed or timed out after $budget s (exit $rc); console: $out/console.log"; }
+echo "qemu exit $vm_rc, wall $(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.1f", b-a}') s (accel $accel: $accel_why; kernel $kver)" >"$out/timings.txt"
+tr -d '\r' <"$out/console.log" | grep -o 'HIL: .*' | grep -v '^HIL: alive' >>"$out/timings.txt" || true
+case $st in
+  0) ;;
+  1) cat "$work/qemu.log" >&2; console_tail "$out/console.log"; die "qemu failed (exit $vm_rc, accel $accel); console: $out/console.log" ;;
+  2) echo "hil-vm: the VM hung: no console output for $vm_silent_s s (accel $accel, limit HIL_SILENCE_S=$silence_s s); console tail:" >&2
+     console_tail "$out/console.log"; die "VM hang (console: $out/console.log)" ;;
+  3) console_tail "$out/console.log"; die "the VM ran past its budget of $budget s (accel $accel); console: $out/console.log" ;;
+esac
 tr -d '\r' <"$work/data.b64" | sed -n '/^HIL-DATA-BEGIN$/,/^HIL-DATA-END$/p' | sed '1d;$d' | base64 -d >"$work/out.tgz" ||
-  die "no results came out of the VM (console: $out/console.log)"
+  { console_tail "$out/console.log"; die "no results came out of the VM (console: $out/console.log)"; }
 tar xzf "$work/out.tgz" -C "$out"
 cat "$out/timings.txt"

@@ -10,10 +10,16 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(hil_out ${CMAKE_BINARY_DIR}/hil)
 set(hil_check ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_hil.py)
 add_test(NAME hil_vm_boot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vm.sh $<TARGET_FILE_DIR:usv-sim> ${hil_out})
+# hil_accel: the choice of accelerator and the hang watchdog of hil-vm.sh against a stand-in qemu
+# whose KVM hangs (tests/hil/test_accel.sh, docs/hil.md "Accelerator").
+add_test(NAME hil_accel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_accel.sh $<TARGET_FILE_DIR:usv-sim>
+         ${hil_out}/accel ${hil_out}/work/kernel)
 add_test(NAME hil_formation COMMAND ${hil_check} formation --results ${hil_out} --offline ${hil_out}/offline)
 add_test(NAME hil_socketcan_errors COMMAND ${hil_check} errors --results ${hil_out})
 add_test(NAME hil_canboat COMMAND ${hil_check} canboat --results ${hil_out}
          --analyzer ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/.bin/analyzerjs)
 set_tests_properties(hil_vm_boot PROPERTIES LABELS hil TIMEOUT 400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+set_tests_properties(hil_accel PROPERTIES LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+                     DEPENDS hil_vm_boot)
 set_tests_properties(hil_formation hil_socketcan_errors hil_canboat PROPERTIES
                      LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77 DEPENDS hil_vm_boot)

@@ -121,8 +121,17 @@ def errors(a):
     expected = round(m["duration_s"] / m["period_s"])
     check("tbf on" in events and "vcan0 down" in events and "vcan0 up" in events, "all events happened")
     check(hil["send_busy"] > 0, f"simulator: ENOBUFS while the queue was full counted ({hil['send_busy']} frames)")
-    check(hil["missed_ticks"] < 0.05 * hil["ticks"],
-          f"simulator loop not blocked: {hil['missed_ticks']} of {hil['ticks']} ticks missed")
+    # Not blocked: measured against the main run of the same VM minutes before (no faults), since
+    # how many 10 ms ticks an emulated CPU misses depends on the host's load (4.4 % in a fault-free
+    # run on a loaded 2-core host). A loop blocked by the 2 s of full queue or the 2 s of interface
+    # down would miss at least 3 % more of the 30 s, and wake up over a second late.
+    base = json.loads(read(os.path.join(a.results, "main", "metrics.json")))["hil"]
+    base_fraction = base["missed_ticks"] / max(base["ticks"], 1)
+    fraction = hil["missed_ticks"] / max(hil["ticks"], 1)
+    check(fraction <= base_fraction + 0.03 and hil["max_latency_s"] < 1.0,
+          f"simulator loop not blocked: {hil['missed_ticks']} of {hil['ticks']} ticks missed ({100 * fraction:.1f} %; "
+          f"fault-free main run {100 * base_fraction:.1f} %, allowed + 3 points), largest wake-up latency "
+          f"{hil['max_latency_s'] * 1e3:.0f} ms (< 1000)")
     check(hil["reopens"] >= 1, f"simulator reopened its socket after the interface came back ({hil['reopens']})")
     alive = read(os.path.join(d, "alive.txt")).split("\n")
     status = list(csv.DictReader(open(os.path.join(d, "status.csv"))))

@@ -14,8 +14,9 @@ if ! command -v qemu-system-x86_64 >/dev/null; then
 fi
 "$bin/usv-sim" run --case 3 --method nmpc --duration 40 --out "$out/offline" --quiet || { echo "offline run failed"; exit 1; }
 # The kernel package is kept in the build tree between runs (work/kernel).
-"$here/../../toolchain/hil-vm.sh" --bin "$bin" --out "$out" --work "$out/work" --duration 40 --error-duration 30
+"$here/../../toolchain/hil-vm.sh" --bin "$bin" --out "$out" --work "$out/work" --kernel-dir "$out/work/kernel" \
+  --duration 40 --error-duration 30
 rc=$?
 [ $rc -eq 77 ] && { echo "SKIP: see the message above (hil-vm.sh)"; exit 77; }
-[ $rc -eq 0 ] || { echo "hil-vm.sh failed ($rc); console log: $out/console.log"; tail -n 40 "$out/console.log" 2>/dev/null; exit 1; }
+[ $rc -eq 0 ] || { echo "hil-vm.sh failed ($rc): its message and the console's last lines are above; whole console: $out/console.log"; exit 1; }
 exit 0
