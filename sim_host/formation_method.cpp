@@ -12,10 +12,8 @@ std::unique_ptr<FormationMethod> make_method(const std::string& name, const Meth
     NmpcOptions nmpc;
     nmpc.variant = options.nmpc_variant == 0 ? NmpcVariant::kOurs : NmpcVariant::kArticle;
     nmpc.use_observer = options.use_observer;
-    const double scale = options.observer_gain_scale.value_or(
-        nmpc.variant == NmpcVariant::kOurs ? kOursObserverGainScale : 1.0);
-    nmpc.observer_gains.lambda1 *= scale;
-    nmpc.observer_gains.lambda2 *= scale;
+    nmpc.observer_gains =
+        ctl::observer_gains_scaled(options.observer_gain_scale.value_or(ctl::default_observer_gain_scale(nmpc.variant)));
     nmpc.qp_dump = options.qp_dump;
     return std::make_unique<NmpcMethod>(nmpc);
   }

@@ -1,13 +1,11 @@
 #pragma once
 #include <array>
-#include <ostream>
 #include <optional>
+#include <ostream>
 #include <string>
 
-#include "controller/follower_controller.hpp"
-#include "controller/leader_controller.hpp"
+#include "controller/vessel_controller.hpp"
 #include "formation_method.hpp"
-#include "observer/disturbance_observer.hpp"
 
 namespace usv::sim {
 
@@ -38,36 +36,14 @@ struct NmpcStats {
   long iterations_total = 0;
   int iterations_max = 0;
 };
-/// Method 1 with Np prediction steps and Nc control moves: each vessel's controller (control/controller) with its observer;
-/// the followers read the leader's broadcast exactly as the firmware does, without quantization.
-template <int Np, int Nc = Np>
-class NmpcFormation {
- public:
-  explicit NmpcFormation(const NmpcOptions& options) : options_(options) {}
-  void reset(const Scenario& scenario);
-  void step(double t_s, const std::array<State, kVesselCount>& states,
-            const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out);
-  void after_substep(const std::array<State, kVesselCount>& states, const std::array<Input, kVesselCount>& applied,
-                     double dt_s);
-  std::string extra_metrics_json(const std::array<std::string, kVesselCount>& vessel_names) const;
 
-  /// Counters of vessel i since reset().
-  const NmpcStats& stats(int vessel) const { return stats_[vessel]; }
+/// The controller settings of vessel i of a simulated case: what the firmware's configuration
+/// of that vessel says (sim_host/firmware_configs.cpp writes the same values).
+ctl::VesselControllerSettings vessel_controller_settings(const Scenario& scenario, int vessel,
+                                                         const NmpcOptions& options);
 
- private:
-  template <class Mpc>
-  void record(int vessel, double t_s, const Mpc& mpc, const mpc::MpcStepReport& report);
-
-  NmpcOptions options_;
-  std::optional<ctl::LeaderController<Np, Nc>> leader_;
-  std::array<std::optional<ctl::FollowerController<Np, Nc>>, kFollowerCount> followers_;
-  std::array<std::optional<DisturbanceObserver>, kVesselCount> observers_;
-  std::array<NmpcStats, kVesselCount> stats_{};
-  bool started_ = false;
-  double last_step_s_ = 0.0;
-};
-
-/// Method 1 as the simulator drives it: the horizon follows the variant.
+/// Method 1: every vessel's ctl::VesselController, the one the firmware runs; the followers read
+/// the leader's broadcast of the same instant, without quantization. The leader steps first.
 class NmpcMethod final : public FormationMethod {
  public:
   explicit NmpcMethod(const NmpcOptions& options = {}) : options_(options) {}
@@ -76,19 +52,19 @@ class NmpcMethod final : public FormationMethod {
   void reset(const Scenario& scenario) override;
   void step(double t_s, const std::array<State, kVesselCount>& states,
             const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) override;
-  void after_substep(const std::array<State, kVesselCount>& states, const std::array<Input, kVesselCount>& applied,
-                     double dt_s) override;
   std::string extra_metrics_json(const std::array<std::string, kVesselCount>& vessel_names) const override;
   /// Counters of vessel i since reset().
-  const NmpcStats& stats(int vessel) const;
-  /// The horizon Np = Nc chosen at reset().
-  int horizon() const { return fine_ ? ctl::kFineHorizon : (long_ ? kOursHorizon : kArticleHorizon); }
+  const NmpcStats& stats(int vessel) const { return stats_[static_cast<std::size_t>(vessel)]; }
+  /// The horizon chosen at reset() (ctl::horizon_for).
+  ctl::Horizon horizon() const;
 
  private:
+  void record(int vessel, double t_s, const ctl::VesselStep& step);
+
   NmpcOptions options_;
-  std::optional<NmpcFormation<kArticleHorizon>> short_;
-  std::optional<NmpcFormation<kOursHorizon>> long_;
-  std::optional<NmpcFormation<ctl::kFineHorizon, ctl::kFineControlHorizon>> fine_;
+  std::array<std::optional<ctl::VesselController>, kVesselCount> controllers_;
+  std::array<NmpcStats, kVesselCount> stats_{};
+  double last_step_s_ = 0.0;
 };
 
 }  // namespace usv::sim

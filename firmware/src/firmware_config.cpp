@@ -90,10 +90,9 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   if (!f.failed()) f.number_in("td_speed_factor_radps", false, 1e-3, 100.0, c.control.td_speed_factor_radps);
   if (!f.failed()) f.number_in("td_trigger_m", false, 0.0, 100.0, c.control.td_trigger_m);
   if (!f.failed()) read_bool(f, "observer", c.use_observer);
-  double gain_scale = c.control.variant == ctl::ControllerVariant::kOurs ? ctl::kOursObserverGainScale : 1.0;
+  double gain_scale = ctl::default_observer_gain_scale(c.control.variant);
   if (!f.failed()) f.number_in("observer.gain_scale", false, 1e-3, 100.0, gain_scale);
-  c.observer_gains.lambda1 *= gain_scale;
-  c.observer_gains.lambda2 *= gain_scale;
+  c.observer_gains = ctl::observer_gains_scaled(gain_scale);
   if (!f.failed()) read_address(f, "can.controller_address", c.can.controller);
   if (!f.failed()) read_address(f, "can.sensor_address", c.can.sensors);
   if (!f.failed() && !c.is_leader()) {

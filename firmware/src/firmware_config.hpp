@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "controller/controller_settings.hpp"
+#include "controller/vessel_controller.hpp"
 #include "observer/disturbance_observer.hpp"
 
 namespace usv::fw {
@@ -65,6 +66,17 @@ struct FirmwareConfig {
   RealtimeSettings realtime;
   int max_frames_per_cycle = 128;     ///< receive drain bound (three vessels send ~55 frames a cycle)
 };
+
+/// The vessel controller this configuration describes (the same wiring the simulator uses).
+inline ctl::VesselControllerSettings vessel_controller_settings(const FirmwareConfig& c) {
+  ctl::VesselControllerSettings s;
+  s.control = c.control;
+  s.leader = c.is_leader();
+  s.offset_body_m = c.offset_body_m;
+  s.use_observer = c.use_observer;
+  s.observer_gains = c.observer_gains;
+  return s;
+}
 
 /// Parses a configuration; on failure nullopt and a one-line error naming the file, line and key.
 std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, const std::string& name,

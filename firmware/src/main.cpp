@@ -170,9 +170,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!quiet) {
-    std::fprintf(stderr, "usv-fw: vessel %ld (%s) on %s, period %.3f s, horizon %d\n", vessel,
+    std::fprintf(stderr, "usv-fw: vessel %ld (%s) on %s, period %.3f s, horizon %d steps, %d moves\n", vessel,
                  config->is_leader() ? "leader" : "follower", iface.c_str(), config->control.period_s,
-                 app->horizon());
+                 app->horizon().prediction_steps, app->horizon().control_moves);
   }
 
   usv::hal::LoopTimer timer(clock, static_cast<std::int64_t>(std::llround(config->control.period_s * 1e9)));

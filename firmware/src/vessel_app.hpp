@@ -1,5 +1,5 @@
 #pragma once
-/// The vessel application: the loop of the horizon the configured variant uses.
+/// The vessel application: its loop, built once at start-up.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -29,11 +29,11 @@ class VesselApp {
   const LoopCounters& counters() const;
   const CycleReport& last() const;
   const SensorInputs& sensors() const;
-  int horizon() const { return ours_ ? ctl::kOursHorizon : ctl::kArticleHorizon; }
+  /// The horizon the controller plans (ctl::horizon_for the configured variant and period).
+  const ctl::Horizon& horizon() const { return loop_->controller().horizon(); }
 
  private:
-  std::optional<VesselLoop<ctl::kOursHorizon>> ours_;
-  std::optional<VesselLoop<ctl::kArticleHorizon>> article_;
+  std::optional<VesselLoop> loop_;
 };
 
 }  // namespace usv::fw

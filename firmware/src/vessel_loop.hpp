@@ -10,13 +10,11 @@
 #include "can/codec.hpp"
 #include "can/pgn.hpp"
 #include "can/reassembler.hpp"
-#include "controller/follower_controller.hpp"
-#include "controller/leader_controller.hpp"
+#include "controller/vessel_controller.hpp"
 #include "failsafe_monitor.hpp"
 #include "firmware_config.hpp"
 #include "hal/can_bus.hpp"
 #include "hal/clock.hpp"
-#include "observer/disturbance_observer.hpp"
 #include "sensor_inputs.hpp"
 
 namespace usv::fw {
@@ -51,18 +49,11 @@ struct LoopCounters {
   std::uint32_t leader_discontinuities = 0;  ///< broadcasts held back: they did not continue the last one
 };
 
-template <int Np>
 class VesselLoop {
  public:
   VesselLoop(const FirmwareConfig& config, hal::CanBus& bus, const hal::Clock& clock)
       : config_(config), bus_(bus), clock_(clock), sensors_(config), monitor_(config.failsafe_hold_s),
-        observer_(config.control.vessel, config.observer_gains) {
-    if (config.is_leader()) {
-      leader_.emplace(config.control);
-    } else {
-      follower_.emplace(config.control, config.offset_body_m);
-    }
-  }
+        controller_(vessel_controller_settings(config)) {}
 
   /// Runs one cycle at the clock's current time; bus_down: the driver reports the interface gone.
   const CycleReport& step(std::uint32_t overrun_count = 0, bool bus_down = false) {
@@ -87,50 +78,36 @@ class VesselLoop {
 
     Input tau = Input::Zero();
     if (monitor_.tracking()) {
-      if (r.restarted) {
-        observer_.reset(r.chi);
-        tau_prev_ = Input::Zero();
-        if (leader_) leader_->reset(r.chi);
-        if (follower_) follower_->reset();
-      } else {
-        observer_.update(r.chi, tau_prev_, 1e-9 * static_cast<double>(start_ns - last_tracking_ns_));
-      }
+      if (r.restarted) controller_.restart(r.chi);
+      const double dt_s = 1e-9 * static_cast<double>(start_ns - last_tracking_ns_);
       last_tracking_ns_ = start_ns;
-      r.estimate = config_.use_observer ? observer_.estimate() : Disturbance::Zero();
-      if (leader_) {
-        r.mission_time_s = 1e-9 * static_cast<double>(start_ns - epoch_ns_);
-        r.mpc = leader_->step(r.mission_time_s, r.chi, tau_prev_, r.estimate);
-        r.desired = leader_->desired();
-      } else {
-        r.mission_time_s = broadcast_.time_s + 1e-9 * static_cast<double>(start_ns - broadcast_rx_ns_);
-        r.mpc = follower_->step(r.mission_time_s, r.chi, tau_prev_, r.estimate, broadcast_);
-        r.desired = follower_->desired();
-      }
+      r.mission_time_s = controller_.is_leader()
+                             ? 1e-9 * static_cast<double>(start_ns - epoch_ns_)
+                             : broadcast_.time_s + 1e-9 * static_cast<double>(start_ns - broadcast_rx_ns_);
+      const ctl::VesselStep& out =
+          controller_.step(r.mission_time_s, r.chi, dt_s, controller_.is_leader() ? nullptr : &broadcast_);
+      r.estimate = out.estimate;
+      r.mpc = out.mpc;
+      r.desired = out.desired;
       r.solved = true;
-      tau = r.mpc.tau;
-    }
-    if (!tau.allFinite()) {
-      ++counters_.non_finite_commands;
-      tau = Input::Zero();
+      tau = out.tau;
+      counters_.non_finite_commands = controller_.non_finite_commands();
     }
     r.tau = tau;
-    tau_prev_ = tau;
     send_commands(tau);
-    if (leader_ && r.solved) send_broadcast();
+    if (controller_.is_leader() && r.solved) send_broadcast();
     send_status(overrun_count, clock_.now_ns() - start_ns);
     return r;
   }
 
-  /// Zero thrust and moments (shutdown, and what failsafe sends every cycle).
-  void send_zero_commands() {
-    tau_prev_ = Input::Zero();
-    send_commands(Input::Zero());
-  }
+  /// Zero thrust and moments (shutdown); tracking always restarts from a zero previous input.
+  void send_zero_commands() { send_commands(Input::Zero()); }
 
   const LoopCounters& counters() const { return counters_; }
   const CycleReport& last() const { return report_; }
   const SensorInputs& sensors() const { return sensors_; }
   const can::FastPacketReassembler& reassembler() const { return reassembler_; }
+  const ctl::VesselController& controller() const { return controller_; }
 
  private:
   can::FailsafeReason leader_problem(std::int64_t now_ns) const {
@@ -306,7 +283,7 @@ class VesselLoop {
   }
 
   void send_broadcast() {
-    const ctl::LeaderBroadcast& b = leader_->broadcast();
+    const ctl::LeaderBroadcast& b = controller_.broadcast();
     can::LeaderTrajectory m;
     m.time_ms = static_cast<std::uint32_t>(std::llround(b.time_s * 1e3));
     m.stride_steps = static_cast<std::uint8_t>(b.stride_steps);
@@ -350,10 +327,8 @@ class VesselLoop {
   const hal::Clock& clock_;
   SensorInputs sensors_;
   FailsafeMonitor monitor_;
-  DisturbanceObserver observer_;
+  ctl::VesselController controller_;
   can::FastPacketReassembler reassembler_;
-  std::optional<ctl::LeaderController<Np>> leader_;
-  std::optional<ctl::FollowerController<Np>> follower_;
   ctl::LeaderBroadcast broadcast_{};
   bool broadcast_seen_ = false;
   bool broadcast_bad_ = false;
@@ -365,7 +340,6 @@ class VesselLoop {
   bool started_ = false;
   std::int64_t epoch_ns_ = 0;
   std::int64_t last_tracking_ns_ = 0;
-  Input tau_prev_ = Input::Zero();
   std::uint8_t command_sequence_ = 0;
   std::uint8_t trajectory_sequence_ = 0;
   can::FastPacketFrames frames_{};

@@ -4,7 +4,7 @@
 //       Replays case 3 (bench_harness.hpp) and, under `valgrind --tool=callgrind
 //       --instr-atstart=no --collect-atstart=no`, collects exactly the calls measured:
 //         mpc        every QihMpc<20, 20>::step of the three vessels (3 per control instant)
-//         formation  every sim::NmpcFormation<20>::step (three vessels, observers, TD)
+//         formation  every sim::NmpcMethod::step (three vessels, observers, TD)
 //         firmware   the three fw::VesselApp::step of each cycle on the in-memory bus
 //       Prints {"what": ..., "calls": N}; instructions per call = callgrind's total / N.
 //   usv-bench-driver memory
@@ -68,8 +68,8 @@ struct MpcWorkload final : Workload {
 };
 
 struct FormationWorkload final : Workload {
-  std::unique_ptr<usv::sim::NmpcFormation<kNp>> formation =
-      std::make_unique<usv::sim::NmpcFormation<kNp>>(usv::bench::nmpc_options());
+  std::unique_ptr<usv::sim::NmpcMethod> formation =
+      std::make_unique<usv::sim::NmpcMethod>(usv::bench::nmpc_options());
   FormationWorkload() { formation->reset(formation_run().scenario); }
   long run(void (*before)(), void (*after)()) override {
     const usv::bench::FormationRun& r = formation_run();

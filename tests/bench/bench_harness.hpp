@@ -42,15 +42,15 @@ struct FormationRun {
 inline sim::NmpcOptions nmpc_options() {
   sim::NmpcOptions o;
   o.variant = sim::NmpcVariant::kOurs;
-  o.observer_gains.lambda1 *= sim::kOursObserverGainScale;
-  o.observer_gains.lambda2 *= sim::kOursObserverGainScale;
+  o.observer_gains = ctl::observer_gains_scaled(ctl::default_observer_gain_scale(o.variant));
   return o;
 }
 
 /// Case 3 with Method 1 as `usv-sim run --case 3 --method nmpc` runs it (Np = 20); computed once.
 const FormationRun& formation_run();
 
-/// The three controllers and observers exactly as sim::NmpcFormation<Np>::step drives them.
+/// The three controllers and observers as ctl::VesselController drives them, with every MPC call
+/// exposed (the benchmarks replay them one stage at a time).
 template <int Np>
 struct FormationControllers {
   std::optional<ctl::LeaderController<Np>> leader;

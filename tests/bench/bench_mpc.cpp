@@ -1,7 +1,7 @@
 // MPC and formation benchmarks on the closed-loop run of case 3 (bench_harness.hpp).
 //   BM_MPC_Step/<vessel>     one QihMpc<20, 20>::step of that vessel, the recorded calls in order
 //   BM_MPC_Stages/<vessel>   the same step cut into its stages (counters: per-stage p50 in us)
-//   BM_Formation_NmpcStep    sim::NmpcFormation<20>::step: three vessels + observers + TD
+//   BM_Formation_NmpcStep    sim::NmpcMethod::step: three vessels + observers + TD
 //   BM_Formation_FirmwareCycle  three fw::VesselApp::step on the in-memory bus (FormationRig)
 // Each reports counters p50_us, p99_us, max_us over the steps of the run (bench_timing.hpp), and
 // the step, formation and firmware ones cpu_p50_us .. cpu_max_us of the thread's CPU time per step;
@@ -178,7 +178,7 @@ void BM_MPC_Stages(benchmark::State& state) {
 
 void BM_Formation_NmpcStep(benchmark::State& state) {
   const usv::bench::FormationRun& run = formation_run();
-  auto formation = std::make_unique<usv::sim::NmpcFormation<kNp>>(usv::bench::nmpc_options());
+  auto formation = std::make_unique<usv::sim::NmpcMethod>(usv::bench::nmpc_options());
   formation->reset(run.scenario);
   std::array<usv::sim::VesselCommand, usv::sim::kVesselCount> out;
   Samples samples, cpu;

@@ -14,8 +14,7 @@ class NmpcCase : public ::testing::TestWithParam<int> {};
 /// Our variant as `usv-sim run --method nmpc` builds it.
 NmpcOptions ours() {
   NmpcOptions options;
-  options.observer_gains.lambda1 *= kOursObserverGainScale;
-  options.observer_gains.lambda2 *= kOursObserverGainScale;
+  options.observer_gains = ctl::observer_gains_scaled(kOursObserverGainScale);
   return options;
 }
 
@@ -74,7 +73,6 @@ TEST(NmpcFormation, ThousandFormationStepsWithoutHeapAllocation) {
       applied[i] = commands[i].tau;
       states[i] = rk4_step(scenario.vessel, states[i], applied[i], DisturbanceSource{}, 0.0, scenario.period_s);
     }
-    method.after_substep(states, applied, scenario.period_s);
     method.step(k * scenario.period_s, states, applied, commands);
   }
   EXPECT_EQ(counter.allocations(), 0u);

@@ -1,0 +1,90 @@
+#include "controller/vessel_controller.hpp"
+
+#include "controller/controller_instances.hpp"
+
+namespace usv::ctl {
+
+namespace {
+
+template <int Np, int Nc>
+void emplace_controller(const VesselControllerSettings& s, auto& controller) {
+  if (s.leader) {
+    controller.template emplace<LeaderController<Np, Nc>>(s.control);
+  } else {
+    controller.template emplace<FollowerController<Np, Nc>>(s.control, s.offset_body_m);
+  }
+}
+
+}  // namespace
+
+VesselController::VesselController(const VesselControllerSettings& settings)
+    : settings_(settings),
+      horizon_(horizon_for(settings.control.variant, settings.control.period_s)),
+      observer_(settings.control.vessel, settings.observer_gains) {
+  if (horizon_.prediction_steps == kArticleHorizon) {
+    emplace_controller<kArticleHorizon, kArticleHorizon>(settings_, controller_);
+  } else if (horizon_.prediction_steps == kFineHorizon) {
+    emplace_controller<kFineHorizon, kFineControlHorizon>(settings_, controller_);
+  } else {
+    emplace_controller<kOursHorizon, kOursHorizon>(settings_, controller_);
+  }
+}
+
+void VesselController::restart(const State& chi) {
+  observer_.reset(chi);
+  tau_prev_ = Input::Zero();
+  restarted_ = true;
+  std::visit(
+      [&chi](auto& c) {
+        using C = std::decay_t<decltype(c)>;
+        if constexpr (std::is_same_v<C, std::monostate>) {
+        } else if constexpr (requires { c.reset(chi); }) {
+          c.reset(chi);
+        } else {
+          c.reset();
+        }
+      },
+      controller_);
+}
+
+const VesselStep& VesselController::step(double t_s, const State& chi, double dt_s, const LeaderBroadcast* leader) {
+  if (!restarted_) observer_.update(chi, tau_prev_, dt_s);
+  restarted_ = false;
+  VesselStep& r = last_;
+  r.estimate = settings_.use_observer ? observer_.estimate() : Disturbance::Zero();
+  r.mpc = mpc::MpcStepReport{};
+  std::visit(
+      [&](auto& c) {
+        using C = std::decay_t<decltype(c)>;
+        if constexpr (std::is_same_v<C, std::monostate>) {
+        } else if constexpr (requires { c.broadcast(); }) {
+          r.mpc = c.step(t_s, chi, tau_prev_, r.estimate);
+          r.desired = c.desired();
+        } else if (leader != nullptr) {
+          r.mpc = c.step(t_s, chi, tau_prev_, r.estimate, *leader);
+          r.desired = c.desired();
+        }
+      },
+      controller_);
+  r.tau = r.mpc.tau;
+  r.non_finite_replaced = !r.tau.allFinite();
+  if (r.non_finite_replaced) {
+    ++non_finite_commands_;
+    r.tau = Input::Zero();
+  }
+  tau_prev_ = r.tau;
+  return r;
+}
+
+const LeaderBroadcast& VesselController::broadcast() const {
+  static const LeaderBroadcast kNone{};
+  const LeaderBroadcast* b = &kNone;
+  std::visit(
+      [&b](const auto& c) {
+        if constexpr (requires { c.broadcast(); }) b = &c.broadcast();
+      },
+      controller_);
+  return *b;
+}
+
+}  // namespace usv::ctl

@@ -1,0 +1,113 @@
+#pragma once
+/// One vessel's whole controller, wired once for the firmware loop, the offline simulator,
+/// lock-step and HIL: the disturbance observer, the leader's or a follower's controller at the
+/// horizon the period and variant call for, the previous input, the d_hat policy and the guard
+/// that never lets a non-finite command out. Fixed-size, no heap after construction, no throw.
+#include <cstdint>
+#include <optional>
+#include <variant>
+
+#include <Eigen/Core>
+
+#include "controller/controller_settings.hpp"
+#include "controller/follower_controller.hpp"
+#include "controller/leader_broadcast.hpp"
+#include "controller/leader_controller.hpp"
+#include "observer/disturbance_observer.hpp"
+
+namespace usv::ctl {
+
+/// The prediction and control horizons a vessel plans (Np steps, Nc moves).
+struct Horizon {
+  int prediction_steps = kOursHorizon;
+  int control_moves = kOursHorizon;
+};
+
+/// Which horizon a vessel plans at a control period: Table 2's 7 steps for the article's
+/// variant; ours keeps a 2 s prediction, with 40 steps and 20 moves below kFinePeriodS
+/// (docs/mpc.md, horizon). The one rule for every program.
+constexpr Horizon horizon_for(ControllerVariant variant, double period_s) {
+  if (variant == ControllerVariant::kArticle) return {kArticleHorizon, kArticleHorizon};
+  if (period_s < kFinePeriodS) return {kFineHorizon, kFineControlHorizon};
+  return {kOursHorizon, kOursHorizon};
+}
+
+/// The observer gain multiple of Table 2 a variant uses unless told otherwise (docs/mpc.md).
+constexpr double default_observer_gain_scale(ControllerVariant variant) {
+  return variant == ControllerVariant::kOurs ? kOursObserverGainScale : 1.0;
+}
+
+/// Table 2's observer gains with lambda1 and lambda2 multiplied by scale.
+inline ObserverGains observer_gains_scaled(double scale) {
+  ObserverGains g;
+  g.lambda1 *= scale;
+  g.lambda2 *= scale;
+  return g;
+}
+
+struct VesselControllerSettings {
+  FormationControlSettings control;
+  bool leader = true;                                        ///< false: a follower
+  Eigen::Vector2d offset_body_m = Eigen::Vector2d::Zero();   ///< followers: L_j in the leader's body frame
+  bool use_observer = true;                                  ///< false: d_hat = 0 (the observer still runs)
+  ObserverGains observer_gains = observer_gains_scaled(kOursObserverGainScale);
+};
+
+/// What one step did.
+struct VesselStep {
+  Input tau = Input::Zero();                  ///< the command (zero when the controller's was not finite)
+  State desired = State::Zero();              ///< the desired state tracked at this step
+  Disturbance estimate = Disturbance::Zero(); ///< d_hat the MPC used
+  mpc::MpcStepReport mpc;
+  bool non_finite_replaced = false;           ///< the controller's command was not finite: zero sent
+};
+
+class VesselController {
+ public:
+  /// Start-up: sizes are fixed at compile time, the horizon is chosen here (horizon_for).
+  explicit VesselController(const VesselControllerSettings& settings);
+
+  /// Entering tracking (start-up, or after a failsafe): the observer starts at chi, the previous
+  /// input is zero, the controller forgets its warm start and references.
+  void restart(const State& chi);
+
+  /// One control step at mission time t_s with the measurement chi, dt_s after the previous
+  /// step (not used by the first step after restart()). Followers pass the leader's broadcast
+  /// (broadcast_valid()); the leader passes nullptr. No heap.
+  const VesselStep& step(double t_s, const State& chi, double dt_s, const LeaderBroadcast* leader);
+
+  bool is_leader() const { return settings_.leader; }
+  const Horizon& horizon() const { return horizon_; }
+  /// The leader's assumed trajectory after its last step (leader only).
+  const LeaderBroadcast& broadcast() const;
+  const VesselStep& last() const { return last_; }
+  /// Steps whose command was replaced because it was not finite, since construction.
+  std::uint32_t non_finite_commands() const { return non_finite_commands_; }
+  const DisturbanceObserver& observer() const { return observer_; }
+
+  /// Calls f(mpc) with the MPC of whichever horizon runs (the QP dump, benchmarks).
+  template <class F>
+  void visit_mpc(F&& f) const {
+    std::visit(
+        [&f](const auto& c) {
+          if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) f(c.mpc());
+        },
+        controller_);
+  }
+
+ private:
+  VesselControllerSettings settings_;
+  Horizon horizon_;
+  std::variant<std::monostate, LeaderController<kArticleHorizon>, FollowerController<kArticleHorizon>,
+               LeaderController<kOursHorizon>, FollowerController<kOursHorizon>,
+               LeaderController<kFineHorizon, kFineControlHorizon>,
+               FollowerController<kFineHorizon, kFineControlHorizon>>
+      controller_;
+  DisturbanceObserver observer_;
+  Input tau_prev_ = Input::Zero();
+  bool restarted_ = true;
+  VesselStep last_{};
+  std::uint32_t non_finite_commands_ = 0;
+};
+
+}  // namespace usv::ctl
