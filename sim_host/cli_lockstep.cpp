@@ -144,15 +144,15 @@ int command_lockstep(int argc, char** argv) {
       std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
       return 1;
     }
-    long non_finite = 0, allocations = 0;
+    long rejected = 0, allocations = 0;
     for (int i = 0; i < kVesselCount; ++i) {
-      non_finite += method.stats(i).non_finite_commands;
+      rejected += method.stats(i).commands_rejected;
       allocations += method.stats(i).heap_allocations_after_start;
     }
-    soak_ok = recovered == static_cast<long>(outcomes.size()) && non_finite == 0 && allocations == 0 && !run.diverged;
-    std::printf("soak: %ld of %zu faults followed by recovery, %ld non-finite commands, heap allocations after "
+    soak_ok = recovered == static_cast<long>(outcomes.size()) && rejected == 0 && allocations == 0 && !run.diverged;
+    std::printf("soak: %ld of %zu faults followed by recovery, %ld commands rejected, heap allocations after "
                 "start-up %s: %s (%s)\n",
-                recovered, outcomes.size(), non_finite,
+                recovered, outcomes.size(), rejected,
                 g_allocation_count != nullptr ? std::to_string(allocations).c_str() : "not counted",
                 soak_ok ? "PASS" : "FAIL", (out_dir / "faults.csv").c_str());
   }
@@ -160,9 +160,9 @@ int command_lockstep(int argc, char** argv) {
     std::fputs(metrics_table_text(run).c_str(), stdout);
     for (int i = 0; i < kVesselCount; ++i) {
       const LockstepVesselStats& st = method.stats(i);
-      std::printf("%-10s failsafe entries %ld (%ld cycles), commands missing %ld, non-finite commands %ld\n",
+      std::printf("%-10s failsafe entries %ld (%ld cycles), commands missing %ld, commands rejected %ld\n",
                   kVesselNames[i], st.failsafe_entries, st.failsafe_cycles, st.commands_missing,
-                  st.non_finite_commands);
+                  st.commands_rejected);
     }
     std::printf("wrote %s, %s and %s\n", (out_dir / "timeseries.csv").c_str(), (out_dir / "metrics.json").c_str(),
                 (out_dir / "status.csv").c_str());

@@ -69,11 +69,11 @@ int command_hil(int argc, char** argv) {
   HilCounters counters;
   std::vector<HilTruthRow> truth;
   std::vector<StatusRecord> status;
-  if (!run_hil(scenario, options, run, counters, truth, status, error)) {
+  if (!run_hil_on_socketcan(scenario, options, run, counters, truth, status, error)) {
     std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
     return 2;
   }
-  run.extra_files = {{"status.csv", hil_status_csv(status)}, {"hil_truth.csv", hil_truth_csv(truth)}};
+  run.extra_files = {{"status.csv", status_csv(status)}, {"hil_truth.csv", hil_truth_csv(truth)}};
   if (write_run(run, out_dir, error) != 0) {
     std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
     return 1;

@@ -13,10 +13,11 @@
 #include "disturbance.hpp"
 #include "firmware_configs.hpp"
 #include "hal/loop_timer.hpp"
+#include "simulation.hpp"
 #include "hal/monotonic_clock.hpp"
 #include "hal/socketcan_bus.hpp"
 #include "model/vessel_model.hpp"
-#include "sensor_frames.hpp"
+#include "plant_bus.hpp"
 
 namespace usv::sim {
 
@@ -37,13 +38,6 @@ double realtime_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-int vessel_of_controller(std::uint8_t source) {
-  for (int i = 0; i < kVesselCount; ++i) {
-    if (source == controller_address(i)) return i;
-  }
-  return -1;
-}
-
 struct LatestCommand {
   Input tau = Input::Zero();
   std::int64_t rx_ns = 0;
@@ -53,10 +47,11 @@ struct LatestCommand {
 /// The loop's state, shared by the waiting phase and the real-time phase.
 class HilLoop {
  public:
-  HilLoop(const Scenario& scenario, const HilOptions& options, hal::SocketCanBus& bus, hal::MonotonicClock& clock,
+  HilLoop(const Scenario& scenario, const HilOptions& options, HilBus& bus, hal::Clock& clock,
           HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status)
-      : scenario_(scenario), bus_(bus), clock_(clock), c_(counters), truth_(truth),
-        status_(status) {
+      : scenario_(scenario), bus_(bus), plant_(bus.frames(), kOriginLatitudeDeg, kOriginLongitudeDeg), clock_(clock),
+        c_(counters), truth_(truth), status_(status) {
+    for (int i = 0; i < kVesselCount; ++i) plant_.add_vessel(i, sensor_address(i), controller_address(i));
     const double h = scenario.period_s;
     substeps_ = static_cast<int>(std::ceil(h / scenario.max_substep_s - 1e-9));
     dt_s_ = h / substeps_;
@@ -67,8 +62,6 @@ class HilLoop {
     states_ = scenario.initial_states;
     next_pub_tick_.fill(0);
     last_pub_tick_.fill(std::numeric_limits<long>::min() / 2);
-    sid_.fill(0);
-    fast_seq_.fill(0);
     timed_out_.fill(false);
   }
 
@@ -78,38 +71,28 @@ class HilLoop {
   std::int64_t lead_ns() const { return lead_ns_; }
   std::int64_t leader_wake_ns() const { return leader_wake_ns_; }
 
-  /// Publishes vessel i's sensors for the current state (simulation time t_s).
+  /// Publishes vessel i's sensors for the current state (simulation time t_s); the truth file
+  /// gets what the adapter gave the codec.
   void publish(int i, double t_s) {
-    const State& chi = states_[static_cast<std::size_t>(i)];
-    SensorFrames frames{};
-    int failures = 0;
-    const std::uint8_t sid = sid_[static_cast<std::size_t>(i)];
-    const std::uint8_t source = sensor_address(i);
     const double wall = realtime_s();
-    const int n = sensor_frames(chi, source, sid, kOriginLatitudeDeg, kOriginLongitudeDeg, SensorSelection{},
-                                fast_seq_[static_cast<std::size_t>(i)], frames, failures);
-    for (int k = 0; k < n; ++k) send(frames[static_cast<std::size_t>(k)]);
-    c_.sensor_encode_failures += failures;
+    const plant::PublishedSensors p = plant_.publish(i, states_[static_cast<std::size_t>(i)]);
     ++c_.vessels[static_cast<std::size_t>(i)].sensor_messages;
-    if (failures == 0) {
-      double lat = 0.0, lon = 0.0;
-      can::local_to_geodetic(can::GeoOrigin{kOriginLatitudeDeg, kOriginLongitudeDeg}, chi[kX], chi[kY], lat, lon);
-      const auto row = [&](std::uint32_t pgn, int s, const char* field, double value) {
-        truth_.push_back(HilTruthRow{t_s, wall, source, pgn, s, field, value});
-      };
-      row(can::kPgnPositionRapid, -1, "latitude_deg", lat);
-      row(can::kPgnPositionRapid, -1, "longitude_deg", lon);
-      row(can::kPgnAttitude, sid, "yaw_rad", wrap_angle_rad(chi[kPsi]));
-      row(can::kPgnAttitude, sid, "roll_rad", chi[kPhi]);
-      row(can::kPgnRateOfTurn, sid, "rate_radps", chi[kR] * std::cos(chi[kPhi]));
-      row(can::kPgnRollRate, sid, "roll_rate_radps", chi[kP]);
-      row(can::kPgnSpeedComponents, fast_seq_[static_cast<std::size_t>(i)], "water_longitudinal_mps", chi[kU]);
-      row(can::kPgnSpeedComponents, fast_seq_[static_cast<std::size_t>(i)], "water_transverse_mps", chi[kV]);
-      row(can::kPgnSpeedComponents, fast_seq_[static_cast<std::size_t>(i)], "ground_longitudinal_mps", chi[kU]);
-      row(can::kPgnSpeedComponents, fast_seq_[static_cast<std::size_t>(i)], "ground_transverse_mps", chi[kV]);
-    }
-    sid_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>((sid + 1) % 250);
-    fast_seq_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>((fast_seq_[static_cast<std::size_t>(i)] + 1) & 7u);
+    if (p.encode_failures != 0) return;
+    const std::uint8_t source = sensor_address(i);
+    const auto row = [&](std::uint32_t pgn, int sid, const char* field, double value) {
+      truth_.push_back(HilTruthRow{t_s, wall, source, pgn, sid, field, value});
+    };
+    const fw::SensorValues& v = p.values;
+    row(can::kPgnPositionRapid, -1, "latitude_deg", v.latitude_deg);
+    row(can::kPgnPositionRapid, -1, "longitude_deg", v.longitude_deg);
+    row(can::kPgnAttitude, p.sid, "yaw_rad", v.yaw_rad);
+    row(can::kPgnAttitude, p.sid, "roll_rad", v.roll_rad);
+    row(can::kPgnRateOfTurn, p.sid, "rate_radps", v.rate_of_turn_radps);
+    row(can::kPgnRollRate, p.sid, "roll_rate_radps", v.roll_rate_radps);
+    row(can::kPgnSpeedComponents, p.fast_sequence, "water_longitudinal_mps", v.surge_mps);
+    row(can::kPgnSpeedComponents, p.fast_sequence, "water_transverse_mps", v.sway_mps);
+    row(can::kPgnSpeedComponents, p.fast_sequence, "ground_longitudinal_mps", v.surge_mps);
+    row(can::kPgnSpeedComponents, p.fast_sequence, "ground_transverse_mps", v.sway_mps);
   }
 
   /// Drains the receive queue (bounded); t_s < 0 while waiting for the leader.
@@ -120,11 +103,21 @@ class HilLoop {
       ++c_.reopens;
       down_ticks_ = 0;
     }
-    hal::ReceivedFrame rx;
-    for (int n = 0; n < kMaxFramesPerTick; ++n) {
-      if (bus_.receive(rx) != hal::CanStatus::kOk) break;
-      handle(rx, t_s);
-    }
+    plant::ReceivedFromVessel rx;
+    for (int n = 0; n < kMaxFramesPerTick && plant_.receive(rx); ++n) handle(rx, t_s);
+  }
+
+  /// The adapter's frame counts, into the run's counters.
+  void collect_counters() const {
+    const plant::PlantBusCounters& p = plant_.counters();
+    c_.frames_sent = p.frames_sent;
+    c_.send_busy = p.send_busy;
+    c_.send_down = p.send_down;
+    c_.send_errors = p.send_errors;
+    c_.frames_received = p.frames_received;
+    c_.frames_ignored = p.frames_ignored;
+    c_.frames_rejected = p.commands_rejected + p.status_rejected;
+    c_.sensor_encode_failures = p.sensor_encode_failures;
   }
 
   /// The force command each vessel's plant applies now (zero after the timeout).
@@ -143,10 +136,13 @@ class HilLoop {
     }
   }
 
-  bool leader_seen() const { return leader_wake_ns_ != 0; }
+  bool leader_seen() const { return leader_seen_; }
 
   /// Aligns every vessel's publication with its own loop once the epoch is known.
-  void set_epoch(std::int64_t epoch_ns) { epoch_ns_ = epoch_ns; }
+  void set_epoch(std::int64_t epoch_ns) {
+    epoch_ns_ = epoch_ns;
+    epoch_set_ = true;
+  }
 
   void publish_due(long tick) {
     const double t_s = static_cast<double>(tick) * dt_s_;
@@ -171,82 +167,63 @@ class HilLoop {
   const std::array<Input, kVesselCount>& applied() const { return applied_; }
 
  private:
-  void send(const hal::CanFrame& frame) {
-    switch (bus_.send(frame)) {
-      case hal::CanStatus::kOk: ++c_.frames_sent; break;
-      case hal::CanStatus::kBusy: ++c_.send_busy; break;
-      case hal::CanStatus::kDown: ++c_.send_down; break;
-      default: ++c_.send_errors; break;
+  void handle(const plant::ReceivedFromVessel& rx, double t_s) {
+    if (rx.vessel < 0 || rx.vessel >= kVesselCount) return;
+    HilVesselCounters& vc = c_.vessels[static_cast<std::size_t>(rx.vessel)];
+    switch (rx.kind) {
+      case plant::FrameKind::kCommandRejected: ++vc.commands_rejected; return;
+      case plant::FrameKind::kStatusRejected: ++vc.status_rejected; return;
+      case plant::FrameKind::kCommand: {
+        ++vc.commands_accepted;
+        LatestCommand& latest = latest_[static_cast<std::size_t>(rx.vessel)];
+        latest.tau = rx.tau;
+        latest.rx_ns = rx.receive_time_ns;
+        latest.have = true;
+        return;
+      }
+      case plant::FrameKind::kStatus: on_status(rx, t_s, vc); return;
+      default: return;
     }
   }
 
-  void handle(const hal::ReceivedFrame& rx, double t_s) {
-    ++c_.frames_received;
-    const can::Identifier id = can::unpack_identifier(rx.frame.id);
-    const int vessel = vessel_of_controller(id.source);
-    if (vessel < 0) {
-      ++c_.frames_ignored;
-      return;
+  void on_status(const plant::ReceivedFromVessel& rx, double t_s, HilVesselCounters& vc) {
+    const int vessel = rx.vessel;
+    StatusRecord rec;
+    rec.t_s = t_s;
+    rec.vessel = vessel;
+    rec.status = rx.status;
+    if (status_.size() < status_.capacity()) status_.push_back(rec);
+    ++vc.status_frames;
+    if (rec.status.mode == can::ControllerMode::kFailsafe) {
+      ++vc.failsafe_status_frames;
+      if (last_mode_[static_cast<std::size_t>(vessel)] != can::ControllerMode::kFailsafe) ++vc.failsafe_entries;
     }
-    HilVesselCounters& vc = c_.vessels[static_cast<std::size_t>(vessel)];
-    if (id.pgn == can::kPgnForceCommand) {
-      can::ForceCommand cmd;
-      const bool ok = can::decode(rx.frame.data.data(), rx.frame.length, cmd) == can::CodecStatus::kOk &&
-                      cmd.tau_u_n && cmd.tau_p_nm && cmd.tau_r_nm && std::isfinite(*cmd.tau_u_n) &&
-                      std::isfinite(*cmd.tau_p_nm) && std::isfinite(*cmd.tau_r_nm);
-      if (!ok) {
-        ++vc.commands_rejected;
-        ++c_.frames_rejected;
-        return;
-      }
-      ++vc.commands_accepted;
-      LatestCommand& latest = latest_[static_cast<std::size_t>(vessel)];
-      latest.tau = Input(*cmd.tau_u_n, *cmd.tau_p_nm, *cmd.tau_r_nm);
-      latest.rx_ns = rx.receive_time_ns;
-      latest.have = true;
-      return;
+    last_mode_[static_cast<std::size_t>(vessel)] = rec.status.mode;
+    const auto reason = static_cast<std::size_t>(rec.status.reason);
+    if (reason < vc.reason_frames.size()) ++vc.reason_frames[reason];
+    // The cycle started step_time before the status frame: that is the vessel's wake-up.
+    const std::int64_t step_ns = static_cast<std::int64_t>(std::llround(rec.status.step_time_s.value_or(0.0) * 1e9));
+    const std::int64_t wake_ns = rx.receive_time_ns - step_ns;
+    if (vessel == 0 && !leader_seen_) {
+      leader_seen_ = true;
+      leader_wake_ns_ = wake_ns;
     }
-    if (id.pgn == can::kPgnControllerStatus) {
-      StatusRecord rec;
-      rec.t_s = t_s;
-      rec.vessel = vessel;
-      if (can::decode(rx.frame.data.data(), rx.frame.length, rec.status) != can::CodecStatus::kOk) {
-        ++vc.status_rejected;
-        ++c_.frames_rejected;
-        return;
-      }
-      if (status_.size() < status_.capacity()) status_.push_back(rec);
-      ++vc.status_frames;
-      if (rec.status.mode == can::ControllerMode::kFailsafe) {
-        ++vc.failsafe_status_frames;
-        if (last_mode_[static_cast<std::size_t>(vessel)] != can::ControllerMode::kFailsafe) ++vc.failsafe_entries;
-      }
-      last_mode_[static_cast<std::size_t>(vessel)] = rec.status.mode;
-      const auto reason = static_cast<std::size_t>(rec.status.reason);
-      if (reason < vc.reason_frames.size()) ++vc.reason_frames[reason];
-      // The cycle started step_time before the status frame: that is the vessel's wake-up.
-      const std::int64_t step_ns =
-          static_cast<std::int64_t>(std::llround(rec.status.step_time_s.value_or(0.0) * 1e9));
-      const std::int64_t wake_ns = rx.receive_time_ns - step_ns;
-      if (vessel == 0 && leader_wake_ns_ == 0) leader_wake_ns_ = wake_ns;
-      if (epoch_ns_ != 0) {
-        // Next publication: lead_ns before the vessel's next wake-up, at the tick at or before it,
-        // never twice within half a period.
-        const std::int64_t target = wake_ns + h_ns_ - lead_ns_ - epoch_ns_;
-        long tick = target >= 0 ? static_cast<long>(target / dt_ns_) : 0;
-        const long earliest = last_pub_tick_[static_cast<std::size_t>(vessel)] + substeps_ / 2;
-        if (tick < earliest) tick = earliest;
-        if (tick < tick_ + 1) tick = tick_ + 1;
-        next_pub_tick_[static_cast<std::size_t>(vessel)] = tick;
-      }
-      return;
+    if (epoch_set_) {
+      // Next publication: lead_ns before the vessel's next wake-up, at the tick at or before it,
+      // never twice within half a period.
+      const std::int64_t target = wake_ns + h_ns_ - lead_ns_ - epoch_ns_;
+      long tick = target >= 0 ? static_cast<long>(target / dt_ns_) : 0;
+      const long earliest = last_pub_tick_[static_cast<std::size_t>(vessel)] + substeps_ / 2;
+      if (tick < earliest) tick = earliest;
+      if (tick < tick_ + 1) tick = tick_ + 1;
+      next_pub_tick_[static_cast<std::size_t>(vessel)] = tick;
     }
-    ++c_.frames_ignored;
   }
 
   const Scenario& scenario_;
-  hal::SocketCanBus& bus_;
-  hal::MonotonicClock& clock_;
+  HilBus& bus_;
+  plant::PlantBus plant_;
+  hal::Clock& clock_;
   HilCounters& c_;
   std::vector<HilTruthRow>& truth_;
   std::vector<StatusRecord>& status_;
@@ -254,6 +231,7 @@ class HilLoop {
   double dt_s_ = 0.01;
   std::int64_t dt_ns_ = 0, h_ns_ = 0, lead_ns_ = 0, timeout_ns_ = 0;
   std::int64_t leader_wake_ns_ = 0, epoch_ns_ = 0;
+  bool leader_seen_ = false, epoch_set_ = false;
   long tick_ = 0;
   long down_ticks_ = 0;
   std::array<State, kVesselCount> states_;
@@ -261,28 +239,42 @@ class HilLoop {
   std::array<LatestCommand, kVesselCount> latest_{};
   std::array<long, kVesselCount> next_pub_tick_{};
   std::array<long, kVesselCount> last_pub_tick_{};
-  std::array<std::uint8_t, kVesselCount> sid_{};
-  std::array<std::uint8_t, kVesselCount> fast_seq_{};
   std::array<bool, kVesselCount> timed_out_{};
   std::array<can::ControllerMode, kVesselCount> last_mode_{};
 };
 
+/// SocketCAN as HIL's bus.
+class SocketCanHilBus final : public HilBus {
+ public:
+  explicit SocketCanHilBus(hal::SocketCanBus& bus) : bus_(bus) {}
+  hal::CanBus& frames() override { return bus_; }
+  bool is_open() const override { return bus_.is_open(); }
+  bool try_reopen() override { return bus_.try_reopen(); }
+
+ private:
+  hal::SocketCanBus& bus_;
+};
+
 }  // namespace
 
-bool run_hil(const Scenario& scenario, const HilOptions& options, RunResult& result, HilCounters& c,
-             std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error) {
+bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options, RunResult& result, HilCounters& c,
+                          std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error) {
   hal::SocketCanOptions can_options;
   can_options.pgns[0] = can::kPgnForceCommand;
   can_options.pgns[1] = can::kPgnControllerStatus;
   can_options.pgn_count = 2;
-  hal::SocketCanBus bus;
-  if (!bus.open(options.interface_name, can_options, error)) return false;
-
+  hal::SocketCanBus socket;
+  if (!socket.open(options.interface_name, can_options, error)) return false;
+  SocketCanHilBus bus(socket);
+  hal::MonotonicClock clock;
   g_hil_stop = 0;
   std::signal(SIGINT, on_hil_signal);
   std::signal(SIGTERM, on_hil_signal);
+  return run_hil(scenario, options, bus, clock, result, c, truth, status, error);
+}
 
-  hal::MonotonicClock clock;
+bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, hal::Clock& clock, RunResult& result,
+             HilCounters& c, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error) {
   const long steps = std::lround(scenario.duration_s / scenario.period_s);
   truth.clear();
   status.clear();
@@ -292,13 +284,7 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, RunResult& res
   truth.reserve(publications * 10);
   status.reserve(publications);
   HilLoop loop(scenario, options, bus, clock, c, truth, status);
-
-  result = RunResult{};
-  result.scenario = scenario;
-  result.method = "hil";
-  result.has_estimate = false;
-  result.substeps_per_period = loop.substeps();
-  result.records.reserve(static_cast<std::size_t>(steps) + 1);
+  RunRecorder recorder(scenario, "hil", false, loop.substeps());
 
   // Waiting phase: the plants rest at their initial states, published every period, until the
   // leader's first status frame tells when its loop (and mission clock) started.
@@ -335,11 +321,13 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, RunResult& res
   hal::LoopTimer timer(clock, loop.dt_ns());
   timer.start_at(epoch_ns);
   const long total_ticks = steps * loop.substeps();
+  std::array<Disturbance, kVesselCount> no_estimate;
+  no_estimate.fill(Disturbance::Zero());
   hal::LoopWake wake;
   long tick = 0;
   bool done = false;
   while (!done && g_hil_stop == 0 && timer.wait_next(wake)) {
-    // Late wake-ups run the ticks they missed back to back, so simulation time keeps up with CLOCK_MONOTONIC.
+    // Late wake-ups run the ticks they missed back to back, so simulation time keeps up with the clock.
     for (std::int64_t r = 0; r <= wake.missed && !done; ++r, ++tick) {
       loop.set_tick(tick);
       const double t = static_cast<double>(tick) * (1e-9 * static_cast<double>(loop.dt_ns()));
@@ -347,37 +335,24 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, RunResult& res
       const bool control_instant = tick % loop.substeps() == 0;
       loop.update_applied(control_instant);
       if (control_instant) {
-        StepRecord rec;
-        rec.t_s = t;
-        rec.state = loop.states();
-        rec.disturbance = disturbance.at(t);
-        formation_errors(scenario, t, rec.state, rec.metric_reference_m, rec.error_m);
-        for (int i = 0; i < kVesselCount; ++i) {
-          rec.desired[static_cast<std::size_t>(i)] = rec.state[static_cast<std::size_t>(i)];  // not on the bus
-          rec.tau[static_cast<std::size_t>(i)] = loop.applied()[static_cast<std::size_t>(i)];
-          rec.estimate[static_cast<std::size_t>(i)] = Disturbance::Zero();
-        }
-        result.records.push_back(rec);
-        bool blown_up = false;
-        for (double e : rec.error_m) blown_up = blown_up || !(e < kDivergedErrorM);
-        if (blown_up || tick >= total_ticks) {
-          result.diverged = blown_up;
-          if (blown_up) result.diverged_at_s = t;
+        // The firmware does not put its desired state on the bus: the state itself stands in.
+        if (recorder.record(t, loop.states(), loop.states(), loop.applied(), no_estimate, disturbance.at(t)) ||
+            tick >= total_ticks) {
           done = true;
           break;
         }
       }
       loop.publish_due(tick);
       loop.integrate(tick, disturbance);
-      for (const State& s : loop.states()) {
-        if (!s.allFinite()) {
-          result.diverged = true;
-          result.diverged_at_s = t;
+      for (const State& st : loop.states()) {
+        if (!st.allFinite() && !done) {
+          recorder.diverged_at(t);
           done = true;
         }
       }
     }
   }
+  loop.collect_counters();
   const hal::LoopTimerStats& ts = timer.stats();
   c.ticks = tick;
   c.overruns = static_cast<long>(ts.overruns);
@@ -385,17 +360,7 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, RunResult& res
   c.max_latency_s = 1e-9 * static_cast<double>(ts.max_latency_ns);
   c.mean_latency_s = ts.cycles > 0 ? 1e-9 * static_cast<double>(ts.total_latency_ns) / static_cast<double>(ts.cycles) : 0.0;
   c.wall_duration_s = 1e-9 * static_cast<double>(clock.now_ns() - epoch_ns);
-
-  std::vector<double> times;
-  times.reserve(result.records.size());
-  for (const StepRecord& rec : result.records) times.push_back(rec.t_s);
-  for (int i = 0; i < kVesselCount; ++i) {
-    std::vector<double> errors;
-    errors.reserve(result.records.size());
-    for (const StepRecord& rec : result.records) errors.push_back(rec.error_m[static_cast<std::size_t>(i)]);
-    result.metrics[static_cast<std::size_t>(i)] = compute_metrics(times, errors, scenario.band_m);
-  }
-  result.method_metrics_json = hil_metrics_json(options, c);
+  result = recorder.finish(hil_metrics_json(options, c), {});
   return true;
 }
 
@@ -444,19 +409,6 @@ std::string hil_truth_csv(const std::vector<HilTruthRow>& truth) {
   for (const HilTruthRow& r : truth) {
     std::snprintf(buf, sizeof buf, "%.3f,%.6f,%u,%u,%d,%s,%.10g\n", r.t_s, r.wall_s, r.source, r.pgn, r.sid, r.field,
                   r.value);
-    csv += buf;
-  }
-  return csv;
-}
-
-std::string hil_status_csv(const std::vector<StatusRecord>& status) {
-  std::string csv = "t_s,vessel,mode,reason,solver_status,solver_iterations,fallback,step_time_s\n";
-  char buf[256];
-  for (const StatusRecord& r : status) {
-    std::snprintf(buf, sizeof buf, "%.3f,%s,%s,%s,%u,%u,%d,%.6f\n", r.t_s,
-                  kVesselNames[static_cast<std::size_t>(r.vessel)], can::to_string(r.status.mode),
-                  can::to_string(r.status.reason), r.status.solver_status, r.status.solver_iterations,
-                  r.status.fallback ? 1 : 0, r.status.step_time_s.value_or(-1.0));
     csv += buf;
   }
   return csv;

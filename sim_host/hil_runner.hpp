@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "hal/can_bus.hpp"
+#include "hal/clock.hpp"
 #include "lockstep_method.hpp"
 #include "simulation.hpp"
 
@@ -56,14 +58,39 @@ struct HilCounters {
   std::array<HilVesselCounters, kVesselCount> vessels;
 };
 
-/// Runs the HIL loop; false with a one-line error (interface missing or down, no leader, ...).
-bool run_hil(const Scenario& scenario, const HilOptions& options, RunResult& result, HilCounters& counters,
-             std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error);
+/// The bus HIL runs on: non-blocking frames, and the interface's state (SocketCAN has one; the
+/// in-memory bus of the native test is always up).
+class HilBus {
+ public:
+  virtual ~HilBus() = default;
+  virtual hal::CanBus& frames() = 0;
+  virtual bool is_open() const = 0;
+  /// Tries to open the interface again after it went down; true when it is open.
+  virtual bool try_reopen() = 0;
+
+ protected:
+  HilBus() = default;
+  HilBus(const HilBus&) = default;
+  HilBus& operator=(const HilBus&) = default;
+};
+
+/// Runs the HIL loop on any bus and clock: the plants in real time on `clock` (its
+/// sleep_until_ns paces the loop), the vessel controllers wherever they are (other processes
+/// over SocketCAN; in the native test, on the same in-memory bus, run by the clock). False with a
+/// one-line error (no leader, interrupted).
+bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, hal::Clock& clock, RunResult& result,
+             HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status,
+             std::string& error);
+
+/// usv-sim hil: opens options.interface_name (SocketCAN), SIGINT/SIGTERM stop the run, and runs
+/// run_hil on CLOCK_MONOTONIC. False with a one-line error (interface missing or down, ...).
+bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options, RunResult& result,
+                          HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status,
+                          std::string& error);
 
 /// The counters as the ", \"hil\": {...}" tail of metrics.json.
 std::string hil_metrics_json(const HilOptions& options, const HilCounters& counters);
 std::string hil_truth_csv(const std::vector<HilTruthRow>& truth);
-std::string hil_status_csv(const std::vector<StatusRecord>& status);
 
 /// usv-sim hil (registered in cli.cpp).
 int command_hil(int argc, char** argv);

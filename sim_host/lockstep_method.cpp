@@ -7,7 +7,6 @@
 #include "can/codec.hpp"
 #include "can/pgn.hpp"
 #include "firmware_configs.hpp"
-#include "sensor_frames.hpp"
 
 namespace usv::sim {
 
@@ -16,6 +15,8 @@ namespace {
 constexpr std::size_t kPlantEndpoint = 0;
 /// An address nobody on the simulated bus listens to (unknown-source fault).
 constexpr std::uint8_t kUnknownSource = 0x7E;
+/// The plant bus's slot for that stranger.
+constexpr int kStrangerIndex = kVesselCount;
 /// Endpoints 1..3: the vessels (the plant's own endpoint 0 is excluded from input faults).
 constexpr std::uint32_t kVesselEndpoints = 0b1110u;
 
@@ -69,6 +70,9 @@ void LockstepMethod::reset(const Scenario& scenario) {
   history_.reserve(static_cast<std::size_t>(std::lround(scenario.duration_s / scenario.period_s) + 2) * kVesselCount);
   network_ = std::make_unique<hal::MemoryCanNetwork>(clock_, kVesselCount + 1, options_.seed);
   add_network_faults();
+  plant_ = std::make_unique<plant::PlantBus>(network_->endpoint(kPlantEndpoint), kOriginLatitudeDeg, kOriginLongitudeDeg);
+  for (int i = 0; i < kVesselCount; ++i) plant_->add_vessel(i, sensor_address(i), controller_address(i));
+  plant_->add_vessel(kStrangerIndex, kUnknownSource, 0xFF);
   for (int i = 0; i < kVesselCount; ++i) {
     std::string error;
     const std::optional<fw::FirmwareConfig> config =
@@ -83,9 +87,6 @@ void LockstepMethod::reset(const Scenario& scenario) {
     last_mode_[static_cast<std::size_t>(i)] = can::ControllerMode::kStartup;
     stats_[static_cast<std::size_t>(i)] = LockstepVesselStats{};
   }
-  sid_ = 0;
-  fast_sequence_ = 0;
-  sensor_encode_failures_ = 0;
 }
 
 bool LockstepMethod::active(const LockstepFault& f, double t_s, int vessel) const {
@@ -93,21 +94,15 @@ bool LockstepMethod::active(const LockstepFault& f, double t_s, int vessel) cons
 }
 
 void LockstepMethod::publish_sensors(double t_s, const std::array<State, kVesselCount>& states) {
-  hal::CanBus& bus = network_->endpoint(kPlantEndpoint);
   for (int i = 0; i < kVesselCount; ++i) {
-    SensorSelection select;
+    plant::SensorSelection select;
     for (const LockstepFault& f : options_.faults) {
       if (!active(f, t_s, i)) continue;
       if (f.kind == FaultKind::kGnssOutage) select.position = false;
       if (f.kind == FaultKind::kAttitudeOutage) select.attitude = false;
       if (f.kind == FaultKind::kNan) select.not_available = true;
     }
-    SensorFrames frames{};
-    int failures = 0;
-    const int n = sensor_frames(states[static_cast<std::size_t>(i)], sensor_address(i), sid_, kOriginLatitudeDeg,
-                                kOriginLongitudeDeg, select, fast_sequence_, frames, failures);
-    sensor_encode_failures_ += failures;
-    for (int k = 0; k < n; ++k) bus.send(frames[static_cast<std::size_t>(k)]);
+    plant_->publish(i, states[static_cast<std::size_t>(i)], select);
   }
   for (const LockstepFault& f : options_.faults) {
     if (f.kind != FaultKind::kUnknownSource || !active(f, t_s, 0)) continue;
@@ -117,57 +112,45 @@ void LockstepMethod::publish_sensors(double t_s, const std::array<State, kVessel
     wild[kY] = -5000.0;
     wild[kPsi] = 2.0;
     wild[kR] = 1.0;
-    SensorFrames frames{};
-    int failures = 0;
-    const int n = sensor_frames(wild, kUnknownSource, sid_, kOriginLatitudeDeg, kOriginLongitudeDeg, SensorSelection{},
-                                fast_sequence_, frames, failures);
-    for (int k = 0; k < n; ++k) bus.send(frames[static_cast<std::size_t>(k)]);
+    plant_->publish(kStrangerIndex, wild);
   }
-  sid_ = static_cast<std::uint8_t>((sid_ + 1) % 250);
-  fast_sequence_ = static_cast<std::uint8_t>((fast_sequence_ + 1) & 7u);
 }
 
 void LockstepMethod::collect_plant_frames(double t_s) {
   got_command_.fill(false);
-  hal::CanBus& bus = network_->endpoint(kPlantEndpoint);
-  hal::ReceivedFrame rx;
+  plant::ReceivedFromVessel rx;
   // Bounded: the queue holds at most MemoryCanNetwork::kQueueFrames frames.
-  for (std::size_t n = 0; n < hal::MemoryCanNetwork::kQueueFrames; ++n) {
-    if (bus.receive(rx) != hal::CanStatus::kOk) break;
-    const can::Identifier id = can::unpack_identifier(rx.frame.id);
-    int vessel = -1;
-    for (int i = 0; i < kVesselCount; ++i) {
-      if (id.source == controller_address(i)) vessel = i;
-    }
-    if (vessel < 0) continue;
-    LockstepVesselStats& st = stats_[static_cast<std::size_t>(vessel)];
-    if (id.pgn == can::kPgnForceCommand) {
-      can::ForceCommand cmd;
-      if (can::decode(rx.frame.data.data(), rx.frame.length, cmd) != can::CodecStatus::kOk) continue;
-      const bool finite = cmd.tau_u_n && cmd.tau_p_nm && cmd.tau_r_nm && std::isfinite(*cmd.tau_u_n) &&
-                          std::isfinite(*cmd.tau_p_nm) && std::isfinite(*cmd.tau_r_nm);
-      if (!finite) {
-        ++st.non_finite_commands;
-        continue;
+  for (std::size_t n = 0; n < hal::MemoryCanNetwork::kQueueFrames && plant_->receive(rx); ++n) {
+    if (rx.vessel < 0 || rx.vessel >= kVesselCount) continue;
+    LockstepVesselStats& st = stats_[static_cast<std::size_t>(rx.vessel)];
+    switch (rx.kind) {
+      case plant::FrameKind::kCommand:
+        ++st.commands_received;
+        held_tau_[static_cast<std::size_t>(rx.vessel)] = rx.tau;
+        got_command_[static_cast<std::size_t>(rx.vessel)] = true;
+        break;
+      case plant::FrameKind::kCommandRejected:
+        ++st.commands_rejected;
+        break;
+      case plant::FrameKind::kStatus: {
+        StatusRecord rec;
+        rec.t_s = t_s;
+        rec.vessel = rx.vessel;
+        rec.status = rx.status;
+        history_.push_back(rec);
+        ++st.cycles;
+        const can::ControllerMode previous = last_mode_[static_cast<std::size_t>(rx.vessel)];
+        if (rec.status.mode == can::ControllerMode::kFailsafe) {
+          ++st.failsafe_cycles;
+          if (previous != can::ControllerMode::kFailsafe) ++st.failsafe_entries;
+        }
+        const auto reason = static_cast<std::size_t>(rec.status.reason);
+        if (reason < st.reason_cycles.size()) ++st.reason_cycles[reason];
+        last_mode_[static_cast<std::size_t>(rx.vessel)] = rec.status.mode;
+        break;
       }
-      ++st.commands_received;
-      held_tau_[static_cast<std::size_t>(vessel)] = Input(*cmd.tau_u_n, *cmd.tau_p_nm, *cmd.tau_r_nm);
-      got_command_[static_cast<std::size_t>(vessel)] = true;
-    } else if (id.pgn == can::kPgnControllerStatus) {
-      StatusRecord rec;
-      rec.t_s = t_s;
-      rec.vessel = vessel;
-      if (can::decode(rx.frame.data.data(), rx.frame.length, rec.status) != can::CodecStatus::kOk) continue;
-      history_.push_back(rec);
-      ++st.cycles;
-      const can::ControllerMode previous = last_mode_[static_cast<std::size_t>(vessel)];
-      if (rec.status.mode == can::ControllerMode::kFailsafe) {
-        ++st.failsafe_cycles;
-        if (previous != can::ControllerMode::kFailsafe) ++st.failsafe_entries;
-      }
-      const auto reason = static_cast<std::size_t>(rec.status.reason);
-      if (reason < st.reason_cycles.size()) ++st.reason_cycles[reason];
-      last_mode_[static_cast<std::size_t>(vessel)] = rec.status.mode;
+      default:
+        break;
     }
   }
   for (int i = 0; i < kVesselCount; ++i) {
@@ -229,12 +212,12 @@ std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kVe
     std::snprintf(buf, sizeof buf,
                   "%s\"%s\": {\"status_frames\": %ld, \"failsafe_entries\": %ld, \"failsafe_cycles\": %ld, "
                   "\"failsafe_reason_cycles\": %s, \"commands_received\": %ld, \"commands_missing\": %ld, "
-                  "\"non_finite_commands\": %ld, \"frames_received\": %u, \"frames_ignored\": %u, "
+                  "\"commands_rejected\": %ld, \"frames_received\": %u, \"frames_ignored\": %u, "
                   "\"decode_errors\": %u, \"samples_rejected\": %u, \"leader_discontinuities\": %u, "
                   "\"heap_allocations_after_start\": %s}",
                   i == 0 ? "" : ", ", names[static_cast<std::size_t>(i)].c_str(), st.cycles, st.failsafe_entries,
                   st.failsafe_cycles, reasons.c_str(), st.commands_received, st.commands_missing,
-                  st.non_finite_commands, c.frames_received, c.frames_ignored, c.decode_errors,
+                  st.commands_rejected, c.frames_received, c.frames_ignored, c.decode_errors,
                   apps_[static_cast<std::size_t>(i)]->sensors().rejected(), c.leader_discontinuities,
                   options_.allocation_count != nullptr ? std::to_string(st.heap_allocations_after_start).c_str() : "null");
     ls += buf;
@@ -248,20 +231,12 @@ std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kVe
   }
   faults += "]";
   // The fault list grows with the run (a soak has dozens): appended, not formatted into buf.
-  std::snprintf(buf, sizeof buf, ", \"sensor_encode_failures\": %ld, \"faults\": ", sensor_encode_failures_);
+  std::snprintf(buf, sizeof buf, ", \"sensor_encode_failures\": %ld, \"faults\": ", sensor_encode_failures());
   return qp + "}" + ls + buf + faults + "}";
 }
 
 std::vector<std::pair<std::string, std::string>> LockstepMethod::extra_files() const {
-  std::string csv = "t_s,vessel,mode,reason,solver_status,solver_iterations,fallback,step_time_s\n";
-  char buf[256];
-  for (const StatusRecord& r : history_) {
-    std::snprintf(buf, sizeof buf, "%.3f,%s,%s,%s,%u,%u,%d,%.6f\n", r.t_s, kVesselNames[static_cast<std::size_t>(r.vessel)],
-                  can::to_string(r.status.mode), can::to_string(r.status.reason), r.status.solver_status,
-                  r.status.solver_iterations, r.status.fallback ? 1 : 0, r.status.step_time_s.value_or(-1.0));
-    csv += buf;
-  }
-  return {{"status.csv", csv}};
+  return {{"status.csv", status_csv(history_)}};
 }
 
 }  // namespace usv::sim

@@ -12,6 +12,8 @@
 #include "hal/memory_can_network.hpp"
 #include "hal/simulated_clock.hpp"
 #include "lockstep_faults.hpp"
+#include "plant_bus.hpp"
+#include "status_records.hpp"
 #include "vessel_app.hpp"
 
 namespace usv::sim {
@@ -24,13 +26,6 @@ struct LockstepOptions {
   std::uint64_t (*allocation_count)() = nullptr;
 };
 
-/// One decoded status frame, as the status history records it.
-struct StatusRecord {
-  double t_s = 0.0;
-  int vessel = 0;
-  can::ControllerStatus status;
-};
-
 /// Per-vessel totals of a lock-step run.
 struct LockstepVesselStats {
   long cycles = 0;
@@ -41,7 +36,7 @@ struct LockstepVesselStats {
   int iterations_max = 0;
   long commands_received = 0;     ///< force commands the plant decoded
   long commands_missing = 0;      ///< cycles without a command: the actuator held the previous one
-  long non_finite_commands = 0;   ///< commands with a field absent or not finite (must stay 0)
+  long commands_rejected = 0;     ///< commands that do not decode, or with a field absent or not finite (must stay 0)
   long heap_allocations_after_start = 0;  ///< in the cycles after the first (LockstepOptions::allocation_count)
 };
 
@@ -60,7 +55,7 @@ class LockstepMethod final : public FormationMethod {
   const std::vector<StatusRecord>& status_history() const { return history_; }
   const LockstepVesselStats& stats(int vessel) const { return stats_[static_cast<std::size_t>(vessel)]; }
   /// Frames the harness could not encode (a plant value beyond a field's range).
-  long sensor_encode_failures() const { return sensor_encode_failures_; }
+  long sensor_encode_failures() const { return plant_ ? plant_->counters().sensor_encode_failures : 0; }
 
  private:
   bool active(const LockstepFault& f, double t_s, int vessel) const;
@@ -72,15 +67,13 @@ class LockstepMethod final : public FormationMethod {
   Scenario scenario_;
   hal::SimulatedClock clock_;
   std::unique_ptr<hal::MemoryCanNetwork> network_;
+  std::unique_ptr<plant::PlantBus> plant_;
   std::array<std::unique_ptr<fw::VesselApp>, kVesselCount> apps_;
   std::array<Input, kVesselCount> held_tau_{};
   std::array<bool, kVesselCount> got_command_{};
   std::array<can::ControllerMode, kVesselCount> last_mode_{};
   std::array<LockstepVesselStats, kVesselCount> stats_{};
   std::vector<StatusRecord> history_;
-  std::uint8_t sid_ = 0;
-  std::uint8_t fast_sequence_ = 0;
-  long sensor_encode_failures_ = 0;
 };
 
 }  // namespace usv::sim

@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "disturbance.hpp"
 #include "formation/formation_geometry.hpp"
@@ -35,53 +36,79 @@ void formation_errors(const Scenario& scenario, double t_s, const std::array<Sta
   }
 }
 
+RunRecorder::RunRecorder(const Scenario& scenario, std::string method, bool has_estimate, int substeps_per_period) {
+  result_.scenario = scenario;
+  result_.method = std::move(method);
+  result_.has_estimate = has_estimate;
+  result_.substeps_per_period = substeps_per_period;
+  result_.records.reserve(static_cast<std::size_t>(std::lround(scenario.duration_s / scenario.period_s)) + 1);
+}
+
+bool RunRecorder::record(double t_s, const std::array<State, kVesselCount>& states,
+                         const std::array<State, kVesselCount>& desired, const std::array<Input, kVesselCount>& tau,
+                         const std::array<Disturbance, kVesselCount>& estimate, const Disturbance& disturbance) {
+  StepRecord rec;
+  rec.t_s = t_s;
+  rec.state = states;
+  rec.desired = desired;
+  rec.tau = tau;
+  rec.estimate = estimate;
+  rec.disturbance = disturbance;
+  formation_errors(result_.scenario, t_s, states, rec.metric_reference_m, rec.error_m);
+  result_.records.push_back(rec);
+  bool blown_up = false;
+  for (double e : rec.error_m) blown_up = blown_up || !(e < kDivergedErrorM);
+  if (blown_up) diverged_at(t_s);
+  return blown_up;
+}
+
+void RunRecorder::diverged_at(double t_s) {
+  result_.diverged = true;
+  result_.diverged_at_s = t_s;
+}
+
+RunResult RunRecorder::finish(std::string method_metrics_json,
+                              std::vector<std::pair<std::string, std::string>> extra_files) {
+  result_.method_metrics_json = std::move(method_metrics_json);
+  result_.extra_files = std::move(extra_files);
+  std::vector<double> times;
+  times.reserve(result_.records.size());
+  for (const StepRecord& rec : result_.records) times.push_back(rec.t_s);
+  std::vector<double> errors(result_.records.size());
+  for (int i = 0; i < kVesselCount; ++i) {
+    for (std::size_t k = 0; k < result_.records.size(); ++k) errors[k] = result_.records[k].error_m[static_cast<std::size_t>(i)];
+    result_.metrics[static_cast<std::size_t>(i)] = compute_metrics(times, errors, result_.scenario.band_m);
+  }
+  return std::move(result_);
+}
+
 RunResult run_simulation(const Scenario& scenario, FormationMethod& method) {
-  RunResult result;
-  result.scenario = scenario;
-  result.method = method.name();
-  result.has_estimate = method.has_disturbance_estimate();
   const double h = scenario.period_s;
   const long steps = std::lround(scenario.duration_s / h);
   const int substeps = static_cast<int>(std::ceil(h / scenario.max_substep_s - 1e-9));
   const double dt = h / substeps;
-  result.substeps_per_period = substeps;
-  result.records.reserve(static_cast<std::size_t>(steps) + 1);
+  RunRecorder recorder(scenario, method.name(), method.has_disturbance_estimate(), substeps);
 
   const DisturbanceSource disturbance = disturbance_source(scenario.disturbance);
   std::array<State, kVesselCount> states = scenario.initial_states;
   std::array<Input, kVesselCount> applied;
   applied.fill(Input::Zero());
   std::array<VesselCommand, kVesselCount> commands;
+  std::array<State, kVesselCount> desired;
+  std::array<Input, kVesselCount> tau;
+  std::array<Disturbance, kVesselCount> estimate;
   method.reset(scenario);
 
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * h;
     method.step(t, states, applied, commands);
-    StepRecord rec;
-    rec.t_s = t;
-    rec.state = states;
-    rec.disturbance = disturbance.at(t);
-    formation_errors(scenario, t, states, rec.metric_reference_m, rec.error_m);
     for (int i = 0; i < kVesselCount; ++i) {
-      rec.desired[i] = commands[i].desired;
-      rec.tau[i] = commands[i].tau;
-      rec.estimate[i] = commands[i].estimate;
+      desired[i] = commands[i].desired;
+      tau[i] = commands[i].tau;
+      estimate[i] = commands[i].estimate;
     }
-    result.records.push_back(rec);
-    bool blown_up = false;
-    for (double e : rec.error_m) {
-      blown_up = blown_up || !(e < kDivergedErrorM);
-    }
-    if (blown_up || k == steps) {
-      result.diverged = blown_up;
-      if (blown_up) {
-        result.diverged_at_s = t;
-      }
-      break;
-    }
-    for (int i = 0; i < kVesselCount; ++i) {
-      applied[i] = commands[i].tau;
-    }
+    if (recorder.record(t, states, desired, tau, estimate, disturbance.at(t)) || k == steps) break;
+    applied = tau;
     for (int q = 0; q < substeps; ++q) {
       const double tq = t + q * dt;
       for (int i = 0; i < kVesselCount; ++i) {
@@ -90,31 +117,14 @@ RunResult run_simulation(const Scenario& scenario, FormationMethod& method) {
       method.after_substep(states, applied, dt);
     }
     if (!all_finite(states)) {
-      result.diverged = true;
-      result.diverged_at_s = t + h;
+      recorder.diverged_at(t + h);
       break;
     }
   }
 
   std::array<std::string, kVesselCount> names;
   for (int i = 0; i < kVesselCount; ++i) names[i] = kVesselNames[i];
-  result.method_metrics_json = method.extra_metrics_json(names);
-  result.extra_files = method.extra_files();
-
-  std::vector<double> times;
-  times.reserve(result.records.size());
-  for (const StepRecord& rec : result.records) {
-    times.push_back(rec.t_s);
-  }
-  for (int i = 0; i < kVesselCount; ++i) {
-    std::vector<double> errors;
-    errors.reserve(result.records.size());
-    for (const StepRecord& rec : result.records) {
-      errors.push_back(rec.error_m[i]);
-    }
-    result.metrics[i] = compute_metrics(times, errors, scenario.band_m);
-  }
-  return result;
+  return recorder.finish(method.extra_metrics_json(names), method.extra_files());
 }
 
 }  // namespace usv::sim

@@ -36,6 +36,28 @@ struct RunResult {
   std::vector<std::pair<std::string, std::string>> extra_files;  ///< FormationMethod::extra_files()
 };
 
+/// The record of one run, shared by the offline run and HIL: one row per control instant, the
+/// divergence rule, the metrics at the end.
+class RunRecorder {
+ public:
+  /// Reserves room for the scenario's control instants.
+  RunRecorder(const Scenario& scenario, std::string method, bool has_estimate, int substeps_per_period);
+
+  /// Records the control instant t_s (the formation errors computed here); true when the run
+  /// has diverged (an error over 1 km or not finite): the caller stops.
+  bool record(double t_s, const std::array<State, kVesselCount>& states, const std::array<State, kVesselCount>& desired,
+              const std::array<Input, kVesselCount>& tau, const std::array<Disturbance, kVesselCount>& estimate,
+              const Disturbance& disturbance);
+  /// A plant state became non-finite between control instants.
+  void diverged_at(double t_s);
+
+  /// The finished result: metrics per vessel over the recorded errors.
+  RunResult finish(std::string method_metrics_json, std::vector<std::pair<std::string, std::string>> extra_files);
+
+ private:
+  RunResult result_;
+};
+
 /// Runs `scenario` with `method`: control at period h, the plant integrated with RK4 at
 /// ceil(h / max_substep) equal substeps per period, inputs held over each period.
 RunResult run_simulation(const Scenario& scenario, FormationMethod& method);

@@ -4,7 +4,7 @@ target_link_libraries(test_firmware PRIVATE usv_firmware usv_sim usv_hal_sim usv
 target_compile_definitions(test_firmware PRIVATE USV_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
 
 # Label lockstep, not firmware: whole simulated missions, not unit tests (the aarch64-unit preset).
-usv_add_gtest(test_lockstep LABEL lockstep test_lockstep.cpp test_lockstep_soak.cpp)
+usv_add_gtest(test_lockstep LABEL lockstep test_lockstep.cpp test_lockstep_soak.cpp test_hil_native.cpp)
 target_link_libraries(test_lockstep PRIVATE usv_sim usv_alloc_counter)
 
 usv_add_gtest(test_usv_fw_cli LABEL cli test_usv_fw_cli.cpp)

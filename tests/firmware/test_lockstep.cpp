@@ -30,7 +30,7 @@ TEST_P(LockstepCase, ReproducesTheOfflineRunWithoutFailsafe) {
     EXPECT_TRUE(run.metrics[i].converged) << kVesselNames[i];
     const LockstepVesselStats& st = lockstep.stats(i);
     EXPECT_EQ(st.failsafe_entries, 0) << kVesselNames[i];
-    EXPECT_EQ(st.non_finite_commands, 0) << kVesselNames[i];
+    EXPECT_EQ(st.commands_rejected, 0) << kVesselNames[i];
     EXPECT_EQ(st.commands_missing, 0) << kVesselNames[i];
     EXPECT_EQ(st.not_optimal, 0) << kVesselNames[i];
     EXPECT_EQ(st.cycles, static_cast<long>(run.records.size())) << kVesselNames[i];
@@ -68,7 +68,7 @@ TEST_P(LockstepFaultCase, LeadsToTheDocumentedReasonAndBackToTracking) {
     if (r.status.mode == ControllerMode::kFailsafe) seen[static_cast<std::size_t>(r.vessel)].insert(r.status.reason);
   }
   for (int i = 0; i < kVesselCount; ++i) {
-    EXPECT_EQ(lockstep.stats(i).non_finite_commands, 0) << kVesselNames[i];
+    EXPECT_EQ(lockstep.stats(i).commands_rejected, 0) << kVesselNames[i];
     for (FailsafeReason reason : seen[static_cast<std::size_t>(i)]) {
       // A leader in failsafe stops broadcasting: its followers then report the leader as stale.
       const bool leader_down = i > 0 && fc.vessels.count(0) && reason == FailsafeReason::kLeaderStale;

@@ -56,7 +56,7 @@ TEST(LockstepSoak, EveryRandomFaultIsFollowedByRecoveryWithoutAllocation) {
                              << " s";
   }
   for (int i = 0; i < kVesselCount; ++i) {
-    EXPECT_EQ(lockstep.stats(i).non_finite_commands, 0) << kVesselNames[i];
+    EXPECT_EQ(lockstep.stats(i).commands_rejected, 0) << kVesselNames[i];
     EXPECT_EQ(lockstep.stats(i).heap_allocations_after_start, 0) << kVesselNames[i];
     EXPECT_GT(lockstep.stats(i).cycles, 2900) << kVesselNames[i];
   }

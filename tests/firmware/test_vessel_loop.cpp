@@ -10,50 +10,39 @@
 #include "hal/memory_can_network.hpp"
 #include "hal/simulated_clock.hpp"
 #include "model/vessel_model.hpp"
+#include "plant_bus.hpp"
 #include "scenario.hpp"
-#include "sensor_frames.hpp"
 #include "vessel_app.hpp"
 
 namespace usv::fw {
 namespace {
 
-/// Three vessel loops and a plant endpoint on the in-memory bus, stepped by hand.
+/// Three vessel loops and the plant's bus adapter on the in-memory bus, stepped by hand.
 struct Bench {
   hal::SimulatedClock clock;
   std::unique_ptr<hal::MemoryCanNetwork> network = std::make_unique<hal::MemoryCanNetwork>(clock, 4);
+  plant::PlantBus plant{network->endpoint(0), sim::kOriginLatitudeDeg, sim::kOriginLongitudeDeg};
   std::array<std::unique_ptr<VesselApp>, 3> apps;
   sim::Scenario scenario = *sim::paper_case(1);
   std::array<State, 3> states = scenario.initial_states;
   std::array<Input, 3> tau{};
-  std::uint8_t sid = 0;
 
   Bench() {
     for (int i = 0; i < 3; ++i) {
       std::string error;
       const auto config = parse_firmware_config(sim::firmware_config_text(scenario, i), "bench", error);
       apps[static_cast<std::size_t>(i)] = VesselApp::create(*config, network->endpoint(static_cast<std::size_t>(i + 1)), clock);
+      plant.add_vessel(i, sim::sensor_address(i), sim::controller_address(i));
     }
   }
 
   /// One period: sensors out, three loop cycles, commands back, plant integrated.
   void cycle() {
-    hal::CanBus& plant = network->endpoint(0);
-    for (int i = 0; i < 3; ++i) {
-      sim::SensorFrames frames{};
-      int failures = 0;
-      const int n = sim::sensor_frames(states[static_cast<std::size_t>(i)], sim::sensor_address(i), sid,
-                                       sim::kOriginLatitudeDeg, sim::kOriginLongitudeDeg, sim::SensorSelection{},
-                                       static_cast<std::uint8_t>(sid & 7u), frames, failures);
-      for (int k = 0; k < n; ++k) plant.send(frames[static_cast<std::size_t>(k)]);
-    }
-    ++sid;
+    for (int i = 0; i < 3; ++i) plant.publish(i, states[static_cast<std::size_t>(i)]);
     for (auto& app : apps) app->step();
-    hal::ReceivedFrame rx;
-    while (plant.receive(rx) == hal::CanStatus::kOk) {
-      const can::Identifier id = can::unpack_identifier(rx.frame.id);
-      can::ForceCommand cmd;
-      if (id.pgn != can::kPgnForceCommand || can::decode(rx.frame.data.data(), rx.frame.length, cmd) != can::CodecStatus::kOk) continue;
-      tau[static_cast<std::size_t>(id.source - sim::controller_address(0))] = Input(*cmd.tau_u_n, *cmd.tau_p_nm, *cmd.tau_r_nm);
+    plant::ReceivedFromVessel rx;
+    while (plant.receive(rx)) {
+      if (rx.kind == plant::FrameKind::kCommand) tau[static_cast<std::size_t>(rx.vessel)] = rx.tau;
     }
     for (int i = 0; i < 3; ++i) {
       for (int q = 0; q < 10; ++q) {

@@ -1,9 +1,6 @@
 #include "formation_rig.hpp"
 
-#include "can/codec.hpp"
-#include "can/pgn.hpp"
 #include "model/vessel_model.hpp"
-#include "plant_frames.hpp"
 #include "rig_configs.hpp"  // generated: kRigConfigs[3], the texts of firmware/config/case3/
 
 namespace usv::fw {
@@ -33,6 +30,13 @@ std::unique_ptr<FormationRig> FormationRig::create(const hal::Clock& clock, std:
     rig->configs_[static_cast<std::size_t>(i)] = *config;
   }
   rig->period_s_ = rig->configs_[0].control.period_s;
+  const FirmwareConfig& c0 = rig->configs_[0];
+  rig->plant_ = std::make_unique<plant::PlantBus>(rig->network_->endpoint(0), c0.origin_latitude_deg,
+                                                  c0.origin_longitude_deg);
+  for (int i = 0; i < kVessels; ++i) {
+    const FirmwareConfig& c = rig->configs_[static_cast<std::size_t>(i)];
+    rig->plant_->add_vessel(i, c.can.sensors, c.can.controller);
+  }
   for (int i = 0; i < kVessels; ++i) {
     rig->apps_[static_cast<std::size_t>(i)] = VesselApp::create(
         rig->configs_[static_cast<std::size_t>(i)], rig->network_->endpoint(static_cast<std::size_t>(i) + 1), clock);
@@ -44,37 +48,17 @@ std::unique_ptr<FormationRig> FormationRig::create(const hal::Clock& clock, std:
 }
 
 void FormationRig::publish_sensors() {
-  hal::CanBus& bus = network_->endpoint(0);
-  for (int i = 0; i < kVessels; ++i) {
-    const FirmwareConfig& c = configs_[static_cast<std::size_t>(i)];
-    SensorFrames frames{};
-    int failures = 0;
-    const int n = sensor_frames(states_[static_cast<std::size_t>(i)], c.can.sensors, sid_, c.origin_latitude_deg,
-                                c.origin_longitude_deg, SensorSelection{}, fast_sequence_, frames, failures);
-    for (int k = 0; k < n; ++k) bus.send(frames[static_cast<std::size_t>(k)]);
-  }
-  sid_ = static_cast<std::uint8_t>((sid_ + 1) % 250);
-  fast_sequence_ = static_cast<std::uint8_t>((fast_sequence_ + 1) & 7u);
+  for (int i = 0; i < kVessels; ++i) plant_->publish(i, states_[static_cast<std::size_t>(i)]);
 }
 
 int FormationRig::collect_commands() {
-  hal::CanBus& bus = network_->endpoint(0);
-  hal::ReceivedFrame rx;
+  plant::ReceivedFromVessel rx;
   int received = 0;
-  for (std::size_t n = 0; n < hal::MemoryCanNetwork::kQueueFrames; ++n) {
-    if (bus.receive(rx) != hal::CanStatus::kOk) break;
-    const can::Identifier id = can::unpack_identifier(rx.frame.id);
-    if (id.pgn != can::kPgnForceCommand) continue;
-    for (int i = 0; i < kVessels; ++i) {
-      if (id.source != configs_[static_cast<std::size_t>(i)].can.controller) continue;
-      can::ForceCommand cmd;
-      if (can::decode(rx.frame.data.data(), rx.frame.length, cmd) != can::CodecStatus::kOk) break;
-      if (cmd.tau_u_n && cmd.tau_p_nm && cmd.tau_r_nm) {
-        tau_[static_cast<std::size_t>(i)] = Input(*cmd.tau_u_n, *cmd.tau_p_nm, *cmd.tau_r_nm);
-        ++received;
-      }
-      break;
-    }
+  // Bounded: the network queue holds at most kQueueFrames frames.
+  for (std::size_t n = 0; n < hal::MemoryCanNetwork::kQueueFrames && plant_->receive(rx); ++n) {
+    if (rx.kind != plant::FrameKind::kCommand) continue;
+    tau_[static_cast<std::size_t>(rx.vessel)] = rx.tau;
+    ++received;
   }
   return received;
 }

@@ -2,8 +2,9 @@
 /// Three vessel applications and a simulated plant on one in-memory CAN bus, over any clock: the
 /// workload of `usv-fw --bench-loop` (real clock) and of usv-bench's firmware formation cycle
 /// (simulated clock). The plant is the 4-DOF model integrated with RK4 (no disturbance), its
-/// sensors are encoded with the firmware's codec (plant_frames.hpp); the configurations are the
-/// case 3 files of firmware/config/case3/, compiled in. Nothing here comes from sim_host/.
+/// sensors go out and the commands come back through the plant bus adapter (plant_bus.hpp), as in
+/// lock-step and HIL; the configurations are the case 3 files of firmware/config/case3/,
+/// compiled in. Nothing here comes from sim_host/.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "hal/clock.hpp"
 #include "hal/memory_can_network.hpp"
 #include "model/vessel_types.hpp"
+#include "plant_bus.hpp"
 #include "vessel_app.hpp"
 
 namespace usv::fw {
@@ -48,16 +50,16 @@ class FormationRig {
   const State& state(int i) const { return states_[static_cast<std::size_t>(i)]; }
   const VesselApp& app(int i) const { return *apps_[static_cast<std::size_t>(i)]; }
   const hal::MemoryCanNetwork& network() const { return *network_; }
+  const plant::PlantBus& plant_bus() const { return *plant_; }
 
  private:
   std::unique_ptr<hal::MemoryCanNetwork> network_;
+  std::unique_ptr<plant::PlantBus> plant_;
   std::array<FirmwareConfig, kVessels> configs_{};
   std::array<std::unique_ptr<VesselApp>, kVessels> apps_;
   std::array<State, kVessels> states_{};
   std::array<Input, kVessels> tau_{};
   double period_s_ = 0.1;
-  std::uint8_t sid_ = 0;
-  std::uint8_t fast_sequence_ = 0;
 };
 
 }  // namespace usv::fw
