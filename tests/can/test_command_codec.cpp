@@ -117,7 +117,7 @@ TEST(CanThruster, ByteExact) {
   msg.azimuth_rad = 1.5708;
   hal::CanFrame f;
   ASSERT_EQ(encode(msg, {2, 0, 0x23, 255}, f), CodecStatus::kOk);
-  EXPECT_EQ(f, frame(0x09F40623, {0x01, 0x00, 0x11, 0x32, 0x00, 0x64, 0x5C, 0x3D}));
+  EXPECT_EQ(f, frame(0x09F40623, {0x01, 0x00, 0x11, 0x32, 0x00, 0x14, 0x5C, 0x3D}));  // 0.1 s = raw 20
   ThrusterControl back;
   ASSERT_EQ(decode(f.data.data(), f.length, back), CodecStatus::kOk);
   EXPECT_EQ(back.direction, 1);
@@ -134,7 +134,7 @@ TEST(CanThruster, Limits) {
   msg.retract = true;
   msg.events = 0xA5;
   msg.speed_percent = 100.0;
-  msg.command_timeout_s = 0.252;
+  msg.command_timeout_s = 1.26;
   msg.azimuth_rad = 6.5532;
   hal::CanFrame f;
   ThrusterControl back;
@@ -145,7 +145,7 @@ TEST(CanThruster, Limits) {
   EXPECT_FALSE(back.power_enable);
   EXPECT_EQ(back.events, 0xA5);
   expect_near(back.speed_percent, 100.0, 1e-12);
-  expect_near(back.command_timeout_s, 0.252, 1e-12);
+  expect_near(back.command_timeout_s, 1.26, 1e-12);
   expect_near(back.azimuth_rad, 6.5532, 1e-12);
   msg.speed_percent = 0.0;
   msg.command_timeout_s = 0.0;
@@ -161,7 +161,7 @@ TEST(CanThruster, Limits) {
   bad.speed_percent = -0.5;
   EXPECT_EQ(encode(bad, {}, f), CodecStatus::kOutOfRange);
   bad = msg;
-  bad.command_timeout_s = 0.2525;
+  bad.command_timeout_s = 1.265;
   EXPECT_EQ(encode(bad, {}, f), CodecStatus::kOutOfRange);
   bad = msg;
   bad.azimuth_rad = 6.5533;
@@ -176,6 +176,72 @@ TEST(CanThruster, Limits) {
   EXPECT_FALSE(back.speed_percent.has_value());
   EXPECT_FALSE(back.command_timeout_s.has_value());
   EXPECT_FALSE(back.azimuth_rad.has_value());
+}
+
+// Issue 16: canboat reads 128006's command timeout at 0.005 s per bit (canboat.json "Command
+// Timeout": Resolution 0.005, RangeMax 1.26); so must we.
+TEST(CanThruster, CommandTimeoutIsFiveMillisecondsPerBit) {
+  ThrusterControl msg;
+  msg.command_timeout_s = 0.5;
+  hal::CanFrame f;
+  ASSERT_EQ(encode(msg, {}, f), CodecStatus::kOk);
+  EXPECT_EQ(f.data[5], 0x64);  // 0.5 s / 0.005 s = raw 100
+
+  // The issue's frame, built to our layout: canboat (canboatjs 3.20) decodes 0.500 s.
+  const hal::CanFrame issue = frame(0x09F40610, {0x07, 0x00, 0x11, 0x40, 0x00, 0x64, 0x98, 0x3A});
+  ThrusterControl back;
+  ASSERT_EQ(decode(issue.data.data(), issue.length, back), CodecStatus::kOk);
+  EXPECT_EQ(back.sid, 7);
+  EXPECT_EQ(back.direction, 1);
+  EXPECT_TRUE(back.power_enable);
+  expect_near(back.speed_percent, 64.0, 1e-12);
+  expect_near(back.command_timeout_s, 0.5, 1e-12);
+  expect_near(back.azimuth_rad, 1.5, 1e-12);
+  ASSERT_EQ(encode(back, {2, 0, 0x10, 255}, f), CodecStatus::kOk);
+  EXPECT_EQ(f, issue);  // and it re-encodes byte for byte
+
+  // Rounded to the nearest 5 ms, both ends of the usable raw range 0..252.
+  const struct {
+    double timeout_s;
+    std::uint8_t raw;
+  } steps[] = {{0.0, 0}, {0.005, 1}, {0.0124, 2}, {0.0126, 3}, {0.1, 20}, {0.35, 70}, {1.0, 200}, {1.2624, 252},
+               {1.26, 252}};
+  for (const auto& s : steps) {
+    msg.command_timeout_s = s.timeout_s;
+    ASSERT_EQ(encode(msg, {}, f), CodecStatus::kOk) << s.timeout_s;
+    EXPECT_EQ(f.data[5], s.raw) << s.timeout_s;
+    ASSERT_EQ(decode(f.data.data(), f.length, back), CodecStatus::kOk);
+    expect_near(back.command_timeout_s, s.raw * 0.005, 1e-12);
+  }
+}
+
+TEST(CanThruster, CommandTimeoutOutOfRangeIsRefusedNotClamped) {
+  ThrusterControl msg;
+  hal::CanFrame f = frame(0x1, {1, 2, 3, 4, 5, 6, 7, 8});
+  const hal::CanFrame untouched = f;
+  // 1.2626 s rounds to raw 253 (reserved), 1.5 s is raw 300; -0.003 s rounds to raw -1.
+  for (double t : {1.2626, 1.265, 1.5, 2.0, 255 * 0.005, -0.003, -1.0}) {
+    msg.command_timeout_s = t;
+    EXPECT_EQ(encode(msg, {}, f), CodecStatus::kOutOfRange) << t;
+    EXPECT_EQ(f, untouched) << t;  // no frame written, so no clamped 1.26 s on the bus
+  }
+  msg.command_timeout_s = kNaN;
+  EXPECT_EQ(encode(msg, {}, f), CodecStatus::kNotFinite);
+  msg.command_timeout_s = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(encode(msg, {}, f), CodecStatus::kNotFinite);
+  EXPECT_EQ(f, untouched);
+  // Not available, error and reserved (raw 255, 254, 253) decode to nullopt; encoding nullopt is 255.
+  msg.command_timeout_s = std::nullopt;
+  ASSERT_EQ(encode(msg, {}, f), CodecStatus::kOk);
+  EXPECT_EQ(f.data[5], 0xFF);
+  for (std::uint8_t raw : {0xFD, 0xFE, 0xFF}) {
+    f.data[5] = raw;
+    ThrusterControl back;
+    ASSERT_EQ(decode(f.data.data(), f.length, back), CodecStatus::kOk);
+    EXPECT_FALSE(back.command_timeout_s.has_value()) << int{raw};
+  }
+  EXPECT_DOUBLE_EQ(kThrusterTimeoutResolutionS, 0.005);
+  EXPECT_DOUBLE_EQ(kThrusterTimeoutMaxS, 1.26);
 }
 
 }  // namespace

@@ -12,7 +12,7 @@ constexpr FieldSpec kTauU{0.005, 14, false};
 constexpr FieldSpec kTauMoment{0.002, 14, true};
 constexpr FieldSpec kAngleS16{1e-4, 16, true};
 constexpr FieldSpec kSpeedPercent{1.0, 8, false, 0.0, 100.0};
-constexpr FieldSpec kTimeoutS{1e-3, 8, false};  // canboat: 1e-3 s per bit
+constexpr FieldSpec kTimeoutS{kThrusterTimeoutResolutionS, 8, false};  // 5 ms per bit, raw 0..252
 constexpr FieldSpec kAzimuthU16{1e-4, 16, false};
 constexpr std::uint8_t kRetractRaw = 2;  // THRUSTER_RETRACT_CONTROL: 0 off, 1 extend, 2 retract
 

@@ -5,6 +5,11 @@
 
 namespace usv::can {
 
+// 128006 command timeout: 0.005 s per bit (canboat's "Command Timeout", RangeMax 1.26 s); u8 with the
+// top three raw values reserved, so raw 0..252 -> 0 .. 1.26 s. Anything else encodes to kOutOfRange.
+inline constexpr double kThrusterTimeoutResolutionS = 0.005;
+inline constexpr double kThrusterTimeoutMaxS = 252 * kThrusterTimeoutResolutionS;  // 1.26 s
+
 // Proprietary single (kPgnForceCommand). Surge force, roll and yaw moments in body axes.
 struct ForceCommand {
   std::uint8_t sequence = 0;     // sent modulo 64 (6 bits)
@@ -29,7 +34,7 @@ struct ThrusterControl {
   bool retract = false;                       // true -> 2 "retract", false -> 0 "off"
   std::optional<double> speed_percent;        // 0 .. 100 %, 1 % steps
   std::uint8_t events = 0;                    // bit field, sent as is
-  std::optional<double> command_timeout_s;    // 0 .. 0.252 s, 1 ms steps (canboat resolution)
+  std::optional<double> command_timeout_s;    // 0 .. 1.26 s, 5 ms steps (rounded to nearest)
   std::optional<double> azimuth_rad;          // 0 .. 6.5532 rad, 1e-4 rad steps
 };
 
