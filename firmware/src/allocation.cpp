@@ -18,6 +18,7 @@ ActuatorOrders allocate(const AllocationSettings& s, const Input& tau) {
   out.thruster.power_enable = thrust_n != 0.0;
   out.thruster.direction = thrust_n > 0.0 ? 1 : 0;  // 1 "ready" (forward) / 0 "off"
   out.thruster.speed_percent = std::round(speed_percent);
+  out.thruster.command_timeout_s = s.thruster_timeout_s;  // a multiple of 5 ms (checked at configuration)
   out.rudder.instance = s.rudder_instance;
   out.rudder.angle_order_rad = rudder_rad;
   return out;

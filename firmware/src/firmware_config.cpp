@@ -1,10 +1,12 @@
 #include "firmware_config.hpp"
 
 #include <array>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
+#include "can/command_messages.hpp"
 #include "key_value_file.hpp"
 #include "path_keys.hpp"
 
@@ -40,6 +42,7 @@ std::set<std::string> known_keys() {
                                 "allocation.max_rudder_rad",
                                 "allocation.thruster_identifier",
                                 "allocation.rudder_instance",
+                                "allocation.thruster_timeout_s",
                                 "rt.lock_memory",
                                 "rt.fifo_priority",
                                 "rt.cpu",
@@ -61,6 +64,26 @@ bool read_bool(cfg::KeyValueFile& f, const std::string& key, bool& out) {
   if (!f.choice(key, false, {"on", "off"}, word)) return !f.failed();
   out = word == "on";
   return true;
+}
+
+// The 128006 command timeout: 5 ms steps up to 1.26 s (docs/can.md). A value between two steps is
+// refused here rather than rounded by the codec, so the timeout on the bus is the one configured.
+void read_thruster_timeout(cfg::KeyValueFile& f, double period_s, std::optional<double>& out) {
+  const char* key = "allocation.thruster_timeout_s";
+  if (!f.has(key)) return;
+  double t = 0.0;
+  if (!f.number_in(key, false, can::kThrusterTimeoutResolutionS, can::kThrusterTimeoutMaxS, t)) return;
+  const double steps = t / can::kThrusterTimeoutResolutionS;
+  if (std::fabs(steps - std::round(steps)) > 1e-6) {
+    f.fail(key, "must be a multiple of 0.005 s (the 128006 command timeout resolution), got '" + f.text(key) + "'");
+    return;
+  }
+  if (t <= period_s) {
+    f.fail(key, "must be longer than period_s (the thruster would stop between two orders), got '" + f.text(key) +
+                    "'");
+    return;
+  }
+  out = t;
 }
 
 }  // namespace
@@ -140,6 +163,7 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   if (!f.failed() && f.integer_in("allocation.rudder_instance", false, 0, 252, small)) {
     c.allocation.rudder_instance = static_cast<std::uint8_t>(small);
   }
+  if (!f.failed()) read_thruster_timeout(f, c.control.period_s, c.allocation.thruster_timeout_s);
   if (!f.failed()) read_bool(f, "rt.lock_memory", c.realtime.lock_memory);
   if (!f.failed() && f.integer_in("rt.fifo_priority", false, 0, 99, small)) c.realtime.fifo_priority = static_cast<int>(small);
   if (!f.failed() && f.integer_in("rt.cpu", false, -1, 1023, small)) c.realtime.cpu = static_cast<int>(small);

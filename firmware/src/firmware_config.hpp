@@ -41,6 +41,9 @@ struct AllocationSettings {
   double max_rudder_rad = 0.6;
   std::uint8_t thruster_identifier = 0;
   std::uint8_t rudder_instance = 0;
+  /// 128006 command timeout the thruster applies (a multiple of 5 ms in [0.005, 1.26] s, longer than
+  /// period_s); nullopt: sent as not available and the thruster keeps its own setting.
+  std::optional<double> thruster_timeout_s;
 };
 
 struct RealtimeSettings {

@@ -3,6 +3,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "allocation.hpp"
+#include "can/codec.hpp"
 #include "firmware_config.hpp"
 #include "firmware_configs.hpp"
 #include "scenario.hpp"
@@ -118,6 +120,54 @@ TEST(FirmwareConfig, TheLeaderHasNoOffsetAndDefaultsAreSane) {
   EXPECT_DOUBLE_EQ(c->observer_gains.lambda1[0], 3.0);  // our gain scale
   EXPECT_FALSE(parse_firmware_config(leader + "offset_m = 1, 2\n", "l.conf", error));
   EXPECT_NE(error.find("the leader (vessel 0) has no formation offset"), std::string::npos) << error;
+}
+
+// Issue 16: the 128006 command timeout is 5 ms per bit; a configured timeout is sent exactly or
+// refused at start-up, never rounded or clamped on the way to the thruster.
+TEST(FirmwareConfig, ThrusterTimeoutIsSentAtFiveMillisecondsPerBit) {
+  const std::string base = with_line_replaced(valid_follower(), "allocation", "allocation = rudder_thruster");
+  const Input tau(10.0, 0.0, 1.0);
+  hal::CanFrame f;
+  std::string error;
+  const std::optional<FirmwareConfig> plain = parse_firmware_config(base, "v1.conf", error);
+  ASSERT_TRUE(plain) << error;
+  EXPECT_FALSE(plain->allocation.thruster_timeout_s.has_value());
+  ASSERT_EQ(can::encode(allocate(plain->allocation, tau).thruster, {}, f), can::CodecStatus::kOk);
+  EXPECT_EQ(f.data[5], 0xFF);  // not configured: not available
+
+  const struct {
+    const char* value;
+    std::uint8_t raw;
+  } good[] = {{"0.5", 100}, {"0.35", 70}, {"1.26", 252}, {"0.105", 21}};
+  for (const auto& g : good) {
+    const std::optional<FirmwareConfig> c =
+        parse_firmware_config(base + "allocation.thruster_timeout_s = " + g.value + "\n", "v1.conf", error);
+    ASSERT_TRUE(c) << g.value << ": " << error;
+    ASSERT_TRUE(c->allocation.thruster_timeout_s.has_value());
+    EXPECT_DOUBLE_EQ(*c->allocation.thruster_timeout_s, std::stod(g.value));
+    ASSERT_EQ(can::encode(allocate(c->allocation, tau).thruster, {}, f), can::CodecStatus::kOk) << g.value;
+    EXPECT_EQ(f.data[5], g.raw) << g.value;
+  }
+
+  const struct {
+    const char* value;
+    const char* expect;
+  } bad[] = {{"0.333", "must be a multiple of 0.005 s (the 128006 command timeout resolution), got '0.333'"},
+             {"0.5025", "must be a multiple of 0.005 s"},
+             {"1.265", "expected a number in [0.005, 1.26], got '1.265'"},
+             {"2", "expected a number in [0.005, 1.26]"},
+             {"0", "expected a number in [0.005, 1.26]"},
+             {"-0.5", "expected a number in [0.005, 1.26]"},
+             {"nan", "key 'allocation.thruster_timeout_s'"},
+             {"0.1", "must be longer than period_s"},
+             {"0.05", "must be longer than period_s"}};
+  for (const auto& b : bad) {
+    const std::string text = base + "allocation.thruster_timeout_s = " + b.value + "\n";
+    EXPECT_FALSE(parse_firmware_config(text, "v1.conf", error)) << b.value;
+    const std::string where = "v1.conf:" + std::to_string(line_of(text, "allocation.thruster_timeout_s")) + ": ";
+    EXPECT_NE(error.find(where), std::string::npos) << error;
+    EXPECT_NE(error.find(b.expect), std::string::npos) << b.value << ": " << error;
+  }
 }
 
 }  // namespace
