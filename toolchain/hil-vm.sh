@@ -163,7 +163,7 @@ if [ "$ERROR_TESTS" = 1 ]; then
   stamp started
   sleep 8
   # wrong DLC: 129025 from vessel 1's sensors with 2 bytes; force command of vessel 1 with 3 bytes
-  for k in 1 2 3 4 5; do cansend vcan0 09F80121#0102; cansend vcan0 08FF1111#FE9F01; done
+  for k in 1 2 3 4 5; do cansend vcan0 09F80121#0102; cansend vcan0 08FF1111#FC9F01; done
   stamp wrong-dlc sent 5 + 5
   sleep 2
   # transmit queue full: a 16 kbit/s token bucket with a 256-byte queue on vcan0 (about 120

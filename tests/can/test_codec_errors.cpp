@@ -130,7 +130,7 @@ TEST(CanCodecErrors, ProprietaryDecodersCheckTheManufacturerHeader) {
   ControllerStatus cs;
   for (int which = 0; which < 3; ++which) {
     hal::CanFrame f = which == 0 ? encoded(rr) : which == 1 ? encoded(fc) : encoded(cs);
-    ASSERT_EQ(f.data[0], 0xFE);
+    ASSERT_EQ(f.data[0], 0xFC);
     ASSERT_EQ(f.data[1], 0x9F);
     for (int byte = 0; byte < 2; ++byte) {
       hal::CanFrame bad = f;

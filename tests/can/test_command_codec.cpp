@@ -31,7 +31,7 @@ TEST(CanForceCommand, BitLayout) {
   // bits after the header: seq 0..5, tau_u 6..19 (2000), tau_p 20..33 (-500), tau_r 34..47 (1000).
   const std::uint64_t word = std::uint64_t{5} | (std::uint64_t{2000} << 6) |
                              (std::uint64_t{(1u << 14) - 500u} << 20) | (std::uint64_t{1000} << 34);
-  hal::CanFrame want = frame(0x08FF1123, {0xFE, 0x9F, 0, 0, 0, 0, 0, 0});
+  hal::CanFrame want = frame(0x08FF1123, {0xFC, 0x9F, 0, 0, 0, 0, 0, 0});
   for (int i = 0; i < 6; ++i) want.data[2 + i] = static_cast<std::uint8_t>(word >> (8 * i));
   EXPECT_EQ(f, want);
 }

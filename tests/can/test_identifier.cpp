@@ -49,12 +49,26 @@ TEST(CanIdentifier, ProprietaryPgnsAndTransport) {
                             kPgnRollRate, kPgnForceCommand, kPgnControllerStatus}) {
     EXPECT_FALSE(is_fast_packet(pgn)) << pgn;
   }
-  EXPECT_EQ(kProprietaryHeader & 0xFF, 0xFE);
+  EXPECT_EQ(kProprietaryHeader & 0xFF, 0xFC);
   EXPECT_EQ(kProprietaryHeader >> 8, 0x9F);
   EXPECT_EQ(default_priority(kPgnAttitude), 3);
   EXPECT_EQ(default_priority(kPgnForceCommand), 2);
   EXPECT_EQ(default_priority(kPgnControllerStatus), 6);
   EXPECT_EQ(default_priority(kPgnLeaderTrajectory), 3);
+}
+
+// Issue 16: 2046 (FE 9F) is the 11-bit field's "error" value, which canboat reports as "Out Of
+// Range". The code must be a value (below the top three raw values 2045..2047) and not one of
+// canboat's assigned manufacturers (MANUFACTURER_CODE ends at 1863).
+TEST(CanIdentifier, ManufacturerCodeIsAValueNoManufacturerHolds) {
+  const unsigned code = kProprietaryHeader & 0x7FFu;
+  EXPECT_EQ(code, kManufacturerCode);
+  EXPECT_EQ(code, 2044u);
+  EXPECT_LE(code, 0x7FFu - 3u);  // 2047 not available, 2046 error, 2045 reserved
+  EXPECT_GT(code, 1863u);
+  EXPECT_EQ((kProprietaryHeader >> 11) & 0x3u, 0x3u);  // reserved bits 1
+  EXPECT_EQ(kProprietaryHeader >> 13, 4u);            // marine industry
+  EXPECT_EQ(kProprietaryHeader, 0x9FFCu);
 }
 
 TEST(CanIdentifier, PriorityIsMaskedToThreeBits) {

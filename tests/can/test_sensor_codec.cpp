@@ -139,7 +139,7 @@ TEST(CanRollRate, ProprietaryRoundTripAndHeader) {
   hal::CanFrame f;
   ASSERT_EQ(encode(RollRate{9, -0.25}, {2, 0, 0x23, 255}, f), CodecStatus::kOk);
   EXPECT_EQ(f.id, 0x08FF1023u);
-  EXPECT_EQ(f.data[0], 0xFE);
+  EXPECT_EQ(f.data[0], 0xFC);
   EXPECT_EQ(f.data[1], 0x9F);
   EXPECT_EQ(f.data[7], 0xFF);
   RollRate back;
@@ -155,7 +155,7 @@ TEST(CanRollRate, ProprietaryRoundTripAndHeader) {
   EXPECT_FALSE(back.roll_rate_radps.has_value());
   f.data[0] = 0x00;  // another manufacturer
   EXPECT_EQ(decode(f.data.data(), f.length, back), CodecStatus::kBadHeader);
-  f.data[0] = 0xFE;
+  f.data[0] = 0xFC;
   f.data[1] = 0x1F;  // industry 0 instead of marine
   EXPECT_EQ(decode(f.data.data(), f.length, back), CodecStatus::kBadHeader);
 }

@@ -301,7 +301,7 @@ void check_same_after_round_trip(const LeaderTrajectory& a, const LeaderTrajecto
 template <typename Msg>
 void check_framing(const Msg&, const std::uint8_t*, std::size_t) {}
 void check_header(const std::uint8_t* payload, std::size_t length) {
-  FUZZ_CHECK(length >= 2 && payload[0] == 0xFE && payload[1] == 0x9F, "proprietary header FE 9F");
+  FUZZ_CHECK(length >= 2 && payload[0] == 0xFC && payload[1] == 0x9F, "proprietary header FC 9F");
 }
 void check_framing(const RollRate&, const std::uint8_t* p, std::size_t n) { check_header(p, n); }
 void check_framing(const ForceCommand&, const std::uint8_t* p, std::size_t n) { check_header(p, n); }

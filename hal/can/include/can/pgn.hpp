@@ -19,8 +19,10 @@ inline constexpr std::uint32_t kPgnForceCommand = 0xFF11;       // 65297
 inline constexpr std::uint32_t kPgnControllerStatus = 0xFF12;   // 65298
 inline constexpr std::uint32_t kPgnLeaderTrajectory = 0x1FF10;  // 130832
 
-// Proprietary header: manufacturer 2046, reserved bits 11-12 = 1, industry 4 (marine) -> FE 9F.
-inline constexpr std::uint16_t kManufacturerCode = 2046;
+// Proprietary header: manufacturer 2044, reserved bits 11-12 = 1, industry 4 (marine) -> FC 9F.
+// 2044 is the highest 11-bit code that is a value: 2045..2047 are reserved / error / not available
+// (docs/can.md), and canboat assigns codes only up to 1863 (docs/can.md, "Framing").
+inline constexpr std::uint16_t kManufacturerCode = 2044;
 inline constexpr std::uint8_t kIndustryMarine = 4;
 inline constexpr std::uint16_t kProprietaryHeader =
     static_cast<std::uint16_t>(kManufacturerCode | (3u << 11) | (unsigned{kIndustryMarine} << 13));
