@@ -14,6 +14,14 @@ add_test(NAME hil_formation COMMAND ${hil_check} formation --results ${hil_out} 
 add_test(NAME hil_socketcan_errors COMMAND ${hil_check} errors --results ${hil_out})
 add_test(NAME hil_canboat COMMAND ${hil_check} canboat --results ${hil_out}
          --analyzer ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/.bin/analyzerjs)
+# The canboat check of our proprietary frames and 128006 on a log of our own encoder's frames
+# (can_sample.cpp): the same Python check as hil_canboat, without the VM. Label hil: it needs the
+# decoder, which ./run.sh installs before the hil tests.
+add_executable(hil_can_sample can_sample.cpp)
+target_link_libraries(hil_can_sample PRIVATE usv_can usv_warnings)
+add_test(NAME hil_canboat_sample COMMAND ${hil_check} canboat-sample --sample $<TARGET_FILE:hil_can_sample>
+         --analyzer ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/.bin/analyzerjs)
+set_tests_properties(hil_canboat_sample PROPERTIES LABELS hil TIMEOUT 120)
 set_tests_properties(hil_vm_boot PROPERTIES LABELS hil TIMEOUT 400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 set_tests_properties(hil_formation hil_socketcan_errors hil_canboat PROPERTIES
                      LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77 DEPENDS hil_vm_boot)

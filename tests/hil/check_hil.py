@@ -3,7 +3,13 @@
 
   check_hil.py formation --results DIR --offline DIR [--duration 40] [--window 20] [--tolerance 0.05]
   check_hil.py errors    --results DIR
-  check_hil.py canboat   --results DIR --analyzer PATH
+  check_hil.py canboat   --results DIR --analyzer PATH [--manufacturer N]
+  check_hil.py canboat-sample (--sample PROGRAM | --log FILE) --analyzer PATH [--manufacturer N]
+
+canboat-sample runs the proprietary and 128006 checks of `canboat` on the candump log PROGRAM
+writes (tests/hil/can_sample.cpp: our encoder's frames) or on FILE, without the VM; every
+proprietary PGN must be there and 128006 must carry a 0.5 s timeout. --manufacturer defaults to
+kManufacturerCode of hal/can/include/can/pgn.hpp.
 
 Exit 0 pass, 1 fail, 77 skip (no VM results: the boot test was skipped).
 """
@@ -14,6 +20,7 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 
 VESSELS = ["leader", "follower1", "follower2"]
 SKIP = 77
@@ -168,6 +175,148 @@ RESOLUTION = {  # canboatjs field -> (truth field, resolution)
 PRINTED = {(127251, "Rate"): 0.5e-8}
 
 
+HERE = os.path.dirname(os.path.abspath(__file__))
+# Our proprietary PGNs (docs/can.md): canboat has no definition of their data, so canboatjs decodes
+# them only with --show-non-matches, as its generic proprietary PGN: Manufacturer Code, Industry Code
+# and the data bytes.
+PROPRIETARY = {0xFF10: "roll rate", 0xFF11: "force command", 0xFF12: "controller status",
+               0x1FF10: "leader trajectory (fast-packet)"}
+FAST_PACKET = {0x1FF10, 130578}
+MANUFACTURER_BITS = 11
+THRUSTER_TIMEOUT_RESOLUTION_S = 0.005  # 128006 Command Timeout, canboat.json Resolution
+CANDUMP_LINE = re.compile(r"\((\d+\.\d+)\)\s+\S+\s+([0-9A-Fa-f]{8})#([0-9A-Fa-f]*)\s*$")
+
+
+def our_manufacturer_code():
+    text = read(os.path.join(HERE, "..", "..", "hal", "can", "include", "can", "pgn.hpp"))
+    return int(re.search(r"kManufacturerCode\s*=\s*(\d+)\s*;", text).group(1))
+
+
+def pgn_of(can_id):
+    """PGN of a 29-bit identifier: EDP/DP, PF and, for PDU2 (PF >= 240), PS."""
+    dp = (can_id >> 24) & 0x3
+    pf = (can_id >> 16) & 0xFF
+    ps = (can_id >> 8) & 0xFF
+    return (dp << 16) | (pf << 8) | (ps if pf >= 240 else 0)
+
+
+def logged_messages(log):
+    """Messages per PGN in a candump -L log: single frames, and frame 0 of each fast-packet
+    message (byte 0 index bits = 0). Also the sources each PGN came from."""
+    counts, sources = {}, {}
+    with open(log) as f:
+        for line in f:
+            m = CANDUMP_LINE.match(line)
+            if not m:
+                continue
+            can_id, data = int(m.group(2), 16), m.group(3)
+            pgn = pgn_of(can_id)
+            if pgn in FAST_PACKET and (len(data) < 2 or int(data[:2], 16) & 0x1F) != 0:
+                continue
+            counts[pgn] = counts.get(pgn, 0) + 1
+            sources.setdefault(pgn, set()).add(can_id & 0xFF)
+    return counts, sources
+
+
+def run_analyzer(analyzer, log):
+    """analyzerjs on a candump -L file: (exit code, decoded messages, warning lines)."""
+    p = subprocess.run([analyzer, "--file", log, "--show-warnings", "--show-non-matches"], capture_output=True,
+                       text=True, timeout=600)
+    warnings = [line for line in (p.stderr + "\n" + "\n".join(
+        l for l in p.stdout.split("\n") if l and not l.startswith("{"))).split("\n") if line.strip()]
+    messages = [json.loads(l) for l in p.stdout.split("\n") if l.startswith("{")]
+    return p.returncode, messages, warnings
+
+
+def check_proprietary(messages, log, manufacturer, required, cut_log):
+    """Every proprietary message of the log decodes in canboatjs with our manufacturer code (a
+    value, not one of the 11-bit field's not available / error / reserved raw values) and the
+    marine industry; PGNs in `required` must be in the log. cut_log: the log was cut while the
+    senders ran (the HIL run), so a fast-packet message per source may be incomplete. Returns the
+    count per PGN."""
+    limit = (1 << MANUFACTURER_BITS) - 1 - 3
+    check(0 <= manufacturer <= limit, f"our manufacturer code {manufacturer} is a value (<= {limit}; "
+          f"{limit + 1}..{limit + 3} are reserved, error, not available)")
+    logged, sources = logged_messages(log)
+    decoded = {pgn: 0 for pgn in PROPRIETARY}
+    good = {pgn: 0 for pgn in PROPRIETARY}
+    bad = []
+    for msg in messages:
+        pgn = msg.get("pgn")
+        if pgn not in PROPRIETARY:
+            continue
+        decoded[pgn] += 1
+        fields = msg.get("fields", {})
+        code, industry = fields.get("Manufacturer Code"), fields.get("Industry Code")
+        if code == manufacturer and industry == "Marine Industry":
+            good[pgn] += 1
+        else:
+            bad.append(f"0x{pgn:X} src {msg.get('src')}: Manufacturer Code {code!r}, Industry Code {industry!r}")
+    for pgn, name in PROPRIETARY.items():
+        n = logged.get(pgn, 0)
+        if n == 0:
+            if pgn in required:
+                check(False, f"PGN 0x{pgn:X} ({name}) in the log")
+            else:
+                print(f"  info  PGN 0x{pgn:X} ({name}) not in the log")
+            continue
+        # A fast-packet message cut by the end of the log does not complete: one per source.
+        slack = len(sources.get(pgn, ())) if pgn in FAST_PACKET and cut_log else 0
+        check(n - slack <= good[pgn] and decoded[pgn] <= n,
+              f"PGN 0x{pgn:X} ({name}): {good[pgn]} of {n} logged messages decoded by canboatjs with "
+              f"Manufacturer Code {manufacturer}, Marine Industry ({decoded[pgn]} decoded)")
+    check(not bad, f"no proprietary message with another manufacturer or industry ({len(bad)}: {bad[:3]})")
+    return good
+
+
+def duration_s(text):
+    """canboatjs prints DURATION fields as HH:MM:SS.fffff."""
+    h, m, sec = text.split(":")
+    return int(h) * 3600 + int(m) * 60 + float(sec)
+
+
+def check_thruster_timeouts(messages, expected_s=None):
+    """128006: canboatjs's Command Timeout equals our raw byte 5 times 5 ms (the codec's rule)."""
+    seen, bad = 0, []
+    for msg in messages:
+        if msg.get("pgn") != 128006:
+            continue
+        seen += 1
+        raw = int(msg["input"][0].split("#")[1][10:12], 16)
+        got = msg.get("fields", {}).get("Command Timeout")
+        want = raw * THRUSTER_TIMEOUT_RESOLUTION_S if raw <= 252 else None
+        got_s = duration_s(got) if isinstance(got, str) else got
+        if (want is None) != (got_s is None) or (want is not None and abs(got_s - want) > 1e-9) or (
+                expected_s is not None and (got_s is None or abs(got_s - expected_s) > 1e-9)):
+            bad.append(f"raw {raw}: canboatjs {got!r}, ours {want}")
+    if seen == 0 and expected_s is None:
+        print("  info  no 128006 in the log (allocation none)")
+        return
+    check(seen > 0 and not bad, f"128006: {seen} messages, canboatjs's Command Timeout = raw x 5 ms"
+          + (f" = {expected_s:g} s" if expected_s is not None else "") + f" ({len(bad)} bad: {bad[:3]})")
+
+
+def canboat_sample(a):
+    if not os.path.exists(a.analyzer):
+        print(f"FAIL: {a.analyzer} missing: run tests/hil/install_decoder.sh")
+        sys.exit(1)
+    manufacturer = a.manufacturer if a.manufacturer is not None else our_manufacturer_code()
+    with tempfile.TemporaryDirectory() as tmp:
+        log = a.log
+        if a.sample:
+            log = os.path.join(tmp, "sample.log")
+            with open(log, "w") as f:
+                rc = subprocess.run([a.sample], stdout=f, timeout=60).returncode
+            check(rc == 0, f"{a.sample} exit {rc}")
+        print(f"canboatjs analyzerjs on {log}:")
+        print("\n".join("        " + l.rstrip() for l in open(log)))
+        code, messages, warnings = run_analyzer(a.analyzer, log)
+        check(code == 0, f"analyzerjs exit {code}")
+        check(not warnings, f"no warning from analyzerjs --show-warnings ({len(warnings)}: {warnings[:3]})")
+        check_proprietary(messages, log, manufacturer, required=set(PROPRIETARY), cut_log=False)
+        check_thruster_timeouts(messages, expected_s=0.5)
+
+
 def canboat(a):
     d = os.path.join(a.results, "main")
     need_results(a.results)
@@ -181,11 +330,12 @@ def canboat(a):
         key = (int(r["source"]), int(r["pgn"]))
         truth.setdefault(key, {}).setdefault(float(r["wall_s"]), {})[r["field"]] = (float(r["value"]), int(r["sid"]))
     times = {k: sorted(v) for k, v in truth.items()}
-    p = subprocess.run([a.analyzer, "--file", log, "--show-warnings"], capture_output=True, text=True, timeout=600)
-    warnings = [line for line in (p.stderr + "\n" + "\n".join(
-        l for l in p.stdout.split("\n") if l and not l.startswith("{"))).split("\n") if line.strip()]
-    check(p.returncode == 0, f"analyzerjs exit {p.returncode}")
+    code, all_messages, warnings = run_analyzer(a.analyzer, log)
+    check(code == 0, f"analyzerjs exit {code}")
     check(not warnings, f"no warning from analyzerjs --show-warnings ({len(warnings)}: {warnings[:3]})")
+    manufacturer = a.manufacturer if a.manufacturer is not None else our_manufacturer_code()
+    check_proprietary(all_messages, log, manufacturer, required={0xFF10, 0xFF11, 0xFF12}, cut_log=True)
+    check_thruster_timeouts(all_messages)
     decoded = {pgn: 0 for pgn in RESOLUTION}
     worst = {}
     skews = []
@@ -195,8 +345,7 @@ def canboat(a):
     # by its fast-packet sequence counter (truth column sid), each the nearest in time among equal
     # counters; 129025 has no SID: it is the publication of the next 127257 from the same source in
     # the log (the simulator writes a vessel's position frame just before its attitude frame).
-    messages = [json.loads(l) for l in p.stdout.split("\n") if l.startswith("{")]
-    messages = [m for m in messages if m["pgn"] in RESOLUTION and m["src"] in (0x20, 0x21, 0x22)]
+    messages = [m for m in all_messages if m["pgn"] in RESOLUTION and m["src"] in (0x20, 0x21, 0x22)]
     def stamp_of(msg):
         return float(re.match(r"\((\d+\.\d+)\)", msg["input"][0]).group(1))
     def nearest(src, pgn, counter, stamp):
@@ -260,15 +409,21 @@ def canboat(a):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("what", choices=["formation", "errors", "canboat"])
-    ap.add_argument("--results", required=True)
+    ap.add_argument("what", choices=["formation", "errors", "canboat", "canboat-sample"])
+    ap.add_argument("--results")
+    ap.add_argument("--sample")
+    ap.add_argument("--log")
+    ap.add_argument("--manufacturer", type=int)
     ap.add_argument("--offline")
     ap.add_argument("--analyzer")
     ap.add_argument("--duration", type=float, default=40.0)
     ap.add_argument("--window", type=float, default=20.0)
     ap.add_argument("--tolerance", type=float, default=0.05)
     a = ap.parse_args()
-    {"formation": formation, "errors": errors, "canboat": canboat}[a.what](a)
+    if (a.what == "canboat-sample") != ((a.sample is None) != (a.log is None)) or (
+            a.what != "canboat-sample" and not a.results):
+        ap.error("canboat-sample needs one of --sample, --log; the others need --results")
+    {"formation": formation, "errors": errors, "canboat": canboat, "canboat-sample": canboat_sample}[a.what](a)
     print("PASS" if not failures else f"FAILED: {len(failures)} check(s)")
     sys.exit(1 if failures else 0)
 
