@@ -8,5 +8,7 @@ usv_add_gtest(test_can
   test_reassembler.cpp
   test_geodetic.cpp
   test_can_alloc.cpp
-  test_codec_errors.cpp)
+  test_codec_errors.cpp
+  test_dbc.cpp)
 target_link_libraries(test_can PRIVATE usv_can usv_alloc_counter)
+target_compile_definitions(test_can PRIVATE USV_DBC_PATH="${PROJECT_SOURCE_DIR}/hal/can/usv.dbc")
