@@ -52,7 +52,7 @@ const Range kSpeed = signed_range(16, 1e-3);
 const Range kTauU = unsigned_range(14, 0.005);
 const Range kTauMoment = signed_range(14, 0.002);
 const Range kPercent = unsigned_range(8, 1.0);
-const Range kTimeout = unsigned_range(8, 1e-3);
+const Range kTimeout = unsigned_range(8, 0.005);  // 128006: 5 ms per bit, 0 .. 1.26 s
 const Range kAzimuth = unsigned_range(16, 1e-4);
 const Range kStepTime = unsigned_range(16, 1e-5);
 const Range kAbsPosition = signed_range(32, 1e-3);
@@ -301,7 +301,7 @@ void check_same_after_round_trip(const LeaderTrajectory& a, const LeaderTrajecto
 template <typename Msg>
 void check_framing(const Msg&, const std::uint8_t*, std::size_t) {}
 void check_header(const std::uint8_t* payload, std::size_t length) {
-  FUZZ_CHECK(length >= 2 && payload[0] == 0xFE && payload[1] == 0x9F, "proprietary header FE 9F");
+  FUZZ_CHECK(length >= 2 && payload[0] == 0xFC && payload[1] == 0x9F, "proprietary header FC 9F");
 }
 void check_framing(const RollRate&, const std::uint8_t* p, std::size_t n) { check_header(p, n); }
 void check_framing(const ForceCommand&, const std::uint8_t* p, std::size_t n) { check_header(p, n); }
