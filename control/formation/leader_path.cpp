@@ -66,4 +66,16 @@ PathKinematics evaluate_path(const LeaderPath& path, double t_s) {
   return k;
 }
 
+double path_max_speed_mps(const LeaderPath& path) {
+  switch (path.kind) {
+    case PathKind::kLine:
+      return path.velocity_mps.norm();
+    case PathKind::kCircle:
+      return std::abs(path.radius_m * path.omega_radps);
+    case PathKind::kSine:
+      return std::hypot(path.velocity_mps.x(), path.amplitude_m * path.omega_radps);
+  }
+  return 0.0;
+}
+
 }  // namespace usv

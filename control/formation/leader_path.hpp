@@ -29,4 +29,8 @@ struct LeaderPath {
 /// Position and its first three derivatives, analytic, at time t_s.
 PathKinematics evaluate_path(const LeaderPath& path, double t_s);
 
+/// The path's largest speed over all t: |velocity| (line), radius |omega| (circle),
+/// sqrt(velocity_x^2 + (amplitude omega)^2) (sine).
+double path_max_speed_mps(const LeaderPath& path);
+
 }  // namespace usv

@@ -7,18 +7,21 @@
 #include "can/geodetic.hpp"
 #include "can/sensor_messages.hpp"
 #include "can/status_messages.hpp"
+#include "common/input_bounds.hpp"
 #include "firmware_config.hpp"
 #include "model/vessel_types.hpp"
 
 namespace usv::fw {
 
-/// Plausibility limits of the measured channels; beyond them a sample is out of range.
+/// Plausibility limits of the measured channels; beyond them a sample is out of range. The input
+/// bounds of positions and paths follow from the distance, speed and rate limits
+/// (common/input_bounds.hpp, where they are defined).
 struct SensorLimits {
-  double max_distance_from_origin_m = 20000.0;
-  double max_speed_mps = 10.0;          ///< |u|, |v|, and the position jump rate
+  double max_distance_from_origin_m = bounds::kMaxDistanceFromOriginM;
+  double max_speed_mps = bounds::kMaxSpeedMps;  ///< |u|, |v|, and the position jump rate
   double max_position_jump_m = 2.0;     ///< plus max_speed_mps times the time since the last fix
   double max_roll_rad = 1.0;
-  double max_rate_radps = 5.0;          ///< |p|, |r|, and the attitude jump rate
+  double max_rate_radps = bounds::kMaxRateRadps;  ///< |p|, |r|, and the attitude jump rate
   double max_attitude_jump_rad = 0.2;   ///< plus max_rate_radps times the time since the last sample
 };
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "formation/leader_path.hpp"
 
 namespace usv {
@@ -42,6 +44,20 @@ TEST(LeaderPath, SineOfCase3) {
   EXPECT_NEAR(k.pos_m.x(), 15.0, 1e-12);
   EXPECT_NEAR(k.pos_m.y(), 10.0 + 5.0 * std::sin(1.5), 1e-12);
   expect_derivatives_consistent(path);
+}
+
+// The bound on a file's path speed (docs/scenarios.md, input bounds) is this largest speed: it is
+// reached, and never exceeded, along each path.
+TEST(LeaderPath, MaxSpeedIsTheLargestSpeedAlongThePath) {
+  const LeaderPath paths[] = {LeaderPath::line(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32)),
+                              LeaderPath::circle(Eigen::Vector2d(25.0, 25.0), 25.0, -0.04, 0.3),
+                              LeaderPath::sine(Eigen::Vector2d(0.0, 10.0), 0.75, 5.0, 0.075, 0.0)};
+  for (const LeaderPath& path : paths) {
+    double largest = 0.0;
+    for (double t = 0.0; t < 200.0; t += 0.01) largest = std::max(largest, evaluate_path(path, t).vel_mps.norm());
+    EXPECT_LE(largest, path_max_speed_mps(path) + 1e-12);
+    EXPECT_NEAR(largest, path_max_speed_mps(path), 1e-6);
+  }
 }
 
 }  // namespace
