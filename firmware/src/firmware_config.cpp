@@ -1,12 +1,10 @@
 #include "firmware_config.hpp"
 
 #include <array>
-#include <fstream>
-#include <sstream>
-#include <vector>
+#include <string>
 
 #include "key_value_file.hpp"
-#include "path_keys.hpp"
+#include "shared_keys.hpp"
 
 namespace usv::fw {
 
@@ -50,8 +48,7 @@ std::set<std::string> known_keys() {
 
 bool read_address(cfg::KeyValueFile& f, const std::string& key, std::uint8_t& out) {
   long v = 0;
-  // 254 (null) and 255 (global) are not node addresses.
-  if (!f.integer_in(key, false, 0, 253, v)) return !f.failed();
+  if (!f.integer_in(key, false, bounds::kCanAddress, v)) return !f.failed();
   out = static_cast<std::uint8_t>(v);
   return true;
 }
@@ -72,10 +69,9 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   cfg::KeyValueFile& f = *parsed;
   FirmwareConfig c;
   long vessel = 0;
-  if (f.integer_in("vessel", true, 0, kMaxVessel, vessel)) c.vessel = static_cast<int>(vessel);
-  std::vector<double> v;
+  if (f.integer_in("vessel", true, bounds::kVessel, vessel)) c.vessel = static_cast<int>(vessel);
   if (!f.failed() && !c.is_leader()) {
-    if (f.numbers("offset_m", 2, true, false, v)) c.offset_body_m = Eigen::Vector2d(v[0], v[1]);
+    cfg::read_offset(f, "offset_m", c.offset_body_m);
   } else if (!f.failed() && f.has("offset_m")) {
     f.fail("offset_m", "the leader (vessel 0) has no formation offset");
   }
@@ -83,15 +79,13 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   std::string variant = "ours";
   if (!f.failed()) f.choice("variant", false, {"ours", "article"}, variant);
   c.control.variant = variant == "ours" ? ctl::ControllerVariant::kOurs : ctl::ControllerVariant::kArticle;
-  if (!f.failed() && f.numbers("q_diagonal", kStateDim, true, true, v)) {
-    for (int k = 0; k < kStateDim; ++k) c.control.q_diagonal[k] = v[static_cast<std::size_t>(k)];
+  if (!f.failed()) {
+    cfg::read_controller_keys(f, c.control.q_diagonal, c.control.period_s, c.control.td_speed_factor_radps,
+                              c.control.td_trigger_m);
   }
-  if (!f.failed()) f.number_in("period_s", false, 0.01, 1.0, c.control.period_s);
-  if (!f.failed()) f.number_in("td_speed_factor_radps", false, 1e-3, 100.0, c.control.td_speed_factor_radps);
-  if (!f.failed()) f.number_in("td_trigger_m", false, 0.0, 100.0, c.control.td_trigger_m);
   if (!f.failed()) read_bool(f, "observer", c.use_observer);
   double gain_scale = c.control.variant == ctl::ControllerVariant::kOurs ? ctl::kOursObserverGainScale : 1.0;
-  if (!f.failed()) f.number_in("observer.gain_scale", false, 1e-3, 100.0, gain_scale);
+  if (!f.failed()) f.number_in("observer.gain_scale", false, bounds::kObserverGainScale, gain_scale);
   c.observer_gains.lambda1 *= gain_scale;
   c.observer_gains.lambda2 *= gain_scale;
   if (!f.failed()) read_address(f, "can.controller_address", c.can.controller);
@@ -112,38 +106,42 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   struct KeyedValue {
     const char* key;
     double* value;
+    bounds::Range range;
   };
-  const std::array<KeyedValue, 7> timeouts = {{{"timeout.position_s", &c.timeouts.position_s},
-                                               {"timeout.attitude_s", &c.timeouts.attitude_s},
-                                               {"timeout.rate_of_turn_s", &c.timeouts.rate_of_turn_s},
-                                               {"timeout.speed_s", &c.timeouts.speed_s},
-                                               {"timeout.roll_rate_s", &c.timeouts.roll_rate_s},
-                                               {"timeout.leader_s", &c.timeouts.leader_s},
-                                               {"failsafe.hold_s", &c.failsafe_hold_s}}};
+  const std::array<KeyedValue, 7> timeouts = {{{"timeout.position_s", &c.timeouts.position_s, bounds::kTimeoutS},
+                                               {"timeout.attitude_s", &c.timeouts.attitude_s, bounds::kTimeoutS},
+                                               {"timeout.rate_of_turn_s", &c.timeouts.rate_of_turn_s, bounds::kTimeoutS},
+                                               {"timeout.speed_s", &c.timeouts.speed_s, bounds::kTimeoutS},
+                                               {"timeout.roll_rate_s", &c.timeouts.roll_rate_s, bounds::kTimeoutS},
+                                               {"timeout.leader_s", &c.timeouts.leader_s, bounds::kTimeoutS},
+                                               {"failsafe.hold_s", &c.failsafe_hold_s, bounds::kFailsafeHoldS}}};
   for (const KeyedValue& t : timeouts) {
-    if (!f.failed()) f.number_in(t.key, false, 0.0, 60.0, *t.value);
+    if (!f.failed()) f.number_in(t.key, false, t.range, *t.value);
   }
-  if (!f.failed()) f.number_in("origin.latitude_deg", true, -89.0, 89.0, c.origin_latitude_deg);
-  if (!f.failed()) f.number_in("origin.longitude_deg", true, -180.0, 180.0, c.origin_longitude_deg);
+  if (!f.failed()) f.number_in("origin.latitude_deg", true, bounds::kLatitudeDeg, c.origin_latitude_deg);
+  if (!f.failed()) f.number_in("origin.longitude_deg", true, bounds::kLongitudeDeg, c.origin_longitude_deg);
   std::string allocation = "none";
   if (!f.failed()) f.choice("allocation", false, {"none", "rudder_thruster"}, allocation);
   c.allocation.kind = allocation == "none" ? AllocationKind::kNone : AllocationKind::kRudderThruster;
-  if (!f.failed()) f.number_in("allocation.max_thrust_n", false, 1e-3, 1e6, c.allocation.max_thrust_n);
+  if (!f.failed()) f.number_in("allocation.max_thrust_n", false, bounds::kMaxThrustN, c.allocation.max_thrust_n);
   if (!f.failed()) {
-    f.number_in("allocation.rudder_moment_nm_per_rad", false, 1e-3, 1e6, c.allocation.rudder_moment_nm_per_rad);
+    f.number_in("allocation.rudder_moment_nm_per_rad", false, bounds::kRudderMomentNmPerRad,
+                c.allocation.rudder_moment_nm_per_rad);
   }
-  if (!f.failed()) f.number_in("allocation.max_rudder_rad", false, 1e-3, 1.5, c.allocation.max_rudder_rad);
+  if (!f.failed()) f.number_in("allocation.max_rudder_rad", false, bounds::kMaxRudderRad, c.allocation.max_rudder_rad);
   long small = 0;
-  if (!f.failed() && f.integer_in("allocation.thruster_identifier", false, 0, 252, small)) {
+  if (!f.failed() && f.integer_in("allocation.thruster_identifier", false, bounds::kActuatorInstance, small)) {
     c.allocation.thruster_identifier = static_cast<std::uint8_t>(small);
   }
-  if (!f.failed() && f.integer_in("allocation.rudder_instance", false, 0, 252, small)) {
+  if (!f.failed() && f.integer_in("allocation.rudder_instance", false, bounds::kActuatorInstance, small)) {
     c.allocation.rudder_instance = static_cast<std::uint8_t>(small);
   }
   if (!f.failed()) read_bool(f, "rt.lock_memory", c.realtime.lock_memory);
-  if (!f.failed() && f.integer_in("rt.fifo_priority", false, 0, 99, small)) c.realtime.fifo_priority = static_cast<int>(small);
-  if (!f.failed() && f.integer_in("rt.cpu", false, -1, 1023, small)) c.realtime.cpu = static_cast<int>(small);
-  if (!f.failed() && f.integer_in("can.max_frames_per_cycle", false, 1, 1024, small)) {
+  if (!f.failed() && f.integer_in("rt.fifo_priority", false, bounds::kFifoPriority, small)) {
+    c.realtime.fifo_priority = static_cast<int>(small);
+  }
+  if (!f.failed() && f.integer_in("rt.cpu", false, bounds::kCpu, small)) c.realtime.cpu = static_cast<int>(small);
+  if (!f.failed() && f.integer_in("can.max_frames_per_cycle", false, bounds::kFramesPerCycle, small)) {
     c.max_frames_per_cycle = static_cast<int>(small);
   }
   if (f.failed()) {
@@ -154,14 +152,9 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
 }
 
 std::optional<FirmwareConfig> load_firmware_config(const std::string& path, std::string& error) {
-  std::ifstream in(path);
-  if (!in) {
-    error = "cannot read " + path;
-    return std::nullopt;
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_firmware_config(ss.str(), path, error);
+  std::string text;
+  if (!cfg::read_text_file(path, text, error)) return std::nullopt;
+  return parse_firmware_config(text, path, error);
 }
 
 }  // namespace usv::fw

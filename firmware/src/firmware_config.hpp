@@ -6,12 +6,13 @@
 
 #include <Eigen/Core>
 
+#include "common/input_bounds.hpp"
 #include "controller/controller_settings.hpp"
 #include "observer/disturbance_observer.hpp"
 
 namespace usv::fw {
 
-inline constexpr int kMaxVessel = 2;  ///< vessel 0 leads, 1 and 2 follow
+inline constexpr int kMaxVessel = static_cast<int>(bounds::kVessel.max);  ///< vessel 0 leads, 1 and 2 follow
 
 /// Receive timeouts: a required input older than this puts the vessel in failsafe.
 struct SensorTimeouts {
@@ -66,7 +67,8 @@ struct FirmwareConfig {
   int max_frames_per_cycle = 128;     ///< receive drain bound (three vessels send ~55 frames a cycle)
 };
 
-/// Parses a configuration; on failure nullopt and a one-line error naming the file, line and key.
+/// Parses a configuration (keys and bounds in docs/firmware.md); on failure nullopt and a one-line,
+/// printable error naming the file, line and key.
 std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, const std::string& name,
                                                     std::string& error);
 std::optional<FirmwareConfig> load_firmware_config(const std::string& path, std::string& error);

@@ -1,9 +1,9 @@
 #include "key_value_file.hpp"
 
 #include <algorithm>
-#include <cerrno>
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -32,27 +32,107 @@ std::string join(const std::set<std::string>& words) {
   return out;
 }
 
+/// std::from_chars takes no leading '+'; one is allowed before a digit or a point.
+std::string_view without_plus(std::string_view text) {
+  if (text.size() >= 2 && text[0] == '+' && text[1] != '+' && text[1] != '-') text.remove_prefix(1);
+  return text;
+}
+
+std::string real(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
 }  // namespace
+
+bool parse_number(std::string_view text, double& out) {
+  text = without_plus(text);
+  double x = 0.0;
+  const char* const end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, x, std::chars_format::general);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(x)) return false;
+  out = x;
+  return true;
+}
+
+bool parse_integer(std::string_view text, long& out) {
+  text = without_plus(text);
+  long x = 0;
+  const char* const end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, x, 10);
+  if (text.empty() || ec != std::errc() || ptr != end) return false;
+  out = x;
+  return true;
+}
 
 bool parse_numbers(const std::string& text, std::vector<double>& out) {
   out.clear();
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    item = trim(item);
-    errno = 0;
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == nullptr || *end != '\0' || errno == ERANGE || !std::isfinite(x)) return false;
+    double x = 0.0;
+    if (!parse_number(trim(item), x)) return false;
     out.push_back(x);
   }
   return !out.empty() && (text.empty() || trim(text).back() != ',');
 }
 
+std::string printable(std::string_view text, std::size_t max_bytes) {
+  const bool cut = max_bytes != 0 && text.size() > max_bytes;
+  if (cut) text = text.substr(0, max_bytes);
+  std::string out;
+  out.reserve(text.size() + 3);
+  for (const char ch : text) {
+    const auto byte = static_cast<unsigned char>(ch);
+    if (byte >= 0x20 && byte < 0x7F) {
+      out += ch;
+    } else {
+      char buf[5];
+      std::snprintf(buf, sizeof buf, "\\x%02X", static_cast<unsigned>(byte));
+      out += buf;
+    }
+  }
+  if (cut) out += "...";
+  return out;
+}
+
+std::string quoted(std::string_view text) { return "'" + printable(text) + "'"; }
+
+std::string range_text(const bounds::Range& range) {
+  return concat(range.min_open ? "(" : "[", real(range.min), ", ", real(range.max), range.max_open ? ")" : "]");
+}
+
+std::string range_text(const bounds::IntRange& range) {
+  return concat("[", std::to_string(range.min), ", ", std::to_string(range.max), "]");
+}
+
+bool read_text_file(const std::string& path, std::string& text, std::string& error, std::string_view what) {
+  const std::string named = concat(std::string(what), printable(path, 0));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = "cannot read " + named;
+    return false;
+  }
+  // Read at most one byte more than allowed: a device or a huge file is never read whole.
+  text.assign(kMaxFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) {
+    error = "cannot read " + named;
+    return false;
+  }
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxFileBytes) {
+    error = concat(named, " is larger than ", std::to_string(kMaxFileBytes), " bytes");
+    return false;
+  }
+  return true;
+}
+
 std::optional<KeyValueFile> KeyValueFile::parse(const std::string& text, const std::string& name,
                                                 const std::set<std::string>& known_keys, std::string& error) {
   KeyValueFile file;
-  file.name_ = name;
+  file.name_ = printable(name, 0);
   std::istringstream in(text);
   std::string raw;
   int line_no = 0;
@@ -61,14 +141,14 @@ std::optional<KeyValueFile> KeyValueFile::parse(const std::string& text, const s
     const std::string line = trim(raw.substr(0, raw.find('#')));
     if (line.empty()) continue;
     const auto eq = line.find('=');
-    const std::string where = concat(name, ":", std::to_string(line_no), ": ");
+    const std::string where = concat(file.name_, ":", std::to_string(line_no), ": ");
     if (eq == std::string::npos) {
-      error = concat(where, "expected 'key = value', got '", line, "'");
+      error = concat(where, "expected 'key = value', got ", quoted(line));
       return std::nullopt;
     }
     const std::string key = trim(line.substr(0, eq));
     if (!known_keys.contains(key)) {
-      error = concat(where, "unknown key '", key, "'");
+      error = concat(where, "unknown key ", quoted(key));
       return std::nullopt;
     }
     const auto it = file.entries_.find(key);
@@ -83,14 +163,9 @@ std::optional<KeyValueFile> KeyValueFile::parse(const std::string& text, const s
 
 std::optional<KeyValueFile> KeyValueFile::load(const std::string& path, const std::set<std::string>& known_keys,
                                                std::string& error) {
-  std::ifstream in(path);
-  if (!in) {
-    error = "cannot read " + path;
-    return std::nullopt;
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path, known_keys, error);
+  std::string text;
+  if (!read_text_file(path, text, error)) return std::nullopt;
+  return parse(text, path, known_keys, error);
 }
 
 std::string KeyValueFile::text(const std::string& key) const {
@@ -102,48 +177,49 @@ void KeyValueFile::fail(const std::string& key, const std::string& what) {
   if (failed_) return;
   failed_ = true;
   const auto it = entries_.find(key);
-  error_ = it == entries_.end() ? name_ + ": missing key '" + key + "'"
-                                : name_ + ":" + std::to_string(it->second.line) + ": key '" + key + "': " + what;
+  error_ = it == entries_.end() ? concat(name_, ": missing key '", printable(key), "'")
+                                : concat(name_, ":", std::to_string(it->second.line), ": key '", printable(key),
+                                         "': ", what);
 }
 
-bool KeyValueFile::numbers(const std::string& key, std::size_t count, bool required, bool positive,
+bool KeyValueFile::numbers(const std::string& key, std::size_t count, bool required, const bounds::Range& each,
                            std::vector<double>& out) {
   const auto it = entries_.find(key);
   if (it == entries_.end()) {
     if (required) fail(key, "");
     return false;
   }
+  const std::string count_text = count == 1 ? "1 number" : std::to_string(count) + " comma-separated numbers";
   if (!parse_numbers(it->second.value, out) || out.size() != count) {
-    fail(key, "expected " + std::to_string(count) + (count == 1 ? " number" : " comma-separated numbers") +
-                  ", got '" + it->second.value + "'");
+    fail(key, concat("expected ", count_text, ", got ", quoted(it->second.value)));
     return false;
   }
-  if (positive && !std::all_of(out.begin(), out.end(), [](double x) { return x > 0.0; })) {
-    fail(key, "expected positive values, got '" + it->second.value + "'");
+  if (!std::all_of(out.begin(), out.end(), [&each](double x) { return bounds::check(x, each) == bounds::Check::kOk; })) {
+    fail(key, concat("expected ", count == 1 ? "a number" : count_text + " each", " in ", range_text(each), ", got ",
+                     quoted(it->second.value)));
     return false;
   }
   return true;
 }
 
-bool KeyValueFile::number_in(const std::string& key, bool required, double min, double max, double& out) {
+bool KeyValueFile::number_in(const std::string& key, bool required, const bounds::Range& range, double& out) {
   std::vector<double> v;
-  if (!numbers(key, 1, required, false, v)) return false;
-  if (v[0] < min || v[0] > max) {
-    std::ostringstream what;
-    what << "expected a number in [" << min << ", " << max << "], got '" << text(key) << "'";
-    fail(key, what.str());
-    return false;
-  }
+  if (!numbers(key, 1, required, range, v)) return false;
   out = v[0];
   return true;
 }
 
-bool KeyValueFile::integer_in(const std::string& key, bool required, long min, long max, long& out) {
+bool KeyValueFile::integer_in(const std::string& key, bool required, const bounds::IntRange& range, long& out) {
   std::vector<double> v;
-  if (!numbers(key, 1, required, false, v)) return false;
-  if (v[0] != std::floor(v[0]) || v[0] < static_cast<double>(min) || v[0] > static_cast<double>(max)) {
-    fail(key, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" +
-                  text(key) + "'");
+  const bounds::Range as_real{static_cast<double>(range.min), static_cast<double>(range.max)};
+  const auto it = entries_.find(key);
+  if (it == entries_.end()) {
+    if (required) fail(key, "");
+    return false;
+  }
+  if (!parse_numbers(it->second.value, v) || v.size() != 1 || v[0] != std::floor(v[0]) ||
+      bounds::check(v[0], as_real) != bounds::Check::kOk) {
+    fail(key, concat("expected an integer in ", range_text(range), ", got ", quoted(it->second.value)));
     return false;
   }
   out = static_cast<long>(v[0]);
@@ -158,7 +234,7 @@ bool KeyValueFile::choice(const std::string& key, bool required, const std::set<
   }
   const std::string value = text(key);
   if (!choices.contains(value)) {
-    fail(key, "expected one of " + join(choices) + ", got '" + value + "'");
+    fail(key, concat("expected one of ", join(choices), ", got ", quoted(value)));
     return false;
   }
   out = value;

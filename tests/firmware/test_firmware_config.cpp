@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "firmware_config.hpp"
 #include "firmware_configs.hpp"
+#include "key_value_file.hpp"
 #include "scenario.hpp"
+#include "scenario_file.hpp"
 
 namespace usv::fw {
 namespace {
@@ -66,6 +70,11 @@ int line_of(const std::string& text, const std::string& key) {
   return -1;
 }
 
+/// `line` in place of the key's line, or appended when the text has none.
+std::string with_key(const std::string& text, const std::string& key, const std::string& line) {
+  return line_of(text, key) > 0 ? with_line_replaced(text, key, line) : text + line + "\n";
+}
+
 TEST(FirmwareConfig, BadValuesNameTheFileLineAndKey) {
   const std::string base = valid_follower();
   const struct {
@@ -91,6 +100,88 @@ TEST(FirmwareConfig, BadValuesNameTheFileLineAndKey) {
     EXPECT_NE(error.find(where), std::string::npos) << error;
     EXPECT_NE(error.find(c.expect), std::string::npos) << error;
   }
+}
+
+// docs/firmware.md: every number has its bound; outside it the file is refused, never clamped.
+TEST(FirmwareConfig, EveryNumberOutsideItsBoundsIsRefused) {
+  const std::string base = valid_follower();
+  const struct {
+    const char* key;
+    const char* line;
+    const char* expect;
+  } cases[] = {
+      {"period_s", "period_s = 1e-9", "key 'period_s': expected a number in [0.01, 1], got '1e-9'"},
+      {"timeout.position_s", "timeout.position_s = 1e300", "key 'timeout.position_s': expected a number in (0, 60]"},
+      {"timeout.position_s", "timeout.position_s = 0", "key 'timeout.position_s': expected a number in (0, 60]"},
+      {"timeout.leader_s", "timeout.leader_s = -1", "key 'timeout.leader_s': expected a number in (0, 60]"},
+      {"failsafe.hold_s", "failsafe.hold_s = 61", "key 'failsafe.hold_s': expected a number in [0, 60]"},
+      {"offset_m", "offset_m = 1e300, 0", "key 'offset_m': expected 2 comma-separated numbers each in [-1000, 1000]"},
+      {"path.origin_m", "path.origin_m = 0, 25000", "key 'path.origin_m': expected 2 comma-separated numbers each in"},
+      {"path.velocity_mps", "path.velocity_mps = 0, 1e300", "key 'path.velocity_mps': expected 2 comma-separated numbers"},
+      {"q_diagonal", "q_diagonal = 1, 1, 1, 1, 1, 1, 1, 1e7", "key 'q_diagonal': expected 8 comma-separated numbers each in"},
+      {"td_speed_factor_radps", "td_speed_factor_radps = 50", "td_speed_factor_radps x period_s = 50 x 0.1 = 5, at most 1"},
+      {"origin.latitude_deg", "origin.latitude_deg = 90", "key 'origin.latitude_deg': expected a number in [-89, 89]"},
+  };
+  for (const auto& c : cases) {
+    const std::string text = with_line_replaced(base, c.key, c.line);
+    std::string error;
+    EXPECT_FALSE(parse_firmware_config(text, "v1.conf", error)) << c.line;
+    EXPECT_EQ(error.rfind("v1.conf:" + std::to_string(line_of(text, c.key)) + ": ", 0), 0u) << error;
+    EXPECT_NE(error.find(c.expect), std::string::npos) << c.line << ": " << error;
+  }
+}
+
+// One set of bounds: a scenario file and a firmware configuration refuse a bad value of a key
+// they share with the same words, so a scenario that loads always gives configurations that load
+// (usv-sim lockstep and firmware-config write them from it).
+TEST(FirmwareConfig, SharesTheBoundsOfScenarioFiles) {
+  const std::string config = valid_follower();
+  const std::string scenario_file = std::string(USV_SCENARIO_DIR) + "/case1.scn";
+  const std::string scenario = read(scenario_file);
+  ASSERT_FALSE(scenario.empty()) << scenario_file;
+  for (const char* line : {"period_s = 0.005", "period_s = 2", "q_diagonal = 1, 1, 1, 1, 1, 1, 1, 0",
+                           "td_speed_factor_radps = 11", "td_trigger_m = -1", "path.origin_m = 0, 1e300",
+                           "path.velocity_mps = 10, 1"}) {
+    const std::string text = line;
+    const std::string key = text.substr(0, text.find(" ="));
+    std::string config_error;
+    std::string scenario_error;
+    EXPECT_FALSE(parse_firmware_config(with_key(config, key, line), "f", config_error)) << line;
+    EXPECT_FALSE(sim::parse_scenario(with_key(scenario, key, line), "f", scenario_error)) << line;
+    const std::string what = ": key '" + key + "': ";
+    ASSERT_NE(config_error.find(what), std::string::npos) << config_error;
+    ASSERT_NE(scenario_error.find(what), std::string::npos) << scenario_error;
+    EXPECT_EQ(config_error.substr(config_error.find(what)), scenario_error.substr(scenario_error.find(what))) << line;
+  }
+}
+
+TEST(FirmwareConfig, NumbersAreReadWholeAndFinite) {
+  double x = 0.0;
+  for (const char* good : {"1", "+2", "-0.5", ".5", "1e-3", "1E3"}) EXPECT_TRUE(cfg::parse_number(good, x)) << good;
+  for (const char* bad : {"", " 1", "1 ", "0x10", "nan", "inf", "-inf", "1e999", "1,5", "1.5.2", "++1", "+-1", "e3"}) {
+    EXPECT_FALSE(cfg::parse_number(bad, x)) << bad;
+  }
+  long n = 0;
+  EXPECT_TRUE(cfg::parse_integer("+42", n));
+  EXPECT_EQ(n, 42);
+  for (const char* bad : {"", "1.0", "99999999999999999999999", "0x10", " 7"}) {
+    EXPECT_FALSE(cfg::parse_integer(bad, n)) << bad;
+  }
+}
+
+TEST(FirmwareConfig, ARandomOrHugeFileIsRefusedWithOnePrintableLine) {
+  std::mt19937 rng(16);  // fixed seed: issue 16
+  std::string noise(4096, '\0');
+  for (char& ch : noise) ch = static_cast<char>(rng() & 0xFF);
+  std::string error;
+  EXPECT_FALSE(parse_firmware_config(noise, "noise.conf", error));
+  EXPECT_EQ(error.rfind("noise.conf:", 0), 0u) << error;
+  EXPECT_TRUE(std::all_of(error.begin(), error.end(), [](char ch) { return ch >= 0x20 && ch < 0x7F; })) << error;
+  // The key is cut after kMaxShownBytes bytes, each shown as at most four characters.
+  EXPECT_EQ(error.substr(error.size() - 4), "...'") << error;
+  EXPECT_LE(error.size(), 4 * cfg::kMaxShownBytes + 40) << error;
+  EXPECT_FALSE(load_firmware_config("/dev/zero", error));
+  EXPECT_EQ(error, "/dev/zero is larger than 1048576 bytes");
 }
 
 TEST(FirmwareConfig, UnknownRepeatedAndMissingKeysAreErrors) {

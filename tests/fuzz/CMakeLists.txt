@@ -58,7 +58,7 @@ target_link_libraries(usv_fuzz_can PRIVATE usv_warnings usv_embedded_flags)
 # The key = value reader, the path keys and the firmware configuration (from usv_firmware, whose
 # other sources are not needed).
 set(fw_dir ${PROJECT_SOURCE_DIR}/firmware/src)
-usv_fuzz_library(usv_fuzz_config ${fw_dir}/key_value_file.cpp ${fw_dir}/path_keys.cpp ${fw_dir}/firmware_config.cpp)
+usv_fuzz_library(usv_fuzz_config ${fw_dir}/key_value_file.cpp ${fw_dir}/shared_keys.cpp ${fw_dir}/firmware_config.cpp)
 target_include_directories(usv_fuzz_config PUBLIC ${fw_dir})
 target_link_libraries(usv_fuzz_config PUBLIC usv_fuzz_control PRIVATE usv_warnings usv_embedded_flags)
 

@@ -1,11 +1,13 @@
 // Fuzz target: the firmware configuration parser (firmware/src/firmware_config.*, on top of the
-// key = value reader key_value_file.* and the path keys path_keys.*), docs/firmware.md.
+// key = value reader key_value_file.* and the keys both files share, shared_keys.*), docs/firmware.md.
 //
 // Input: the configuration text, any bytes. Checked: parse_firmware_config returns; on failure
 // the error is one non-empty line that starts with the file name; on success the values obey the
-// documented ranges (vessel 0..2, addresses 0..253 and distinct, period 0.01..1 s, timeouts
-// 0..60 s, origin latitude -89..89, q_diagonal > 0, every number finite, ...). The same text is
-// also read by KeyValueFile alone with every key allowed, and parse_numbers on the whole text.
+// documented ranges of common/input_bounds.hpp (vessel 0..2, addresses 0..253 and distinct, period
+// 0.01..1 s, timeouts (0, 60] s, origin latitude -89..89, q_diagonal in [1e-3, 1e6], the path's
+// speed at most 10 m/s, every number finite, ...); on failure the error is printable ASCII. The
+// same text is also read by KeyValueFile alone with every key allowed, and parse_numbers on the
+// whole text.
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -22,33 +24,42 @@ void check_one_line_error(const std::string& error, const std::string& name) {
   FUZZ_CHECK(!error.empty(), "a failure sets an error");
   FUZZ_CHECK(error.find('\n') == std::string::npos, "the error is one line");
   FUZZ_CHECK(error.compare(0, name.size(), name) == 0, "the error starts with the file name");
+  FUZZ_CHECK(std::all_of(error.begin(), error.end(), [](char ch) { return ch >= 0x20 && ch < 0x7F; }),
+             "the error is printable ASCII (other bytes as \\xNN)");
 }
 
 bool finite(double v) { return std::isfinite(v); }
 bool in(double v, double lo, double hi) { return v >= lo && v <= hi; }
+bool in(double v, const usv::bounds::Range& r) { return usv::bounds::check(v, r) == usv::bounds::Check::kOk; }
 
 void check_config(const usv::fw::FirmwareConfig& c) {
   FUZZ_CHECK(c.vessel >= 0 && c.vessel <= usv::fw::kMaxVessel, "vessel 0..2");
   FUZZ_CHECK(finite(c.offset_body_m.x()) && finite(c.offset_body_m.y()), "offset finite");
   if (c.is_leader()) FUZZ_CHECK(c.offset_body_m.isZero(), "the leader has no offset");
   for (int k = 0; k < c.control.q_diagonal.size(); ++k) {
-    FUZZ_CHECK(finite(c.control.q_diagonal[k]) && c.control.q_diagonal[k] > 0.0, "q_diagonal > 0");
+    FUZZ_CHECK(in(c.control.q_diagonal[k], usv::bounds::kQWeight), "q_diagonal in [1e-3, 1e6]");
   }
   FUZZ_CHECK(in(c.control.period_s, 0.01, 1.0), "period_s 0.01..1");
   FUZZ_CHECK(in(c.control.td_speed_factor_radps, 1e-3, 100.0), "td_speed_factor_radps");
+  FUZZ_CHECK(c.control.td_speed_factor_radps * c.control.period_s <= 1.0, "td alpha h <= 1");
   FUZZ_CHECK(in(c.control.td_trigger_m, 0.0, 100.0), "td_trigger_m");
+  FUZZ_CHECK(in(c.offset_body_m.x(), usv::bounds::kOffsetM) && in(c.offset_body_m.y(), usv::bounds::kOffsetM),
+             "offset within 1000 m");
   const auto& p = c.control.leader_path;
   FUZZ_CHECK(finite(p.origin_m.x()) && finite(p.origin_m.y()) && finite(p.velocity_mps.x()) &&
                  finite(p.velocity_mps.y()) && finite(p.radius_m) && finite(p.amplitude_m) && finite(p.omega_radps) &&
                  finite(p.phase_rad),
              "leader path finite");
   if (p.kind == usv::PathKind::kCircle) FUZZ_CHECK(p.radius_m > 0.0, "circle radius > 0");
+  FUZZ_CHECK(p.origin_m.norm() <= 20000.0, "path origin or centre within 20 km");
+  FUZZ_CHECK(usv::path_max_speed_mps(p) <= 10.0, "path speed at most 10 m/s");
+  FUZZ_CHECK(std::abs(p.omega_radps) <= 5.0 && std::abs(p.phase_rad) <= usv::bounds::kTwoPi, "omega, phase");
   FUZZ_CHECK(c.can.controller <= 253 && c.can.sensors <= 253 && c.can.leader <= 253, "addresses 0..253");
   FUZZ_CHECK(c.can.controller != c.can.sensors, "controller and sensor addresses differ");
   if (!c.is_leader()) FUZZ_CHECK(c.can.leader != c.can.controller, "leader and controller addresses differ");
   for (double t : {c.timeouts.position_s, c.timeouts.attitude_s, c.timeouts.rate_of_turn_s, c.timeouts.speed_s,
                    c.timeouts.roll_rate_s, c.timeouts.leader_s, c.failsafe_hold_s}) {
-    FUZZ_CHECK(in(t, 0.0, 60.0), "timeouts 0..60 s");
+    FUZZ_CHECK(in(t, 0.0, 60.0), "timeouts and hold 0..60 s");
   }
   FUZZ_CHECK(in(c.origin_latitude_deg, -89.0, 89.0), "origin latitude -89..89");
   FUZZ_CHECK(in(c.origin_longitude_deg, -180.0, 180.0), "origin longitude -180..180");
@@ -104,9 +115,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     long integer = 0;
     std::string word;
     for (const std::string& key : keys) {
-      (void)file->numbers(key, 2, false, true, numbers);
-      (void)file->number_in(key, false, -1e9, 1e9, number);
-      (void)file->integer_in(key, false, -1000, 1000, integer);
+      (void)file->numbers(key, 2, false, usv::bounds::Range{0.0, 1e9, true, false}, numbers);
+      (void)file->number_in(key, false, usv::bounds::Range{-1e9, 1e9}, number);
+      (void)file->integer_in(key, false, usv::bounds::IntRange{-1000, 1000}, integer);
       (void)file->choice(key, false, {"on", "off"}, word);
       if (file->failed()) check_one_line_error(file->error(), name);
     }

@@ -54,7 +54,7 @@ TEST(ScenarioFile, ErrorsNameTheFileTheLineAndTheKey) {
   EXPECT_FALSE(parse_scenario(minimal() + "period_s = fast\n", "m.scn", error));
   EXPECT_EQ(error, "m.scn:11: key 'period_s': expected 1 number, got 'fast'");
   EXPECT_FALSE(parse_scenario(minimal() + "period_s = -0.1\n", "m.scn", error));
-  EXPECT_EQ(error, "m.scn:11: key 'period_s': expected positive values, got '-0.1'");
+  EXPECT_EQ(error, "m.scn:11: key 'period_s': expected a number in [0.01, 1], got '-0.1'");
   EXPECT_FALSE(parse_scenario(minimal() + "duration_s = 5\n", "m.scn", error));
   EXPECT_EQ(error, "m.scn:11: key 'duration_s' given twice (first on line 10)");
   EXPECT_FALSE(parse_scenario(minimal() + "just words\n", "m.scn", error));
@@ -71,10 +71,120 @@ TEST(ScenarioFile, ErrorsNameTheFileTheLineAndTheKey) {
   EXPECT_NE(error.find("given twice"), std::string::npos);
 }
 
+// Every numeric key has the bounds of docs/scenarios.md ("Input bounds"): a value outside them is
+// refused with the file, line and key, never clamped, never run.
+TEST(ScenarioFile, EveryNumberOutsideItsBoundsIsRefused) {
+  const struct {
+    const char* line;
+    const char* expect;
+  } cases[] = {
+      {"period_s = 1e-9", "key 'period_s': expected a number in [0.01, 1], got '1e-9'"},
+      {"period_s = 1.5", "key 'period_s': expected a number in [0.01, 1]"},
+      {"band_m = 1000", "key 'band_m': expected a number in (0, 1000), got '1000'"},
+      {"band_m = 0", "key 'band_m': expected a number in (0, 1000)"},
+      {"disturbance_scale = -1", "key 'disturbance_scale': expected a number in [0, 10]"},
+      {"disturbance_scale = 1e300", "key 'disturbance_scale': expected a number in [0, 10]"},
+      {"td_speed_factor_radps = 0", "key 'td_speed_factor_radps': expected a number in [0.001, 100]"},
+      {"td_speed_factor_radps = 20", "key 'td_speed_factor_radps': td_speed_factor_radps x period_s = 20 x 0.1 = 2, at most 1"},
+      {"td_trigger_m = 101", "key 'td_trigger_m': expected a number in [0, 100]"},
+      {"case_id = 4", "key 'case_id': expected an integer in [0, 3], got '4'"},
+      {"case_id = 1e300", "key 'case_id': expected an integer in [0, 3], got '1e300'"},
+  };
+  for (const auto& c : cases) {
+    std::string error;
+    EXPECT_FALSE(parse_scenario(minimal() + c.line + "\n", "m.scn", error)) << c.line;
+    EXPECT_EQ(error.rfind("m.scn:11: ", 0), 0u) << c.line << ": " << error;
+    EXPECT_NE(error.find(c.expect), std::string::npos) << c.line << ": " << error;
+  }
+}
+
+// The same for the keys of minimal(), replaced in place (their line stays).
+TEST(ScenarioFile, EveryRequiredNumberOutsideItsBoundsIsRefused) {
+  const struct {
+    const char* key;
+    const char* line;
+    const char* expect;
+  } cases[] = {
+      {"duration_s", "duration_s = 1e300", "key 'duration_s': expected a number in (0, 86400], got '1e300'"},
+      {"duration_s", "duration_s = 0.05", "key 'duration_s': duration 0.05 s is shorter than one control period"},
+      {"path.origin_m", "path.origin_m = 15000, 15000", "key 'path.origin_m': expected a point within 20000 m"},
+      {"path.origin_m", "path.origin_m = 1e300, 0", "key 'path.origin_m': expected 2 comma-separated numbers each in"},
+      {"path.velocity_mps", "path.velocity_mps = 8, 8", "key 'path.velocity_mps': the path's speed reaches 11.3137085 m/s, at most 10"},
+      {"offset1_m", "offset1_m = -3, 1001", "key 'offset1_m': expected 2 comma-separated numbers each in [-1000, 1000]"},
+      {"initial.leader", "initial.leader = 0, 0, 7", "key 'initial.leader': expected the heading in [-6.283185307, 6.283185307]"},
+      {"initial.leader", "initial.leader = 0, 1e300, 0", "key 'initial.leader': expected 3 comma-separated numbers each in"},
+      {"initial.follower2", "initial.follower2 = 20000, 1, 0", "key 'initial.follower2': expected x, y within 20000 m"},
+      {"q_diagonal", "q_diagonal = 1, 1, 1, 1, 1, 1, 1, 1e300", "key 'q_diagonal': expected 8 comma-separated numbers each in [0.001, 1000000]"},
+      {"q_diagonal", "q_diagonal = 1, 1, 1, 1, 1, 1, 1, 0", "key 'q_diagonal': expected 8 comma-separated numbers each in"},
+  };
+  for (const auto& c : cases) {
+    std::string text = minimal();
+    const std::size_t at = text.find(std::string(c.key) + " = ");
+    ASSERT_NE(at, std::string::npos) << c.key;
+    text.replace(at, text.find('\n', at) - at, c.line);
+    std::string error;
+    EXPECT_FALSE(parse_scenario(text, "m.scn", error)) << c.line;
+    EXPECT_NE(error.find(c.expect), std::string::npos) << c.line << ": " << error;
+  }
+}
+
+TEST(ScenarioFile, TooManyControlPeriodsAreRefused) {
+  std::string text = minimal();
+  text.replace(text.find("duration_s = 10"), std::string("duration_s = 10").size(), "duration_s = 86400");
+  std::string error;
+  EXPECT_FALSE(parse_scenario(text + "period_s = 0.01\n", "m.scn", error));
+  EXPECT_EQ(error, "m.scn:10: key 'duration_s': duration / period = 86400 s / 0.01 s = 8640000 control periods, "
+                   "at most 1000000");
+  EXPECT_TRUE(parse_scenario(text, "m.scn", error)) << error;  // 864 000 periods of 0.1 s
+}
+
+TEST(ScenarioFile, PathKeysHaveTheirBounds) {
+  const std::string rest = "offset1_m = -3, 5\noffset2_m = -3, -5\ninitial.leader = 0, 0, 0\n"
+                           "initial.follower1 = 0, 5, 0\ninitial.follower2 = 0, -5, 0\n"
+                           "q_diagonal = 1, 1, 1, 1, 1, 1, 1, 1\nduration_s = 10\n";
+  const struct {
+    const char* path;
+    const char* expect;
+  } cases[] = {
+      {"path = circle\npath.centre_m = 0, 0\npath.radius_m = 0\npath.omega_radps = 0.1\n",
+       "m.scn:3: key 'path.radius_m': expected a number in (0, 20000]"},
+      {"path = circle\npath.centre_m = 0, 0\npath.radius_m = 25\npath.omega_radps = 6\n",
+       "m.scn:4: key 'path.omega_radps': expected a number in [-5, 5]"},
+      {"path = circle\npath.centre_m = 0, 0\npath.radius_m = 2500\npath.omega_radps = 0.04\n",
+       "m.scn:4: key 'path.omega_radps': the path's speed reaches 100 m/s, at most 10 m/s"},
+      {"path = circle\npath.centre_m = 0, 0\npath.radius_m = 25\npath.omega_radps = 0.04\npath.phase_rad = 1e300\n",
+       "m.scn:5: key 'path.phase_rad': expected a number in [-6.283185307, 6.283185307]"},
+      {"path = sine\npath.origin_m = 0, 0\npath.speed_x_mps = 11\npath.amplitude_m = 5\npath.omega_radps = 0.1\n",
+       "m.scn:3: key 'path.speed_x_mps': expected a number in [-10, 10]"},
+      {"path = sine\npath.origin_m = 0, 0\npath.speed_x_mps = 1\npath.amplitude_m = 50\npath.omega_radps = 1\n",
+       "m.scn:5: key 'path.omega_radps': the path's speed reaches 50.009999 m/s"},
+  };
+  for (const auto& c : cases) {
+    std::string error;
+    EXPECT_FALSE(parse_scenario(std::string(c.path) + rest, "m.scn", error)) << c.path;
+    EXPECT_NE(error.find(c.expect), std::string::npos) << c.path << ": " << error;
+  }
+}
+
+// Bytes a terminal cannot show are written \xNN, a long value is cut with "...": the message stays
+// one readable line whatever the file holds.
+TEST(ScenarioFile, MessagesShowOnlyPrintableTextOfBoundedLength) {
+  std::string error;
+  EXPECT_FALSE(parse_scenario(minimal() + "col\x1b[31mour = red\n", "m.scn", error));
+  EXPECT_EQ(error, "m.scn:11: unknown key 'col\\x1B[31mour'");
+  EXPECT_FALSE(parse_scenario(minimal() + "band_m = " + std::string(200, '9') + "\n", "m.scn", error));
+  EXPECT_EQ(error, "m.scn:11: key 'band_m': expected a number in (0, 1000), got '" + std::string(64, '9') + "...'");
+  EXPECT_FALSE(parse_scenario(minimal() + "band_m = \xff\xfe\n", "m.scn", error));
+  EXPECT_EQ(error, "m.scn:11: key 'band_m': expected 1 number, got '\\xFF\\xFE'");
+}
+
 TEST(ScenarioFile, MissingFileIsAnError) {
   std::string error;
   EXPECT_FALSE(load_scenario_file("/nonexistent/x.scn", error));
   EXPECT_EQ(error, "cannot read scenario file /nonexistent/x.scn");
+  // A device or a huge file is not read whole.
+  EXPECT_FALSE(load_scenario_file("/dev/zero", error));
+  EXPECT_EQ(error, "scenario file /dev/zero is larger than 1048576 bytes");
 }
 
 }  // namespace

@@ -1,0 +1,132 @@
+#include "shared_keys.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+namespace usv::cfg {
+
+namespace {
+
+std::string real(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+/// A required point "x, y" within bounds::kMaxDistanceFromOriginM of the origin.
+bool read_position(KeyValueFile& f, const std::string& key, Eigen::Vector2d& out) {
+  std::vector<double> v;
+  if (!f.numbers(key, 2, true, bounds::kLengthM, v)) return false;
+  if (std::hypot(v[0], v[1]) > bounds::kMaxDistanceFromOriginM) {
+    f.fail(key, "expected a point within " + real(bounds::kMaxDistanceFromOriginM) + " m of the origin, got " +
+                    quoted(f.text(key)));
+    return false;
+  }
+  out = Eigen::Vector2d(v[0], v[1]);
+  return true;
+}
+
+bool read_one(KeyValueFile& f, const std::string& key, bool required, const bounds::Range& range, double& out) {
+  return f.number_in(key, required, range, out) || (!required && !f.failed() && !f.has(key));
+}
+
+/// The path's largest speed, refused above bounds::kMaxSpeedMps (recorded against `key`).
+bool speed_ok(KeyValueFile& f, const std::string& key, const LeaderPath& path) {
+  const double speed = path_max_speed_mps(path);
+  if (speed > bounds::kMaxSpeedMps) {
+    f.fail(key, "the path's speed reaches " + real(speed) + " m/s, at most " + real(bounds::kMaxSpeedMps) +
+                    " m/s (the firmware's speed check)");
+    return false;
+  }
+  return true;
+}
+
+constexpr bounds::Range kSpeedComponentMps{-bounds::kMaxSpeedMps, bounds::kMaxSpeedMps};
+
+}  // namespace
+
+const std::set<std::string>& leader_path_keys() {
+  static const std::set<std::string> keys = {"path",           "path.origin_m",    "path.velocity_mps",
+                                             "path.centre_m",  "path.radius_m",    "path.omega_radps",
+                                             "path.phase_rad", "path.speed_x_mps", "path.amplitude_m"};
+  return keys;
+}
+
+bool read_leader_path(KeyValueFile& f, LeaderPath& path) {
+  if (!f.has("path")) {
+    f.fail("path", "");
+    return false;
+  }
+  const std::string kind = f.text("path");
+  if (kind != "line" && kind != "circle" && kind != "sine") {
+    f.fail("path", "expected line, circle or sine, got " + quoted(kind));
+    return false;
+  }
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  if (kind == "line") {
+    std::vector<double> vel;
+    if (!read_position(f, "path.origin_m", origin) ||
+        !f.numbers("path.velocity_mps", 2, true, kSpeedComponentMps, vel)) {
+      return false;
+    }
+    path = LeaderPath::line(origin, Eigen::Vector2d(vel[0], vel[1]));
+    return speed_ok(f, "path.velocity_mps", path);
+  }
+  double omega = 0.0;
+  double phase = 0.0;
+  if (kind == "circle") {
+    double radius = 0.0;
+    if (!read_position(f, "path.centre_m", origin) || !read_one(f, "path.radius_m", true, bounds::kRadiusM, radius) ||
+        !read_one(f, "path.omega_radps", true, bounds::kOmegaRadps, omega) ||
+        !read_one(f, "path.phase_rad", false, bounds::kAngleRad, phase)) {
+      return false;
+    }
+    path = LeaderPath::circle(origin, radius, omega, phase);
+    return speed_ok(f, "path.omega_radps", path);
+  }
+  double speed = 0.0;
+  double amplitude = 0.0;
+  if (!read_position(f, "path.origin_m", origin) ||
+      !read_one(f, "path.speed_x_mps", true, kSpeedComponentMps, speed) ||
+      !read_one(f, "path.amplitude_m", true, bounds::kLengthM, amplitude) ||
+      !read_one(f, "path.omega_radps", true, bounds::kOmegaRadps, omega) ||
+      !read_one(f, "path.phase_rad", false, bounds::kAngleRad, phase)) {
+    return false;
+  }
+  path = LeaderPath::sine(origin, speed, amplitude, omega, phase);
+  return speed_ok(f, "path.omega_radps", path);
+}
+
+bool read_offset(KeyValueFile& f, const std::string& key, Eigen::Vector2d& out) {
+  std::vector<double> v;
+  if (!f.numbers(key, 2, true, bounds::kOffsetM, v)) return false;
+  out = Eigen::Vector2d(v[0], v[1]);
+  return true;
+}
+
+bool read_controller_keys(KeyValueFile& f, Eigen::Matrix<double, kStateDim, 1>& q_diagonal, double& period_s,
+                          double& td_speed_factor_radps, double& td_trigger_m) {
+  std::vector<double> v;
+  if (!f.numbers("q_diagonal", kStateDim, true, bounds::kQWeight, v)) return false;
+  for (int k = 0; k < kStateDim; ++k) q_diagonal[k] = v[static_cast<std::size_t>(k)];
+  if (!read_one(f, "period_s", false, bounds::kPeriodS, period_s) ||
+      !read_one(f, "td_speed_factor_radps", false, bounds::kTdSpeedFactorRadps, td_speed_factor_radps) ||
+      !read_one(f, "td_trigger_m", false, bounds::kTdTriggerM, td_trigger_m)) {
+    return false;
+  }
+  if (!bounds::td_step_ok(td_speed_factor_radps, period_s)) {
+    f.fail(f.has("td_speed_factor_radps") ? "td_speed_factor_radps" : "period_s",
+           td_step_error(td_speed_factor_radps, period_s));
+    return false;
+  }
+  return true;
+}
+
+std::string td_step_error(double td_speed_factor_radps, double period_s) {
+  return "td_speed_factor_radps x period_s = " + real(td_speed_factor_radps) + " x " + real(period_s) + " = " +
+         real(td_speed_factor_radps * period_s) + ", at most " + real(bounds::kMaxTdSpeedTimesPeriod) +
+         " (the differentiator's Euler step)";
+}
+
+}  // namespace usv::cfg
