@@ -10,11 +10,13 @@
 
 #include "bench_loop.hpp"
 #include "can/pgn.hpp"
+#include "common/input_bounds.hpp"
 #include "firmware_config.hpp"
 #include "hal/loop_timer.hpp"
 #include "hal/monotonic_clock.hpp"
 #include "hal/realtime.hpp"
 #include "hal/socketcan_bus.hpp"
+#include "key_value_file.hpp"
 #include "vessel_app.hpp"
 
 namespace {
@@ -45,23 +47,28 @@ const char* const kUsage =
     "\n"
     "SIGINT/SIGTERM: zero commands are sent, then exit 0. Bad arguments or configuration: exit 2.\n";
 
+/// A malformed command line: the message and the usage, exit 2.
 int usage_error(const std::string& message) {
-  std::fprintf(stderr, "usv-fw: %s\n%s", message.c_str(), kUsage);
+  std::fprintf(stderr, "usv-fw: %s\n%s", usv::cfg::printable(message, 0).c_str(), kUsage);
   return 2;
 }
 
-bool parse_count(const char* text, long min, long max, long& out) {
-  char* end = nullptr;
-  const long v = std::strtol(text, &end, 10);
-  if (end == text || *end != '\0' || v < min || v > max) return false;
+/// A bad value (of an option, in the configuration): one line, exit 2.
+int value_error(const std::string& message) {
+  std::fprintf(stderr, "usv-fw: %s\n", usv::cfg::printable(message, 0).c_str());
+  return 2;
+}
+
+bool parse_count(const char* text, const usv::bounds::IntRange& range, long& out) {
+  long v = 0;
+  if (!usv::cfg::parse_integer(text, v) || !usv::bounds::contains(range, v)) return false;
   out = v;
   return true;
 }
 
-bool parse_seconds(const char* text, double min, double max, double& out) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(v >= min && v <= max)) return false;
+bool parse_seconds(const char* text, const usv::bounds::Range& range, double& out) {
+  double v = 0.0;
+  if (!usv::cfg::parse_number(text, v) || usv::bounds::check(v, range) != usv::bounds::Check::kOk) return false;
   out = v;
   return true;
 }
@@ -77,13 +84,26 @@ int bench_loop_main(int argc, char** argv) {
       options.json = true;
     } else if ((arg == "--period" || arg == "--seconds" || arg == "--fifo") && i + 1 < argc) {
       const char* value = argv[++i];
-      const bool ok = arg == "--period"    ? parse_seconds(value, 1e-4, 10.0, options.period_s)
-                      : arg == "--seconds" ? parse_seconds(value, 1e-3, 86400.0, options.seconds)
-                                           : parse_count(value, 0, 99, fifo);
-      if (!ok) return usage_error(arg + ": bad value '" + value + "'");
+      const bool ok = arg == "--period"    ? parse_seconds(value, usv::bounds::kPeriodS, options.period_s)
+                      : arg == "--seconds" ? parse_seconds(value, usv::bounds::kDurationS, options.seconds)
+                                           : parse_count(value, usv::bounds::kFifoPriority, fifo);
+      if (!ok) {
+        const std::string expected = arg == "--period"    ? "a number in " + usv::cfg::range_text(usv::bounds::kPeriodS)
+                                     : arg == "--seconds" ? "a number in " + usv::cfg::range_text(usv::bounds::kDurationS)
+                                                          : "a whole number in " +
+                                                                usv::cfg::range_text(usv::bounds::kFifoPriority);
+        return value_error(arg + ": expected " + expected + ", got " + usv::cfg::quoted(value));
+      }
     } else {
-      return usage_error("--bench-loop: unknown or incomplete argument '" + arg + "'");
+      return usage_error("--bench-loop: unknown or incomplete argument " + usv::cfg::quoted(arg));
     }
+  }
+  // Every cycle's timings are kept: the run length has the simulator's bound.
+  if (usv::bounds::check_run_length(options.seconds, options.period_s) != usv::bounds::RunLength::kOk) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "--seconds / --period = %g s / %g s: expected 1 to %.0f cycles", options.seconds,
+                  options.period_s, usv::bounds::kMaxControlPeriods);
+    return value_error(buf);
   }
   options.fifo_priority = static_cast<int>(fifo);
   return usv::fw::run_bench_loop(options, stdout);
@@ -117,14 +137,15 @@ int main(int argc, char** argv) {
       } else if (arg == "--config") {
         config_path = value;
       } else if (arg == "--vessel") {
-        if (!parse_count(value, 0, usv::fw::kMaxVessel, vessel)) {
-          return usage_error(std::string("--vessel: expected 0, 1 or 2, got '") + value + "'");
+        if (!parse_count(value, usv::bounds::kVessel, vessel)) {
+          return value_error("--vessel: expected 0, 1 or 2, got " + usv::cfg::quoted(value));
         }
-      } else if (!parse_count(value, 1, 1000000000L, cycles)) {
-        return usage_error(std::string("--cycles: expected a positive integer, got '") + value + "'");
+      } else if (!parse_count(value, usv::bounds::kCycles, cycles)) {
+        return value_error("--cycles: expected a whole number in " + usv::cfg::range_text(usv::bounds::kCycles) +
+                           ", got " + usv::cfg::quoted(value));
       }
     } else {
-      return usage_error("unknown argument '" + arg + "'");
+      return usage_error("unknown argument " + usv::cfg::quoted(arg));
     }
   }
   if (iface.empty()) return usage_error("missing --can IFACE");
@@ -133,14 +154,10 @@ int main(int argc, char** argv) {
 
   std::string error;
   const std::optional<usv::fw::FirmwareConfig> config = usv::fw::load_firmware_config(config_path, error);
-  if (!config) {
-    std::fprintf(stderr, "usv-fw: %s\n", error.c_str());
-    return 2;
-  }
+  if (!config) return value_error(error);
   if (config->vessel != vessel) {
-    std::fprintf(stderr, "usv-fw: %s: key 'vessel' is %d but --vessel is %ld\n", config_path.c_str(), config->vessel,
-                 vessel);
-    return 2;
+    return value_error(config_path + ": key 'vessel' is " + std::to_string(config->vessel) + " but --vessel is " +
+                       std::to_string(vessel));
   }
 
   usv::hal::SocketCanOptions can_options;
@@ -149,10 +166,7 @@ int main(int argc, char** argv) {
                                   usv::can::kPgnLeaderTrajectory};
   for (std::uint32_t pgn : wanted) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
   usv::hal::SocketCanBus bus;
-  if (!bus.open(iface, can_options, error)) {
-    std::fprintf(stderr, "usv-fw: %s\n", error.c_str());
-    return 2;
-  }
+  if (!bus.open(iface, can_options, error)) return value_error(error);
 
   usv::hal::MonotonicClock clock;
   std::unique_ptr<usv::fw::VesselApp> app = usv::fw::VesselApp::create(*config, bus, clock);

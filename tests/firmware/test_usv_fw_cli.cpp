@@ -20,7 +20,7 @@ TEST(UsvFwCli, HelpExitsZero) {
   EXPECT_NE(o.out.find("usage: usv-fw --can IFACE --vessel {0|1|2} --config FILE"), std::string::npos);
 }
 
-TEST(UsvFwCli, BadArgumentsGiveOneLineUsageAndExitTwo) {
+TEST(UsvFwCli, AMalformedCommandLineGivesOneLineUsageAndExitTwo) {
   const struct {
     const char* args;
     const char* message;
@@ -28,8 +28,6 @@ TEST(UsvFwCli, BadArgumentsGiveOneLineUsageAndExitTwo) {
       {"", "missing --can IFACE"},
       {"--can vcan0 --config x", "missing --vessel N"},
       {"--can vcan0 --vessel 1", "missing --config FILE"},
-      {"--can vcan0 --vessel 3 --config x", "--vessel: expected 0, 1 or 2, got '3'"},
-      {"--can vcan0 --vessel 1 --config x --cycles 0", "--cycles: expected a positive integer"},
       {"--can vcan0 --vessel 1 --config x --speed 3", "unknown argument '--speed'"},
       {"--can", "option --can needs a value"},
   };
@@ -38,6 +36,26 @@ TEST(UsvFwCli, BadArgumentsGiveOneLineUsageAndExitTwo) {
     EXPECT_EQ(o.status, 2) << c.args;
     EXPECT_EQ(o.err.rfind(std::string("usv-fw: ") + c.message, 0), 0u) << c.args << ": " << o.err;
     EXPECT_NE(o.err.find("usage: usv-fw"), std::string::npos) << c.args;
+  }
+}
+
+TEST(UsvFwCli, ABadValueGivesOneLineAndExitTwo) {
+  const struct {
+    const char* args;
+    const char* message;
+  } cases[] = {
+      {"--can vcan0 --vessel 3 --config x", "--vessel: expected 0, 1 or 2, got '3'"},
+      {"--can vcan0 --vessel 1 --config x --cycles 0", "--cycles: expected a whole number in [1, 1000000000], got '0'"},
+      {"--bench-loop --period 1e-4", "--period: expected a number in [0.01, 1], got '1e-4'"},
+      {"--bench-loop --seconds 1e300", "--seconds: expected a number in (0, 86400], got '1e300'"},
+      // Each cycle's timings are kept: 8.64 million cycles would be refused memory, not run.
+      {"--bench-loop --period 0.01 --seconds 86400", "--seconds / --period = 86400 s / 0.01 s: expected 1 to 1000000 cycles"},
+  };
+  for (const auto& c : cases) {
+    const Outcome o = run_fw(c.args);
+    EXPECT_EQ(o.status, 2) << c.args;
+    EXPECT_EQ(o.err, std::string("usv-fw: ") + c.message + "\n") << c.args;
+    EXPECT_TRUE(o.out.empty()) << c.args;
   }
 }
 
