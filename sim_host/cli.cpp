@@ -14,8 +14,10 @@
 
 #include "cli_common.hpp"
 #include "cli_lockstep.hpp"
+#include "common/input_bounds.hpp"
 #include "formation_method.hpp"
 #include "hil_runner.hpp"
+#include "key_value_file.hpp"
 #include "pid_tuning.hpp"
 #include "plotting.hpp"
 #include "result_files.hpp"
@@ -40,7 +42,8 @@ constexpr const char* kMainUsage =
     "  hil     hardware-in-the-loop: the plants in real time on a SocketCAN interface (docs/hil.md)\n"
     "  help    show this text\n"
     "\n"
-    "Run 'usv-sim <command> --help' for the options of a command.\n";
+    "Run 'usv-sim <command> --help' for the options of a command. A bad value (of an option, in a\n"
+    "scenario file) is one line on stderr and exit 2, before anything is written (docs/scenarios.md).\n";
 
 constexpr const char* kRunUsage =
     "usage: usv-sim run {--case {1|2|3} | --scenario FILE} --method {nmpc|pid} [--duration S] [--period S] [--band M]\n"
@@ -50,15 +53,16 @@ constexpr const char* kRunUsage =
     "  --case N       1 straight line, 2 circle, 3 sine (paper.md section 6)\n"
     "  --scenario FILE  a scenario file instead (docs/scenarios.md; the cases ship in sim_host/scenarios/)\n"
     "  --method M     nmpc (Method 1, the QIH-MPC) or pid (Method 2)\n"
-    "  --duration S   run length in seconds (default: the case's, 100 or 160)\n"
-    "  --period S     control period h in seconds (default 0.1; the plant substep is <= 10 ms)\n"
-    "  --band M       convergence band eps in metres (default 0.5)\n"
-    "  --disturbance-scale X  multiply the disturbances of paper.md section 6 by X >= 0 (default 1)\n"
+    "  --duration S   run length in (0, 86400] s, at most 1000000 periods (default: the case's, 100 or 160)\n"
+    "  --period S     control period h in [0.01, 1] s (default 0.1; the plant substep is <= 10 ms)\n"
+    "  --band M       convergence band eps in (0, 1000) m (default 0.5)\n"
+    "  --disturbance-scale X  multiply the disturbances of paper.md section 6 by X in [0, 10] (default 1)\n"
     "  --out DIR      folder for timeseries.csv and metrics.json (default results/run)\n"
     "  --quiet        do not print the table\n"
     "  --variant V    nmpc only: ours (default) or article, the article's literal choices (docs/mpc.md)\n"
     "  --no-observer  nmpc only: run without the disturbance observer (d_hat = 0)\n"
-    "  --observer-gain X  nmpc only: observer gains lambda1, lambda2 = X times Table 2's (default: 3 ours, 1 article)\n"
+    "  --observer-gain X  nmpc only: observer gains lambda1, lambda2 = X times Table 2's, X in [0.001, 100]\n"
+    "                 (default: 3 ours, 1 article)\n"
     "  --dump-qp FILE nmpc only: write every QP solved, in the text format of docs/qp.md\n"
     "  --sweep-seed S --sweep-index I  run variation I of the sweep campaign S (what 'sweep --emit-jobs' prints)\n";
 
@@ -71,7 +75,7 @@ constexpr const char* kSweepUsage =
     "  or not (docs/sweep.md). Reports the fraction of runs in which every vessel converged and the MSSE\n"
     "  distribution per vessel.\n"
     "  --method M     nmpc (default) or pid\n"
-    "  --runs N       number of runs (default 200)\n"
+    "  --runs N       number of runs, 1 to 1000000 (default 200)\n"
     "  --seed S       campaign seed (default 1)\n"
     "  --threads T    worker threads (default: all cores)\n"
     "  --json         print the summary as one JSON object\n"
@@ -82,8 +86,8 @@ constexpr const char* kPaperUsage =
     "usage: usv-sim paper [--out DIR] [--period S] [--band M] [--no-plots]\n"
     "\n"
     "  --out DIR      output folder (default results): metrics.json, tables.md, case<N>_<method>/, PNG figures\n"
-    "  --period S     control period h in seconds (default 0.1)\n"
-    "  --band M       convergence band eps in metres (default 0.5)\n"
+    "  --period S     control period h in [0.01, 1] s (default 0.1)\n"
+    "  --band M       convergence band eps in (0, 1000) m (default 0.5)\n"
     "  --no-plots     write the data and tables only\n";
 
 constexpr const char* kTuneUsage =
@@ -93,7 +97,7 @@ constexpr const char* kTuneUsage =
     "  three cases; prints the best gains as JSON. Objective: docs/pid.md.\n"
     "  --iterations N   candidate gain sets to try (default 400)\n"
     "  --seed S         random seed (default 1)\n"
-    "  --period S       control period h in seconds (default 0.1)\n";
+    "  --period S       control period h in [0.01, 1] s (default 0.1)\n";
 
 
 int command_run(int argc, char** argv) {
@@ -108,80 +112,75 @@ int command_run(int argc, char** argv) {
     std::fputs(kRunUsage, stdout);
     return 0;
   }
-  if (opts.has("--case") && opts.has("--scenario")) return usage_error("give --case or --scenario, not both", kRunUsage);
-  if (!opts.has("--case") && !opts.has("--scenario")) return usage_error("missing --case", kRunUsage);
   if (!opts.has("--method")) return usage_error("missing --method", kRunUsage);
-  std::optional<Scenario> scenario;
-  if (opts.has("--scenario")) {
-    std::string scenario_error;
-    scenario = load_scenario_file(opts.values.at("--scenario"), scenario_error);
-    if (!scenario) return usage_error(scenario_error, kRunUsage);
-  } else {
-    const std::string case_text = opts.values.at("--case");
-    if (case_text == "1" || case_text == "2" || case_text == "3") {
-      scenario = paper_case(case_text[0] - '0');
-    }
-    if (!scenario) return usage_error("unknown case '" + case_text + "' (expected 1, 2 or 3)", kRunUsage);
+  if (opts.has("--sweep-seed") != opts.has("--sweep-index")) {
+    return usage_error("--sweep-seed and --sweep-index go together", kRunUsage);
   }
   const std::string method_name = opts.values.at("--method");
+  if (method_name == "pid" &&
+      (opts.has("--variant") || opts.has("--no-observer") || opts.has("--observer-gain") || opts.has("--dump-qp"))) {
+    return usage_error("--variant, --no-observer, --observer-gain and --dump-qp apply to --method nmpc only", kRunUsage);
+  }
+  Scenario scenario;
+  if (const int rc = scenario_from_options(opts, scenario, kRunUsage)) return rc;
   if (method_name != "nmpc" && method_name != "pid") {
-    return usage_error("unknown method '" + method_name + "' (expected nmpc or pid)", kRunUsage);
+    return value_error("unknown method " + cfg::quoted(method_name) + " (expected nmpc or pid)");
   }
   MethodOptions method_options;
   if (opts.has("--variant")) {
     const std::string v = opts.values.at("--variant");
-    if (v != "ours" && v != "article") return usage_error("unknown variant '" + v + "' (expected ours or article)", kRunUsage);
+    if (v != "ours" && v != "article") return value_error("unknown variant " + cfg::quoted(v) + " (expected ours or article)");
     method_options.nmpc_variant = v == "ours" ? 0 : 1;
   }
   method_options.use_observer = !opts.has("--no-observer");
   if (opts.has("--observer-gain")) {
     double scale = 1.0;
-    if (auto err = parse_positive("--observer-gain", opts.values.at("--observer-gain"), scale)) {
-      return usage_error(*err, kRunUsage);
+    if (auto err = parse_real("--observer-gain", opts.values.at("--observer-gain"), bounds::kObserverGainScale, scale)) {
+      return value_error(*err);
     }
     method_options.observer_gain_scale = scale;
   }
-  if (method_name == "pid" &&
-      (opts.has("--variant") || opts.has("--no-observer") || opts.has("--observer-gain") || opts.has("--dump-qp"))) {
-    return usage_error("--variant, --no-observer, --observer-gain and --dump-qp apply to --method nmpc only", kRunUsage);
-  }
-  if (auto err = apply_common(opts, *scenario)) return usage_error(*err, kRunUsage);
+  if (auto err = apply_common(opts, scenario)) return value_error(*err);
   if (opts.has("--disturbance-scale")) {
-    const std::string text = opts.values.at("--disturbance-scale");
-    double scale = 0.0;
-    if (text != "0" && text != "0.0") {
-      if (auto err = parse_positive("--disturbance-scale", text, scale)) return usage_error(*err, kRunUsage);
+    if (auto err = parse_real("--disturbance-scale", opts.values.at("--disturbance-scale"), bounds::kDisturbanceScale,
+                              scenario.disturbance.scale)) {
+      return value_error(*err);
     }
-    scenario->disturbance.scale = scale;
-  }
-  if (opts.has("--sweep-seed") != opts.has("--sweep-index")) {
-    return usage_error("--sweep-seed and --sweep-index go together", kRunUsage);
   }
   if (opts.has("--sweep-seed")) {
     long seed = 0;
     long index = 0;
-    if (auto err = parse_count("--sweep-seed", opts.values.at("--sweep-seed"), 2147483647L, seed)) {
-      return usage_error(*err, kRunUsage);
+    if (auto err = parse_count("--sweep-seed", opts.values.at("--sweep-seed"), bounds::kSeed, seed)) {
+      return value_error(*err);
     }
-    if (auto err = parse_count("--sweep-index", opts.values.at("--sweep-index"), 100000000L, index)) {
-      return usage_error(*err, kRunUsage);
+    if (auto err = parse_count("--sweep-index", opts.values.at("--sweep-index"), bounds::kSweepIndex, index)) {
+      return value_error(*err);
     }
-    *scenario = apply_variation(*scenario, sweep_variation(static_cast<std::uint64_t>(seed), static_cast<int>(index)));
+    scenario = apply_variation(scenario, sweep_variation(static_cast<std::uint64_t>(seed), static_cast<int>(index)));
+    if (auto err = combination_error(scenario)) return value_error("--sweep-index (its period): " + *err);
   }
+  // Every value is good: only now is anything created on disk.
   const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/run";
-  std::string error;
-  if (!prepare_output_dir(out_dir, error)) return usage_error(error, kRunUsage);
-  std::ofstream dump;
   std::filesystem::path dump_path;
   if (opts.has("--dump-qp")) {
     dump_path = opts.values.at("--dump-qp");
+    const std::filesystem::path parent = dump_path.has_parent_path() ? dump_path.parent_path() : ".";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(parent, ec)) {
+      return value_error("--dump-qp: " + cfg::quoted(parent.string()) + " is not a folder");
+    }
+  }
+  std::string error;
+  if (!prepare_output_dir(out_dir, error)) return value_error(error);
+  std::ofstream dump;
+  if (opts.has("--dump-qp")) {
     dump.open(dump_path.string() + ".partial", std::ios::trunc);
-    if (!dump) return usage_error("cannot write --dump-qp file " + dump_path.string(), kRunUsage);
+    if (!dump) return value_error("cannot write --dump-qp file " + dump_path.string());
     method_options.qp_dump = &dump;
   }
   std::unique_ptr<FormationMethod> method = make_method(method_name, method_options);
 
-  const RunResult run = run_simulation(*scenario, *method);
+  const RunResult run = run_simulation(scenario, *method);
   if (write_run(run, out_dir, error) != 0) {
     std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
     return 1;
@@ -214,12 +213,12 @@ int command_paper(int argc, char** argv) {
   std::vector<Scenario> scenarios;
   for (int c = 1; c <= 3; ++c) {
     Scenario s = *paper_case(c);
-    if (auto err = apply_common(opts, s)) return usage_error(*err, kPaperUsage);
+    if (auto err = apply_common(opts, s)) return value_error(*err);
     scenarios.push_back(s);
   }
   const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results";
   std::string error;
-  if (!prepare_output_dir(out_dir, error)) return usage_error(error, kPaperUsage);
+  if (!prepare_output_dir(out_dir, error)) return value_error(error);
 
   std::vector<std::unique_ptr<RunResult>> runs;
   for (const Scenario& s : scenarios) {
@@ -267,26 +266,28 @@ int command_sweep(int argc, char** argv) {
   }
   if (!opts.has("--case")) return usage_error("missing --case", kSweepUsage);
   const std::string case_text = opts.values.at("--case");
+  if (opts.has("--out") && !opts.has("--emit-jobs")) return usage_error("--out goes with --emit-jobs", kSweepUsage);
   if (case_text != "1" && case_text != "2" && case_text != "3") {
-    return usage_error("unknown case '" + case_text + "' (expected 1, 2 or 3)", kSweepUsage);
+    return value_error("unknown case " + cfg::quoted(case_text) + " (expected 1, 2 or 3)");
   }
   const int case_id = case_text[0] - '0';
   const std::string method = opts.has("--method") ? opts.values.at("--method") : "nmpc";
   if (method != "nmpc" && method != "pid") {
-    return usage_error("unknown method '" + method + "' (expected nmpc or pid)", kSweepUsage);
+    return value_error("unknown method " + cfg::quoted(method) + " (expected nmpc or pid)");
   }
   long runs = 200;
   long seed = 1;
   long threads = 0;
   if (opts.has("--runs")) {
-    if (auto err = parse_count("--runs", opts.values.at("--runs"), 1000000, runs)) return usage_error(*err, kSweepUsage);
-    if (runs < 1) return usage_error("--runs must be at least 1", kSweepUsage);
+    if (auto err = parse_count("--runs", opts.values.at("--runs"), bounds::kSweepRuns, runs)) return value_error(*err);
   }
   if (opts.has("--seed")) {
-    if (auto err = parse_count("--seed", opts.values.at("--seed"), 2147483647L, seed)) return usage_error(*err, kSweepUsage);
+    if (auto err = parse_count("--seed", opts.values.at("--seed"), bounds::kSeed, seed)) return value_error(*err);
   }
   if (opts.has("--threads")) {
-    if (auto err = parse_count("--threads", opts.values.at("--threads"), 256, threads)) return usage_error(*err, kSweepUsage);
+    if (auto err = parse_count("--threads", opts.values.at("--threads"), bounds::kThreads, threads)) {
+      return value_error(*err);
+    }
   }
   if (opts.has("--emit-jobs")) {
     const std::string out = opts.has("--out") ? opts.values.at("--out") : "results/sweep";
@@ -296,7 +297,6 @@ int command_sweep(int argc, char** argv) {
     }
     return 0;
   }
-  if (opts.has("--out")) return usage_error("--out goes with --emit-jobs", kSweepUsage);
   const std::vector<SweepRun> results =
       run_sweep(*paper_case(case_id), method, static_cast<std::uint64_t>(seed), static_cast<int>(runs),
                 static_cast<int>(threads));
@@ -324,20 +324,20 @@ int command_tune(int argc, char** argv) {
   PidTuningSettings settings;
   long value = 0;
   if (opts.has("--iterations")) {
-    if (auto err = parse_count("--iterations", opts.values.at("--iterations"), 1000000, value)) {
-      return usage_error(*err, kTuneUsage);
+    if (auto err = parse_count("--iterations", opts.values.at("--iterations"), bounds::kTuneIterations, value)) {
+      return value_error(*err);
     }
     settings.iterations = static_cast<int>(value);
   }
   if (opts.has("--seed")) {
-    if (auto err = parse_count("--seed", opts.values.at("--seed"), 2147483647L, value)) {
-      return usage_error(*err, kTuneUsage);
+    if (auto err = parse_count("--seed", opts.values.at("--seed"), bounds::kSeed, value)) {
+      return value_error(*err);
     }
     settings.seed = static_cast<std::uint64_t>(value);
   }
   if (opts.has("--period")) {
-    if (auto err = parse_positive("--period", opts.values.at("--period"), settings.period_s)) {
-      return usage_error(*err, kTuneUsage);
+    if (auto err = parse_real("--period", opts.values.at("--period"), bounds::kPeriodS, settings.period_s)) {
+      return value_error(*err);
     }
   }
   const PidTuningResult result = tune_pid_gains(PidGains{}, settings, true);
@@ -364,7 +364,7 @@ int usv_sim_main(int argc, char** argv) {
   if (command == "lockstep") return command_lockstep(argc, argv);
   if (command == "firmware-config") return command_firmware_config(argc, argv);
   if (command == "hil") return command_hil(argc, argv);
-  return usage_error("unknown command '" + command + "'", kMainUsage);
+  return usage_error("unknown command " + cfg::quoted(command), kMainUsage);
 }
 
 }  // namespace usv::sim

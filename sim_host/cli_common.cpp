@@ -1,18 +1,22 @@
 #include "cli_common.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
+#include "key_value_file.hpp"
 #include "result_files.hpp"
 #include "scenario_file.hpp"
+#include "shared_keys.hpp"
 
 namespace usv::sim {
 
 int usage_error(const std::string& message, const char* usage) {
-  std::fprintf(stderr, "usv-sim: %s\n%s", message.c_str(), usage);
+  std::fprintf(stderr, "usv-sim: %s\n%s", cfg::printable(message, 0).c_str(), usage);
+  return 2;
+}
+
+int value_error(const std::string& message) {
+  std::fprintf(stderr, "usv-sim: %s\n", cfg::printable(message, 0).c_str());
   return 2;
 }
 
@@ -31,7 +35,7 @@ std::optional<std::string> parse_options(int argc, char** argv, int first, const
     const bool is_valued = std::find(valued.begin(), valued.end(), arg) != valued.end();
     const bool is_flag = std::find(flags.begin(), flags.end(), arg) != flags.end();
     if (!is_valued && !is_flag) {
-      return "unknown option '" + arg + "'";
+      return "unknown option " + cfg::quoted(arg);
     }
     if (out.has(arg)) {
       return "option " + arg + " given twice";
@@ -54,52 +58,47 @@ std::optional<std::string> parse_options(int argc, char** argv, int first, const
   return std::nullopt;
 }
 
-/// A strictly positive finite number, or an error message.
-std::optional<std::string> parse_positive(const std::string& key, const std::string& text, double& out) {
-  errno = 0;
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE || !std::isfinite(x)) {
-    return key + " must be a number, got '" + text + "'";
-  }
-  if (!(x > 0.0)) {
-    return key + " must be positive, got '" + text + "'";
+std::optional<std::string> parse_real(const std::string& key, const std::string& text, const bounds::Range& range,
+                                      double& out) {
+  double x = 0.0;
+  if (!cfg::parse_number(text, x) || bounds::check(x, range) != bounds::Check::kOk) {
+    return key + ": expected a number in " + cfg::range_text(range) + ", got " + cfg::quoted(text);
   }
   out = x;
   return std::nullopt;
 }
 
-/// Applies --period/--band (and --duration when allowed) to a scenario; returns an error message.
+std::optional<std::string> parse_count(const std::string& key, const std::string& text, const bounds::IntRange& range,
+                                       long& out) {
+  long x = 0;
+  if (!cfg::parse_integer(text, x) || !bounds::contains(range, x)) {
+    return key + ": expected a whole number in " + cfg::range_text(range) + ", got " + cfg::quoted(text);
+  }
+  out = x;
+  return std::nullopt;
+}
+
 std::optional<std::string> apply_common(const Options& opts, Scenario& s) {
   if (opts.has("--period")) {
-    if (auto err = parse_positive("--period", opts.values.at("--period"), s.period_s)) return err;
-    if (s.period_s > 1.0) return "--period must be at most 1 s, got '" + opts.values.at("--period") + "'";
+    if (auto err = parse_real("--period", opts.values.at("--period"), bounds::kPeriodS, s.period_s)) return err;
   }
   if (opts.has("--band")) {
-    if (auto err = parse_positive("--band", opts.values.at("--band"), s.band_m)) return err;
+    if (auto err = parse_real("--band", opts.values.at("--band"), bounds::kBandM, s.band_m)) return err;
   }
   if (opts.has("--duration")) {
-    if (auto err = parse_positive("--duration", opts.values.at("--duration"), s.duration_s)) return err;
-    if (s.duration_s > 86400.0) return "--duration must be at most 86400 s, got '" + opts.values.at("--duration") + "'";
+    if (auto err = parse_real("--duration", opts.values.at("--duration"), bounds::kDurationS, s.duration_s)) return err;
   }
-  if (s.duration_s < s.period_s) {
-    return "--duration must be at least one control period";
-  }
+  const char* named = opts.has("--duration") ? (opts.has("--period") ? "--duration, --period" : "--duration")
+                                             : "--period";
+  if (auto err = combination_error(s)) return std::string(named) + ": " + *err;
   return std::nullopt;
 }
 
-/// A positive whole number, or an error message.
-std::optional<std::string> parse_count(const std::string& key, const std::string& text, long max, long& out) {
-  errno = 0;
-  char* end = nullptr;
-  const long x = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE) {
-    return key + " must be a whole number, got '" + text + "'";
+std::optional<std::string> combination_error(const Scenario& s) {
+  if (auto err = run_length_error(s.duration_s, s.period_s)) return err;
+  if (!bounds::td_step_ok(s.td_speed_factor_radps, s.period_s)) {
+    return cfg::td_step_error(s.td_speed_factor_radps, s.period_s);
   }
-  if (x < 0 || x > max) {
-    return key + " must be between 0 and " + std::to_string(max) + ", got '" + text + "'";
-  }
-  out = x;
   return std::nullopt;
 }
 
@@ -114,22 +113,22 @@ int write_run(const RunResult& run, const std::filesystem::path& dir, std::strin
   return 0;
 }
 
-std::optional<std::string> scenario_from_options(const Options& opts, Scenario& out) {
-  if (opts.has("--case") && opts.has("--scenario")) return "give --case or --scenario, not both";
-  if (!opts.has("--case") && !opts.has("--scenario")) return "missing --case";
+int scenario_from_options(const Options& opts, Scenario& out, const char* usage) {
+  if (opts.has("--case") && opts.has("--scenario")) return usage_error("give --case or --scenario, not both", usage);
+  if (!opts.has("--case") && !opts.has("--scenario")) return usage_error("missing --case", usage);
   if (opts.has("--scenario")) {
     std::string error;
     const std::optional<Scenario> s = load_scenario_file(opts.values.at("--scenario"), error);
-    if (!s) return error;
+    if (!s) return value_error(error);
     out = *s;
-    return std::nullopt;
+    return 0;
   }
   const std::string text = opts.values.at("--case");
   const std::optional<Scenario> s =
       (text == "1" || text == "2" || text == "3") ? paper_case(text[0] - '0') : std::nullopt;
-  if (!s) return "unknown case '" + text + "' (expected 1, 2 or 3)";
+  if (!s) return value_error("unknown case " + cfg::quoted(text) + " (expected 1, 2 or 3)");
   out = *s;
-  return std::nullopt;
+  return 0;
 }
 
 }  // namespace usv::sim

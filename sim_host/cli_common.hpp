@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/input_bounds.hpp"
 #include "scenario.hpp"
 #include "simulation.hpp"
 
@@ -17,24 +18,38 @@ struct Options {
   bool has(const std::string& key) const { return values.count(key) != 0; }
 };
 
-/// Prints "usv-sim: message" and the usage to stderr; returns 2.
+/// A malformed command line (unknown option, an option without its value or given twice, a
+/// required option missing): prints "usv-sim: message" and the usage to stderr; returns 2.
 int usage_error(const std::string& message, const char* usage);
+
+/// A bad value (of an option, in a scenario file): prints the one line "usv-sim: message" to
+/// stderr; returns 2. Nothing has been written to disk when a command returns it.
+int value_error(const std::string& message);
 
 /// Returns an error message, or nothing when argv[first..] parsed against the allowed options.
 std::optional<std::string> parse_options(int argc, char** argv, int first, const std::vector<std::string>& valued,
                                          const std::vector<std::string>& flags, Options& out);
 
-/// A strictly positive finite number, or an error message.
-std::optional<std::string> parse_positive(const std::string& key, const std::string& text, double& out);
+/// A finite number inside `range` (common/input_bounds.hpp), or the error message
+/// ("--period: expected a number in [0.01, 1], got '1e-7'").
+std::optional<std::string> parse_real(const std::string& key, const std::string& text, const bounds::Range& range,
+                                      double& out);
 
-/// Applies --period/--band (and --duration when allowed) to a scenario; returns an error message.
+/// A whole number inside `range`, or the error message.
+std::optional<std::string> parse_count(const std::string& key, const std::string& text, const bounds::IntRange& range,
+                                       long& out);
+
+/// Applies --period, --band and --duration (those given) to a scenario and checks what they
+/// combine with (run length, the differentiator's step); returns an error message.
 std::optional<std::string> apply_common(const Options& opts, Scenario& s);
 
-/// A whole number in [0, max], or an error message.
-std::optional<std::string> parse_count(const std::string& key, const std::string& text, long max, long& out);
+/// What the values of a scenario break together: the run length (bounds::check_run_length) or
+/// the differentiator's step (bounds::td_step_ok); nothing when they fit.
+std::optional<std::string> combination_error(const Scenario& s);
 
-/// The scenario of --case N or --scenario FILE (exactly one of them); an error message otherwise.
-std::optional<std::string> scenario_from_options(const Options& opts, Scenario& out);
+/// The scenario of --case N or --scenario FILE (exactly one of them): 0, or the error printed
+/// (usage_error or value_error) and 2.
+int scenario_from_options(const Options& opts, Scenario& out, const char* usage);
 
 /// timeseries.csv, metrics.json and the method's extra files in dir; 0 or 1 (error set).
 int write_run(const RunResult& run, const std::filesystem::path& dir, std::string& error);

@@ -7,7 +7,9 @@
 
 #include "cli_common.hpp"
 #include "cli_lockstep.hpp"
+#include "common/input_bounds.hpp"
 #include "firmware_configs.hpp"
+#include "key_value_file.hpp"
 #include "lockstep_method.hpp"
 #include "lockstep_soak.hpp"
 #include "result_files.hpp"
@@ -76,51 +78,49 @@ int command_lockstep(int argc, char** argv) {
     std::fputs(kLockstepUsage, stdout);
     return 0;
   }
+  if (opts.has("--fault-every") && !opts.has("--random-faults")) {
+    return usage_error("--fault-every needs --random-faults", kLockstepUsage);
+  }
   Scenario scenario;
-  if (auto err = scenario_from_options(opts, scenario)) return usage_error(*err, kLockstepUsage);
-  if (auto err = apply_common(opts, scenario)) return usage_error(*err, kLockstepUsage);
+  if (const int rc = scenario_from_options(opts, scenario, kLockstepUsage)) return rc;
+  if (auto err = apply_common(opts, scenario)) return value_error(*err);
   LockstepOptions options;
   for (const std::string& spec : fault_specs) {
     std::string error;
     const std::optional<LockstepFault> f = parse_fault(spec, error);
-    if (!f) return usage_error(error, kLockstepUsage);
+    if (!f) return value_error(error);
     options.faults.push_back(*f);
   }
   if (opts.has("--seed")) {
     long seed = 0;
-    if (auto err = parse_count("--seed", opts.values.at("--seed"), 2147483647L, seed)) {
-      return usage_error(*err, kLockstepUsage);
-    }
+    if (auto err = parse_count("--seed", opts.values.at("--seed"), bounds::kSeed, seed)) return value_error(*err);
     options.seed = static_cast<std::uint64_t>(seed);
   }
   const bool soak = opts.has("--random-faults");
   SoakSettings soak_settings;
   if (soak) {
     long seed = 0;
-    if (auto err = parse_count("--random-faults", opts.values.at("--random-faults"), 2147483647L, seed)) {
-      return usage_error(*err, kLockstepUsage);
+    if (auto err = parse_count("--random-faults", opts.values.at("--random-faults"), bounds::kSeed, seed)) {
+      return value_error(*err);
     }
     soak_settings.seed = static_cast<std::uint64_t>(seed);
     if (opts.has("--fault-every")) {
-      if (auto err = parse_positive("--fault-every", opts.values.at("--fault-every"), soak_settings.every_s)) {
-        return usage_error(*err, kLockstepUsage);
-      }
-      if (soak_settings.every_s < 2.0 * soak_settings.max_duration_s + soak_settings.recovery_s + 10.0) {
-        return usage_error("--fault-every must be at least 50 s (a fault of up to 10 s, its recovery of 20 s plus "
-                           "its duration, and 10 s of tracking to judge it by)",
-                           kLockstepUsage);
+      // A fault of up to 10 s, its recovery of 20 s plus its duration, and 10 s of tracking to judge it by.
+      const bounds::Range every{2.0 * soak_settings.max_duration_s + soak_settings.recovery_s + 10.0,
+                                bounds::kDurationS.max};
+      if (auto err = parse_real("--fault-every", opts.values.at("--fault-every"), every, soak_settings.every_s)) {
+        return value_error(*err + " (a fault of up to 10 s, its recovery of 20 s plus its duration, and 10 s of "
+                                  "tracking to judge it by)");
       }
     }
     const std::vector<LockstepFault> schedule = random_fault_schedule(soak_settings, scenario.duration_s);
-    if (schedule.empty()) return usage_error("--random-faults: the run is too short for one fault (>= 70 s)", kLockstepUsage);
+    if (schedule.empty()) return value_error("--random-faults: the run is too short for one fault (>= 70 s)");
     options.faults.insert(options.faults.end(), schedule.begin(), schedule.end());
-  } else if (opts.has("--fault-every")) {
-    return usage_error("--fault-every needs --random-faults", kLockstepUsage);
   }
   options.allocation_count = g_allocation_count;
   const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/lockstep";
   std::string error;
-  if (!prepare_output_dir(out_dir, error)) return usage_error(error, kLockstepUsage);
+  if (!prepare_output_dir(out_dir, error)) return value_error(error);
   LockstepMethod method(options);
   const RunResult run = run_simulation(scenario, method);
   if (write_run(run, out_dir, error) != 0) {
@@ -181,16 +181,16 @@ int command_firmware_config(int argc, char** argv) {
     std::fputs(kFirmwareConfigUsage, stdout);
     return 0;
   }
-  Scenario scenario;
-  if (auto err = scenario_from_options(opts, scenario)) return usage_error(*err, kFirmwareConfigUsage);
   if (!opts.has("--vessel")) return usage_error("missing --vessel", kFirmwareConfigUsage);
+  Scenario scenario;
+  if (const int rc = scenario_from_options(opts, scenario, kFirmwareConfigUsage)) return rc;
   const std::string v = opts.values.at("--vessel");
-  if (v != "0" && v != "1" && v != "2") return usage_error("--vessel must be 0, 1 or 2, got '" + v + "'", kFirmwareConfigUsage);
+  if (v != "0" && v != "1" && v != "2") return value_error("--vessel must be 0, 1 or 2, got " + cfg::quoted(v));
   bool article = false;
   if (opts.has("--variant")) {
     const std::string variant = opts.values.at("--variant");
     if (variant != "ours" && variant != "article") {
-      return usage_error("unknown variant '" + variant + "' (expected ours or article)", kFirmwareConfigUsage);
+      return value_error("unknown variant " + cfg::quoted(variant) + " (expected ours or article)");
     }
     article = variant == "article";
   }

@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "cli_common.hpp"
+#include "common/input_bounds.hpp"
+#include "hal/socketcan_bus.hpp"
 #include "hil_runner.hpp"
 #include "result_files.hpp"
 
@@ -46,30 +48,35 @@ int command_hil(int argc, char** argv) {
   }
   if (!opts.has("--can")) return usage_error("missing --can IFACE", kHilUsage);
   Scenario scenario;
-  if (auto err = scenario_from_options(opts, scenario)) return usage_error(*err, kHilUsage);
-  if (auto err = apply_common(opts, scenario)) return usage_error(*err, kHilUsage);
+  if (const int rc = scenario_from_options(opts, scenario, kHilUsage)) return rc;
+  if (auto err = apply_common(opts, scenario)) return value_error(*err);
   HilOptions options;
   options.interface_name = opts.values.at("--can");
   options.quiet = opts.has("--quiet");
   if (opts.has("--command-timeout")) {
-    if (auto err = parse_positive("--command-timeout", opts.values.at("--command-timeout"), options.command_timeout_s)) {
-      return usage_error(*err, kHilUsage);
+    if (auto err = parse_real("--command-timeout", opts.values.at("--command-timeout"), bounds::kCommandTimeoutS,
+                              options.command_timeout_s)) {
+      return value_error(*err);
     }
   }
   if (opts.has("--wait-leader")) {
-    if (auto err = parse_positive("--wait-leader", opts.values.at("--wait-leader"), options.wait_leader_s)) {
-      return usage_error(*err, kHilUsage);
+    if (auto err = parse_real("--wait-leader", opts.values.at("--wait-leader"), bounds::kWaitLeaderS,
+                              options.wait_leader_s)) {
+      return value_error(*err);
     }
   }
-  const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/hil";
+  // The interface is an input too: the output folder is created only once it is open.
   std::string error;
-  if (!prepare_output_dir(out_dir, error)) return usage_error(error, kHilUsage);
+  hal::SocketCanBus bus;
+  if (!open_hil_bus(options.interface_name, bus, error)) return value_error(error);
+  const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/hil";
+  if (!prepare_output_dir(out_dir, error)) return value_error(error);
 
   RunResult run;
   HilCounters counters;
   std::vector<HilTruthRow> truth;
   std::vector<StatusRecord> status;
-  if (!run_hil(scenario, options, run, counters, truth, status, error)) {
+  if (!run_hil(scenario, options, bus, run, counters, truth, status, error)) {
     std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
     return 2;
   }

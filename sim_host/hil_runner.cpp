@@ -269,14 +269,16 @@ class HilLoop {
 
 }  // namespace
 
-bool run_hil(const Scenario& scenario, const HilOptions& options, RunResult& result, HilCounters& c,
-             std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error) {
+bool open_hil_bus(const std::string& interface_name, hal::SocketCanBus& bus, std::string& error) {
   hal::SocketCanOptions can_options;
   can_options.pgns[0] = can::kPgnForceCommand;
   can_options.pgns[1] = can::kPgnControllerStatus;
   can_options.pgn_count = 2;
-  hal::SocketCanBus bus;
-  if (!bus.open(options.interface_name, can_options, error)) return false;
+  return bus.open(interface_name, can_options, error);
+}
+
+bool run_hil(const Scenario& scenario, const HilOptions& options, hal::SocketCanBus& bus, RunResult& result,
+             HilCounters& c, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error) {
 
   g_hil_stop = 0;
   std::signal(SIGINT, on_hil_signal);

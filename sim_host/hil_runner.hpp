@@ -10,6 +10,10 @@
 #include "lockstep_method.hpp"
 #include "simulation.hpp"
 
+namespace usv::hal {
+class SocketCanBus;
+}  // namespace usv::hal
+
 namespace usv::sim {
 
 struct HilOptions {
@@ -56,9 +60,15 @@ struct HilCounters {
   std::array<HilVesselCounters, kVesselCount> vessels;
 };
 
-/// Runs the HIL loop; false with a one-line error (interface missing or down, no leader, ...).
-bool run_hil(const Scenario& scenario, const HilOptions& options, RunResult& result, HilCounters& counters,
-             std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error);
+/// Opens the interface for the HIL loop (receiving the force commands and status frames); false
+/// with a one-line error when it is missing or down. Before anything is written to disk.
+bool open_hil_bus(const std::string& interface_name, hal::SocketCanBus& bus, std::string& error);
+
+/// Runs the HIL loop on a bus open_hil_bus opened; false with a one-line error (no leader,
+/// interrupted, ...).
+bool run_hil(const Scenario& scenario, const HilOptions& options, hal::SocketCanBus& bus, RunResult& result,
+             HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status,
+             std::string& error);
 
 /// The counters as the ", \"hil\": {...}" tail of metrics.json.
 std::string hil_metrics_json(const HilOptions& options, const HilCounters& counters);

@@ -1,10 +1,11 @@
 #include "lockstep_faults.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 #include <vector>
+
+#include "common/input_bounds.hpp"
+#include "key_value_file.hpp"
 
 namespace usv::sim {
 
@@ -28,13 +29,6 @@ constexpr KindInfo kKinds[] = {
     {"nan", FaultKind::kNan, false, true},
 };
 
-bool number(const std::string& text, double& out) {
-  errno = 0;
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return !text.empty() && end != nullptr && *end == '\0' && errno != ERANGE && std::isfinite(out);
-}
-
 }  // namespace
 
 const char* to_string(FaultKind kind) {
@@ -45,6 +39,7 @@ const char* to_string(FaultKind kind) {
 }
 
 std::optional<LockstepFault> parse_fault(const std::string& spec, std::string& error) {
+  const std::string shown = cfg::quoted(spec);
   std::vector<std::string> parts;
   std::stringstream ss(spec);
   std::string item;
@@ -54,7 +49,7 @@ std::optional<LockstepFault> parse_fault(const std::string& spec, std::string& e
     if (!parts.empty() && parts[0] == k.name) info = &k;
   }
   if (info == nullptr) {
-    error = "--fault '" + spec + "': unknown kind (expected drop, corrupt, duplicate-fast, gnss-outage, "
+    error = "--fault " + shown + ": unknown kind (expected drop, corrupt, duplicate-fast, gnss-outage, "
             "attitude-outage, leader-outage, unknown-source or nan)";
     return std::nullopt;
   }
@@ -64,8 +59,8 @@ std::optional<LockstepFault> parse_fault(const std::string& spec, std::string& e
   std::vector<double> v;
   for (std::size_t i = 1; i < parts.size(); ++i) {
     double x = 0.0;
-    if (!number(parts[i], x)) {
-      error = "--fault '" + spec + "': '" + parts[i] + "' is not a number";
+    if (!cfg::parse_number(parts[i], x)) {
+      error = "--fault " + shown + ": " + cfg::quoted(parts[i]) + " is not a number";
       return std::nullopt;
     }
     v.push_back(x);
@@ -76,29 +71,33 @@ std::optional<LockstepFault> parse_fault(const std::string& spec, std::string& e
                                                    (info->has_vessel ? "[:VESSEL]" : "");
   const bool ok_count = info->has_percent ? (n == 1 || n == 3) : (n == 2 || (info->has_vessel && n == 3));
   if (!ok_count) {
-    error = "--fault '" + spec + "': expected " + form;
+    error = "--fault " + shown + ": expected " + form;
     return std::nullopt;
   }
   next = 0;
   if (info->has_percent) {
     f.percent = v[next++];
     if (!(f.percent > 0.0 && f.percent <= 100.0)) {
-      error = "--fault '" + spec + "': PERCENT must be in (0, 100]";
+      error = "--fault " + shown + ": PERCENT must be in (0, 100]";
       return std::nullopt;
     }
   }
   if (next < n) {
     f.start_s = v[next++];
     f.duration_s = v[next++];
-    if (f.start_s < 0.0 || !(f.duration_s > 0.0)) {
-      error = "--fault '" + spec + "': START must be >= 0 and DURATION > 0";
+    // No run is longer than bounds::kDurationS: a fault starting or lasting longer is a typo.
+    const bounds::Range start{0.0, bounds::kDurationS.max};
+    if (bounds::check(f.start_s, start) != bounds::Check::kOk ||
+        bounds::check(f.duration_s, bounds::kDurationS) != bounds::Check::kOk) {
+      error = "--fault " + shown + ": START must be in " + cfg::range_text(start) + " and DURATION in " +
+              cfg::range_text(bounds::kDurationS);
       return std::nullopt;
     }
   }
   if (next < n) {
     const double vessel = v[next++];
     if (vessel != std::floor(vessel) || vessel < 0.0 || vessel > 2.0) {
-      error = "--fault '" + spec + "': VESSEL must be 0, 1 or 2";
+      error = "--fault " + shown + ": VESSEL must be 0, 1 or 2";
       return std::nullopt;
     }
     f.vessel = static_cast<int>(vessel);

@@ -33,39 +33,56 @@ void expect_usage_error(const std::string& args, const std::string& message_part
   EXPECT_TRUE(o.out.empty()) << args << ": " << o.out;
 }
 
-TEST(UsvSimCli, RejectsBadInputWithOneLineAndUsage) {
-  const auto dir = fresh_dir("usv_cli_bad");
+/// A bad value: exit 2 and the one line "usv-sim: ..." (no usage), nothing on stdout.
+void expect_value_error(const std::string& args, const std::string& message_part) {
+  const Outcome o = run_sim(args);
+  EXPECT_EQ(o.status, 2) << args;
+  EXPECT_EQ(o.err.rfind("usv-sim: ", 0), 0u) << args << ": " << o.err;
+  EXPECT_NE(o.err.find(message_part), std::string::npos) << args << ": " << o.err;
+  EXPECT_EQ(o.err.find('\n'), o.err.size() - 1) << args << ": one line: " << o.err;
+  EXPECT_TRUE(o.out.empty()) << args << ": " << o.out;
+}
+
+TEST(UsvSimCli, RejectsAMalformedCommandLineWithOneLineAndUsage) {
+  const auto dir = fresh_dir("usv_cli_usage");
   const std::string out = " --out " + dir.string();
   expect_usage_error("", "missing command");
   expect_usage_error("fly", "unknown command 'fly'");
-  expect_usage_error("run --case 4 --method pid" + out, "unknown case '4'");
-  expect_usage_error("run --case one --method pid" + out, "unknown case 'one'");
-  expect_usage_error("run --case 1 --method lqr" + out, "unknown method 'lqr'");
   expect_usage_error("run --case 1" + out, "missing --method");
-  expect_usage_error("run --case 1 --method pid --duration -5" + out, "--duration must be positive");
-  expect_usage_error("run --case 1 --method pid --duration abc" + out, "--duration must be a number");
-  expect_usage_error("run --case 1 --method pid --period 0" + out, "--period must be positive");
-  expect_usage_error("run --case 1 --method pid --period 0.1x" + out, "--period must be a number");
-  expect_usage_error("run --case 1 --method pid --period nan" + out, "--period must be a number");
   expect_usage_error("run --case 1 --method pid --colour red" + out, "unknown option '--colour'");
   expect_usage_error("run --case 1 --method pid --duration" , "--duration needs a value");
-  expect_usage_error("paper --period -1" + out, "--period must be positive");
-  expect_usage_error("run --scenario /nonexistent.scn --method pid" + out, "cannot read scenario file /nonexistent.scn");
   expect_usage_error("run --case 1 --scenario x.scn --method pid" + out, "give --case or --scenario, not both");
-  expect_usage_error("run --case 1 --method nmpc --variant literal" + out, "unknown variant 'literal'");
-  expect_usage_error("run --case 1 --method nmpc --observer-gain -2" + out, "--observer-gain must be positive");
   expect_usage_error("run --case 1 --method pid --variant article" + out, "apply to --method nmpc only");
-  expect_usage_error("run --case 1 --method nmpc --disturbance-scale x" + out, "--disturbance-scale must be a number");
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+TEST(UsvSimCli, RejectsABadValueWithOneLine) {
+  const auto dir = fresh_dir("usv_cli_bad");
+  const std::string out = " --out " + dir.string();
+  expect_value_error("run --case 4 --method pid" + out, "unknown case '4'");
+  expect_value_error("run --case one --method pid" + out, "unknown case 'one'");
+  expect_value_error("run --case 1 --method lqr" + out, "unknown method 'lqr'");
+  expect_value_error("run --case 1 --method pid --duration -5" + out,
+                     "--duration: expected a number in (0, 86400], got '-5'");
+  expect_value_error("run --case 1 --method pid --duration abc" + out, "--duration: expected a number");
+  expect_value_error("run --case 1 --method pid --period 0" + out, "--period: expected a number in [0.01, 1], got '0'");
+  expect_value_error("run --case 1 --method pid --period 0.1x" + out, "--period: expected a number");
+  expect_value_error("run --case 1 --method pid --period nan" + out, "--period: expected a number");
+  expect_value_error("paper --period -1" + out, "--period: expected a number in [0.01, 1], got '-1'");
+  expect_value_error("run --scenario /nonexistent.scn --method pid" + out, "cannot read scenario file /nonexistent.scn");
+  expect_value_error("run --case 1 --method nmpc --variant literal" + out, "unknown variant 'literal'");
+  expect_value_error("run --case 1 --method nmpc --observer-gain -2" + out,
+                     "--observer-gain: expected a number in [0.001, 100], got '-2'");
+  expect_value_error("run --case 1 --method nmpc --disturbance-scale x" + out, "--disturbance-scale: expected a number");
   // Nothing was written for any of them.
-  EXPECT_FALSE(std::filesystem::exists(dir / "metrics.json"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "timeseries.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
 TEST(UsvSimCli, RejectsAnOutputFolderThatCannotBeWritten) {
   const auto blocker = fresh_dir("usv_cli_blocker");
   std::ofstream(blocker.string()) << "a file, not a folder";
-  expect_usage_error("run --case 1 --method pid --duration 1 --out " + blocker.string(), "not a folder");
-  expect_usage_error("run --case 1 --method pid --duration 1 --out " + (blocker / "sub").string(), "cannot create");
+  expect_value_error("run --case 1 --method pid --duration 1 --out " + blocker.string(), "not a folder");
+  expect_value_error("run --case 1 --method pid --duration 1 --out " + (blocker / "sub").string(), "cannot create");
   std::filesystem::remove(blocker);
 }
 
@@ -99,9 +116,9 @@ TEST(UsvSimCli, SweepEmitsOneReproducibleJobPerRun) {
             "usv-sim run --case 2 --method nmpc --sweep-seed 7 --sweep-index 0 --quiet --out /tmp/sw/run000000\n"
             "usv-sim run --case 2 --method nmpc --sweep-seed 7 --sweep-index 1 --quiet --out /tmp/sw/run000001\n"
             "usv-sim run --case 2 --method nmpc --sweep-seed 7 --sweep-index 2 --quiet --out /tmp/sw/run000002\n");
-  expect_usage_error("sweep --case 2 --runs 0", "--runs must be at least 1");
+  expect_value_error("sweep --case 2 --runs 0", "--runs: expected a whole number in [1, 1000000], got '0'");
   expect_usage_error("sweep --runs 5", "missing --case");
-  expect_usage_error("sweep --case 2 --method lqr", "unknown method 'lqr'");
+  expect_value_error("sweep --case 2 --method lqr", "unknown method 'lqr'");
   expect_usage_error("run --case 2 --method nmpc --sweep-seed 7", "--sweep-seed and --sweep-index go together");
 }
 
