@@ -17,3 +17,14 @@ add_test(NAME control_has_no_os_or_hal_includes
 # The sweep's worker threads; also the whole of the tsan preset (ThreadSanitizer).
 usv_add_gtest(test_sweep_threads test_sweep_threads.cpp)
 target_link_libraries(test_sweep_threads PRIVATE usv_sim)
+
+# Issue 16: every input outside its bounds is refused (one line, exit 2, no folder), both programs.
+if(TARGET usv-fw)
+  usv_add_gtest(test_input_refusals LABEL cli test_input_refusals.cpp)
+  target_link_libraries(test_input_refusals PRIVATE usv_test_support)
+  target_compile_definitions(test_input_refusals PRIVATE USV_SIM_BINARY="${USV_TEST_LAUNCHER}$<TARGET_FILE:usv-sim>"
+                                                         USV_FW_BINARY="${USV_TEST_LAUNCHER}$<TARGET_FILE:usv-fw>"
+                                                         USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+                                                         USV_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
+  add_dependencies(test_input_refusals usv-sim usv-fw)
+endif()
