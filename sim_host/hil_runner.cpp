@@ -257,14 +257,17 @@ class SocketCanHilBus final : public HilBus {
 
 }  // namespace
 
-bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options, RunResult& result, HilCounters& c,
-                          std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error) {
+bool open_hil_bus(const std::string& interface_name, hal::SocketCanBus& bus, std::string& error) {
   hal::SocketCanOptions can_options;
   can_options.pgns[0] = can::kPgnForceCommand;
   can_options.pgns[1] = can::kPgnControllerStatus;
   can_options.pgn_count = 2;
-  hal::SocketCanBus socket;
-  if (!socket.open(options.interface_name, can_options, error)) return false;
+  return bus.open(interface_name, can_options, error);
+}
+
+bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options, hal::SocketCanBus& socket,
+                          RunResult& result, HilCounters& c, std::vector<HilTruthRow>& truth,
+                          std::vector<StatusRecord>& status, std::string& error) {
   SocketCanHilBus bus(socket);
   hal::MonotonicClock clock;
   g_hil_stop = 0;

@@ -12,6 +12,10 @@
 #include "lockstep_method.hpp"
 #include "simulation.hpp"
 
+namespace usv::hal {
+class SocketCanBus;
+}  // namespace usv::hal
+
 namespace usv::sim {
 
 struct HilOptions {
@@ -58,6 +62,10 @@ struct HilCounters {
   std::array<HilVesselCounters, kVesselCount> vessels;
 };
 
+/// Opens the interface for the HIL loop (receiving the force commands and status frames); false
+/// with a one-line error when it is missing or down. Before anything is written to disk.
+bool open_hil_bus(const std::string& interface_name, hal::SocketCanBus& bus, std::string& error);
+
 /// The bus HIL runs on: non-blocking frames, and the interface's state (SocketCAN has one; the
 /// in-memory bus of the native test is always up).
 class HilBus {
@@ -82,11 +90,11 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, h
              HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status,
              std::string& error);
 
-/// usv-sim hil: opens options.interface_name (SocketCAN), SIGINT/SIGTERM stop the run, and runs
-/// run_hil on CLOCK_MONOTONIC. False with a one-line error (interface missing or down, ...).
-bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options, RunResult& result,
-                          HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status,
-                          std::string& error);
+/// usv-sim hil: run_hil on a bus open_hil_bus opened, on CLOCK_MONOTONIC; SIGINT and SIGTERM
+/// stop the run. False with a one-line error (no leader, interrupted).
+bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options, hal::SocketCanBus& bus,
+                          RunResult& result, HilCounters& counters, std::vector<HilTruthRow>& truth,
+                          std::vector<StatusRecord>& status, std::string& error);
 
 /// The counters as the ", \"hil\": {...}" tail of metrics.json.
 std::string hil_metrics_json(const HilOptions& options, const HilCounters& counters);
