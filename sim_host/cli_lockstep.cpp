@@ -24,7 +24,7 @@ constexpr const char* kLockstepUsage =
     "usage: usv-sim lockstep {--case {1|2|3} | --scenario FILE} [--out DIR] [--fault SPEC]... [--seed S]\n"
     "                        [--random-faults SEED [--fault-every S]] [--duration S] [--band M] [--quiet]\n"
     "\n"
-    "  Runs the firmware's loop of all three vessels against the simulated plants through an\n"
+    "  Runs the firmware's loop of every vessel against the simulated plants through an\n"
     "  in-memory CAN bus on a simulated clock (deterministic). Writes timeseries.csv, metrics.json\n"
     "  and status.csv (every status frame) to DIR (default results/lockstep).\n"
     "  --fault SPEC   inject a fault (repeatable); times in s, VESSEL 0..2 (default all):\n"
@@ -47,9 +47,10 @@ constexpr const char* kLockstepUsage =
     "  --quiet        do not print the table\n";
 
 constexpr const char* kFirmwareConfigUsage =
-    "usage: usv-sim firmware-config --case {1|2|3} --vessel {0|1|2} [--variant {ours|article}]\n"
+    "usage: usv-sim firmware-config {--case {1|2|3} | --scenario FILE} --vessel {0..N} [--variant {ours|article}]\n"
     "\n"
-    "  Prints the usv-fw configuration of one vessel of a case (the files in firmware/config/).\n";
+    "  Prints the usv-fw configuration of one vessel of a case or scenario (the files in\n"
+    "  firmware/config/); N is the scenario's number of followers.\n";
 
 }  // namespace
 
@@ -145,7 +146,7 @@ int command_lockstep(int argc, char** argv) {
       return 1;
     }
     long rejected = 0, allocations = 0;
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < run.scenario.vessel_count(); ++i) {
       rejected += method.stats(i).commands_rejected;
       allocations += method.stats(i).heap_allocations_after_start;
     }
@@ -158,7 +159,7 @@ int command_lockstep(int argc, char** argv) {
   }
   if (!opts.has("--quiet")) {
     std::fputs(metrics_table_text(run).c_str(), stdout);
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < run.scenario.vessel_count(); ++i) {
       const LockstepVesselStats& st = method.stats(i);
       std::printf("%-10s failsafe entries %ld (%ld cycles), commands missing %ld, commands rejected %ld\n",
                   kVesselNames[i], st.failsafe_entries, st.failsafe_cycles, st.commands_missing,
@@ -174,7 +175,7 @@ void set_allocation_counter(std::uint64_t (*count)()) { g_allocation_count = cou
 
 int command_firmware_config(int argc, char** argv) {
   Options opts;
-  if (auto err = parse_options(argc, argv, 2, {"--case", "--vessel", "--variant"}, {"--help", "-h"}, opts)) {
+  if (auto err = parse_options(argc, argv, 2, {"--case", "--scenario", "--vessel", "--variant"}, {"--help", "-h"}, opts)) {
     return usage_error(*err, kFirmwareConfigUsage);
   }
   if (opts.has("--help") || opts.has("-h")) {
@@ -185,7 +186,11 @@ int command_firmware_config(int argc, char** argv) {
   Scenario scenario;
   if (const int rc = scenario_from_options(opts, scenario, kFirmwareConfigUsage)) return rc;
   const std::string v = opts.values.at("--vessel");
-  if (v != "0" && v != "1" && v != "2") return value_error("--vessel must be 0, 1 or 2, got " + cfg::quoted(v));
+  long vessel = -1;
+  if (!cfg::parse_integer(v, vessel) || vessel < 0 || vessel > scenario.followers) {
+    return value_error("--vessel must be 0 (the leader) to " + std::to_string(scenario.followers) + " (followers = " +
+                       std::to_string(scenario.followers) + "), got " + cfg::quoted(v));
+  }
   bool article = false;
   if (opts.has("--variant")) {
     const std::string variant = opts.values.at("--variant");
@@ -194,7 +199,7 @@ int command_firmware_config(int argc, char** argv) {
     }
     article = variant == "article";
   }
-  std::fputs(firmware_config_text(scenario, v[0] - '0', article).c_str(), stdout);
+  std::fputs(firmware_config_text(scenario, static_cast<int>(vessel), article).c_str(), stdout);
   return 0;
 }
 

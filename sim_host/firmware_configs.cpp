@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "shared_keys.hpp"
+
 namespace usv::sim {
 
 namespace {
@@ -44,7 +46,14 @@ std::string firmware_config_text(const Scenario& s, int vessel, bool article_var
   if (vessel > 0) {
     const Eigen::Vector2d& l = s.offsets_body_m[vessel - 1];
     t += "offset_m = " + number(l.x()) + ", " + number(l.y()) + "          # L_j, leader's body frame (x fwd, y stbd)\n";
+    if (s.reconfigure) {
+      const Eigen::Vector2d& n = s.reconfigure->offsets_body_m[vessel - 1];
+      t += "reconfigure.at_s = " + number(s.reconfigure->at_s) + "      # the formation changes: new slot from then on\n" +
+           "reconfigure.offset_m = " + number(n.x()) + ", " + number(n.y()) + "\n";
+    }
   }
+  const std::string model = cfg::vessel_param_lines("model.", s.vessels[vessel]);
+  if (!model.empty()) t += "\n# this vessel's model where it differs from Table 1\n" + model;
   t += "\n# the leader's mission path (every vessel knows it)\n" + path_lines(s.leader_path);
   t += "\n# controller\nvariant = " + std::string(article_variant ? "article" : "ours") + "\nperiod_s = " +
        number(s.period_s) + "\nq_diagonal = ";
@@ -61,6 +70,12 @@ std::string firmware_config_text(const Scenario& s, int vessel, bool article_var
   t += "failsafe.hold_s = 1.0\n\n# local north/east origin\norigin.latitude_deg = " + number(kOriginLatitudeDeg) +
        "\norigin.longitude_deg = " + number(kOriginLongitudeDeg) + "\n";
   t += "\n# actuators: generalized forces only (rudder_thruster adds 127245 and 128006)\nallocation = none\n";
+  // One shared bus: every vessel sends about 19 frames a period and the leader 31 more; the
+  // default drain bound (128) holds three vessels, a larger fleet needs room for all of them.
+  if (s.vessel_count() > 3) {
+    t += "\n# receive drain bound for a fleet of " + std::to_string(s.vessel_count()) + " on one bus\ncan.max_frames_per_cycle = " +
+         std::to_string(64 * s.vessel_count()) + "\n";
+  }
   return t;
 }
 

@@ -30,13 +30,13 @@ class FormationMethod {
   /// Called once before the first step.
   virtual void reset(const Scenario& scenario) = 0;
   /// One control step at time t_s with the measured states and the inputs applied until now.
-  virtual void step(double t_s, const std::array<State, kVesselCount>& states,
-                    const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) = 0;
+  virtual void step(double t_s, const std::array<State, kMaxVessels>& states,
+                    const std::array<Input, kMaxVessels>& applied, std::array<VesselCommand, kMaxVessels>& out) = 0;
   /// Called after each plant substep (observers integrate here); default: nothing.
-  virtual void after_substep(const std::array<State, kVesselCount>& /*states*/,
-                             const std::array<Input, kVesselCount>& /*applied*/, double /*dt_s*/) {}
+  virtual void after_substep(const std::array<State, kMaxVessels>& /*states*/,
+                             const std::array<Input, kMaxVessels>& /*applied*/, double /*dt_s*/) {}
   /// Method-specific members appended to the run's metrics.json object (", \"key\": ..." or "").
-  virtual std::string extra_metrics_json(const std::array<std::string, kVesselCount>& /*vessel_names*/) const {
+  virtual std::string extra_metrics_json(const std::array<std::string, kMaxVessels>& /*vessel_names*/) const {
     return "";
   }
   /// Method-specific files (name, content) written beside timeseries.csv; default: none.

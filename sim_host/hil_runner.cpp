@@ -51,7 +51,8 @@ class HilLoop {
           HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status)
       : scenario_(scenario), bus_(bus), plant_(bus.frames(), kOriginLatitudeDeg, kOriginLongitudeDeg), clock_(clock),
         c_(counters), truth_(truth), status_(status) {
-    for (int i = 0; i < kVesselCount; ++i) plant_.add_vessel(i, sensor_address(i), controller_address(i));
+    n_ = scenario.vessel_count();
+    for (int i = 0; i < n_; ++i) plant_.add_vessel(i, sensor_address(i), controller_address(i));
     const double h = scenario.period_s;
     substeps_ = static_cast<int>(std::ceil(h / scenario.max_substep_s - 1e-9));
     dt_s_ = h / substeps_;
@@ -123,7 +124,7 @@ class HilLoop {
   /// The force command each vessel's plant applies now (zero after the timeout).
   void update_applied(bool control_instant) {
     const std::int64_t now = clock_.now_ns();
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < n_; ++i) {
       const LatestCommand& cmd = latest_[static_cast<std::size_t>(i)];
       const bool fresh = cmd.have && now - cmd.rx_ns <= timeout_ns_;
       applied_[static_cast<std::size_t>(i)] = fresh ? cmd.tau : Input::Zero();
@@ -146,7 +147,7 @@ class HilLoop {
 
   void publish_due(long tick) {
     const double t_s = static_cast<double>(tick) * dt_s_;
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < n_; ++i) {
       if (tick < next_pub_tick_[static_cast<std::size_t>(i)]) continue;
       publish(i, t_s);
       last_pub_tick_[static_cast<std::size_t>(i)] = tick;
@@ -156,19 +157,19 @@ class HilLoop {
 
   void integrate(long tick, const DisturbanceSource& disturbance) {
     const double t = static_cast<double>(tick) * dt_s_;
-    for (int i = 0; i < kVesselCount; ++i) {
-      states_[static_cast<std::size_t>(i)] = rk4_step(scenario_.vessel, states_[static_cast<std::size_t>(i)],
+    for (int i = 0; i < n_; ++i) {
+      states_[static_cast<std::size_t>(i)] = rk4_step(scenario_.vessels[static_cast<std::size_t>(i)], states_[static_cast<std::size_t>(i)],
                                                       applied_[static_cast<std::size_t>(i)], disturbance, t, dt_s_);
     }
   }
 
   void set_tick(long tick) { tick_ = tick; }
-  const std::array<State, kVesselCount>& states() const { return states_; }
-  const std::array<Input, kVesselCount>& applied() const { return applied_; }
+  const std::array<State, kMaxVessels>& states() const { return states_; }
+  const std::array<Input, kMaxVessels>& applied() const { return applied_; }
 
  private:
   void handle(const plant::ReceivedFromVessel& rx, double t_s) {
-    if (rx.vessel < 0 || rx.vessel >= kVesselCount) return;
+    if (rx.vessel < 0 || rx.vessel >= n_) return;
     HilVesselCounters& vc = c_.vessels[static_cast<std::size_t>(rx.vessel)];
     switch (rx.kind) {
       case plant::FrameKind::kCommandRejected: ++vc.commands_rejected; return;
@@ -234,13 +235,14 @@ class HilLoop {
   bool leader_seen_ = false, epoch_set_ = false;
   long tick_ = 0;
   long down_ticks_ = 0;
-  std::array<State, kVesselCount> states_;
-  std::array<Input, kVesselCount> applied_{};
-  std::array<LatestCommand, kVesselCount> latest_{};
-  std::array<long, kVesselCount> next_pub_tick_{};
-  std::array<long, kVesselCount> last_pub_tick_{};
-  std::array<bool, kVesselCount> timed_out_{};
-  std::array<can::ControllerMode, kVesselCount> last_mode_{};
+  int n_ = 0;  ///< vessels
+  std::array<State, kMaxVessels> states_;
+  std::array<Input, kMaxVessels> applied_{};
+  std::array<LatestCommand, kMaxVessels> latest_{};
+  std::array<long, kMaxVessels> next_pub_tick_{};
+  std::array<long, kMaxVessels> last_pub_tick_{};
+  std::array<bool, kMaxVessels> timed_out_{};
+  std::array<can::ControllerMode, kMaxVessels> last_mode_{};
 };
 
 /// SocketCAN as HIL's bus.
@@ -283,9 +285,10 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, h
   status.clear();
   // Reserved up front (sensor messages at 10 Hz, ten truth rows each; status frames at 10 Hz):
   // with the waiting phase and some slack.
-  const std::size_t publications = static_cast<std::size_t>(steps + 1 + 10 * options.wait_leader_s) * kVesselCount * 2;
+  const std::size_t publications = static_cast<std::size_t>(steps + 1 + 10 * options.wait_leader_s) * static_cast<std::size_t>(scenario.vessel_count()) * 2;
   truth.reserve(publications * 10);
   status.reserve(publications);
+  c.vessel_count = scenario.vessel_count();
   HilLoop loop(scenario, options, bus, clock, c, truth, status);
   RunRecorder recorder(scenario, "hil", false, loop.substeps());
 
@@ -308,7 +311,7 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, h
       return false;
     }
     if (now >= next_pub_ns) {
-      for (int i = 0; i < kVesselCount; ++i) loop.publish(i, 0.0);
+      for (int i = 0; i < scenario.vessel_count(); ++i) loop.publish(i, 0.0);
       next_pub_ns += loop.h_ns();
     }
     loop.drain(-1.0);
@@ -324,8 +327,7 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, h
   hal::LoopTimer timer(clock, loop.dt_ns());
   timer.start_at(epoch_ns);
   const long total_ticks = steps * loop.substeps();
-  std::array<Disturbance, kVesselCount> no_estimate;
-  no_estimate.fill(Disturbance::Zero());
+  const std::array<Disturbance, kMaxVessels> no_estimate = filled<Disturbance, kMaxVessels>(Disturbance::Zero());
   hal::LoopWake wake;
   long tick = 0;
   bool done = false;
@@ -381,7 +383,7 @@ std::string hil_metrics_json(const HilOptions& options, const HilCounters& c) {
                 c.sensor_encode_failures, c.bus_down_ticks, c.reopens, c.ticks, c.overruns, c.missed_ticks,
                 c.max_latency_s, c.mean_latency_s, c.leader_wait_s, c.wall_duration_s);
   std::string out = buf;
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < c.vessel_count; ++i) {
     const HilVesselCounters& v = c.vessels[static_cast<std::size_t>(i)];
     std::string reasons = "{";
     for (std::size_t r = 1; r < v.reason_frames.size(); ++r) {

@@ -59,7 +59,8 @@ struct HilCounters {
   double max_latency_s = 0.0, mean_latency_s = 0.0;
   double leader_wait_s = 0.0;      ///< from start-up to the leader's first status frame
   double wall_duration_s = 0.0;
-  std::array<HilVesselCounters, kVesselCount> vessels;
+  int vessel_count = 0;
+  std::array<HilVesselCounters, kMaxVessels> vessels;
 };
 
 /// Opens the interface for the HIL loop (receiving the force commands and status frames); false

@@ -16,9 +16,10 @@ constexpr std::size_t kPlantEndpoint = 0;
 /// An address nobody on the simulated bus listens to (unknown-source fault).
 constexpr std::uint8_t kUnknownSource = 0x7E;
 /// The plant bus's slot for that stranger.
-constexpr int kStrangerIndex = kVesselCount;
-/// Endpoints 1..3: the vessels (the plant's own endpoint 0 is excluded from input faults).
-constexpr std::uint32_t kVesselEndpoints = 0b1110u;
+constexpr int kStrangerIndex = kMaxVessels;
+static_assert(kStrangerIndex < plant::kMaxPlantVessels, "the stranger needs a slot of its own");
+/// Endpoints 1..n: the vessels (the plant's own endpoint 0 is excluded from input faults).
+constexpr std::uint32_t vessel_endpoints(int n) { return ((1u << static_cast<unsigned>(n + 1)) - 1u) & ~1u; }
 
 std::int64_t to_ns(double t_s) { return static_cast<std::int64_t>(std::llround(t_s * 1e9)); }
 
@@ -42,7 +43,7 @@ void LockstepMethod::add_network_faults() {
         // The CAN CRC stops corrupted frames on a real bus; what passes it reaches the firmware's
         // input checks, which this fault exercises (the plant's actuators are not under test).
         rule.settings.corrupt_probability = f.percent / 100.0;
-        rule.filter.destination_mask = kVesselEndpoints;
+        rule.filter.destination_mask = vessel_endpoints(scenario_.vessel_count());
         network_->add_fault_rule(rule);
         break;
       case FaultKind::kDuplicateFast:
@@ -67,13 +68,16 @@ void LockstepMethod::reset(const Scenario& scenario) {
   scenario_ = scenario;
   clock_.set_ns(0);
   history_.clear();
-  history_.reserve(static_cast<std::size_t>(std::lround(scenario.duration_s / scenario.period_s) + 2) * kVesselCount);
-  network_ = std::make_unique<hal::MemoryCanNetwork>(clock_, kVesselCount + 1, options_.seed);
+  const int n = scenario.vessel_count();
+  history_.reserve(static_cast<std::size_t>(std::lround(scenario.duration_s / scenario.period_s) + 2) *
+                   static_cast<std::size_t>(n));
+  network_ = std::make_unique<hal::MemoryCanNetwork>(clock_, static_cast<std::size_t>(n + 1), options_.seed);
   add_network_faults();
   plant_ = std::make_unique<plant::PlantBus>(network_->endpoint(kPlantEndpoint), kOriginLatitudeDeg, kOriginLongitudeDeg);
-  for (int i = 0; i < kVesselCount; ++i) plant_->add_vessel(i, sensor_address(i), controller_address(i));
+  for (int i = 0; i < n; ++i) plant_->add_vessel(i, sensor_address(i), controller_address(i));
   plant_->add_vessel(kStrangerIndex, kUnknownSource, 0xFF);
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (auto& app : apps_) app.reset();
+  for (int i = 0; i < n; ++i) {
     std::string error;
     const std::optional<fw::FirmwareConfig> config =
         fw::parse_firmware_config(firmware_config_text(scenario, i), std::string("lockstep-") + kVesselNames[i], error);
@@ -93,8 +97,8 @@ bool LockstepMethod::active(const LockstepFault& f, double t_s, int vessel) cons
   return t_s >= f.start_s && t_s < f.end_s() && (f.vessel < 0 || f.vessel == vessel);
 }
 
-void LockstepMethod::publish_sensors(double t_s, const std::array<State, kVesselCount>& states) {
-  for (int i = 0; i < kVesselCount; ++i) {
+void LockstepMethod::publish_sensors(double t_s, const std::array<State, kMaxVessels>& states) {
+  for (int i = 0; i < scenario_.vessel_count(); ++i) {
     plant::SensorSelection select;
     for (const LockstepFault& f : options_.faults) {
       if (!active(f, t_s, i)) continue;
@@ -121,7 +125,7 @@ void LockstepMethod::collect_plant_frames(double t_s) {
   plant::ReceivedFromVessel rx;
   // Bounded: the queue holds at most MemoryCanNetwork::kQueueFrames frames.
   for (std::size_t n = 0; n < hal::MemoryCanNetwork::kQueueFrames && plant_->receive(rx); ++n) {
-    if (rx.vessel < 0 || rx.vessel >= kVesselCount) continue;
+    if (rx.vessel < 0 || rx.vessel >= scenario_.vessel_count()) continue;
     LockstepVesselStats& st = stats_[static_cast<std::size_t>(rx.vessel)];
     switch (rx.kind) {
       case plant::FrameKind::kCommand:
@@ -153,18 +157,18 @@ void LockstepMethod::collect_plant_frames(double t_s) {
         break;
     }
   }
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < scenario_.vessel_count(); ++i) {
     if (!got_command_[static_cast<std::size_t>(i)]) ++stats_[static_cast<std::size_t>(i)].commands_missing;
   }
 }
 
-void LockstepMethod::step(double t_s, const std::array<State, kVesselCount>& states,
-                          const std::array<Input, kVesselCount>& /*applied*/,
-                          std::array<VesselCommand, kVesselCount>& out) {
+void LockstepMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
+                          const std::array<Input, kMaxVessels>& /*applied*/,
+                          std::array<VesselCommand, kMaxVessels>& out) {
   clock_.set_ns(to_ns(t_s));
   publish_sensors(t_s, states);
   // The leader first, so the followers read this cycle's broadcast, as in the offline run.
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < scenario_.vessel_count(); ++i) {
     LockstepVesselStats& st = stats_[static_cast<std::size_t>(i)];
     const std::uint64_t allocations_before = options_.allocation_count != nullptr ? options_.allocation_count() : 0;
     const fw::CycleReport& r = apps_[static_cast<std::size_t>(i)]->step();
@@ -184,14 +188,14 @@ void LockstepMethod::step(double t_s, const std::array<State, kVesselCount>& sta
     }
   }
   collect_plant_frames(t_s);
-  for (int i = 0; i < kVesselCount; ++i) out[static_cast<std::size_t>(i)].tau = held_tau_[static_cast<std::size_t>(i)];
+  for (int i = 0; i < scenario_.vessel_count(); ++i) out[static_cast<std::size_t>(i)].tau = held_tau_[static_cast<std::size_t>(i)];
 }
 
-std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kVesselCount>& names) const {
+std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kMaxVessels>& names) const {
   std::string qp = ", \"qp\": {";
   std::string ls = ", \"lockstep\": {";
   char buf[2048];
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < scenario_.vessel_count(); ++i) {
     const LockstepVesselStats& st = stats_[static_cast<std::size_t>(i)];
     const fw::LoopCounters& c = apps_[static_cast<std::size_t>(i)]->counters();
     const double solves = st.solves > 0 ? static_cast<double>(st.solves) : 1.0;

@@ -47,9 +47,9 @@ class LockstepMethod final : public FormationMethod {
   std::string name() const override { return "lockstep"; }
   bool has_disturbance_estimate() const override { return true; }
   void reset(const Scenario& scenario) override;
-  void step(double t_s, const std::array<State, kVesselCount>& states,
-            const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) override;
-  std::string extra_metrics_json(const std::array<std::string, kVesselCount>& vessel_names) const override;
+  void step(double t_s, const std::array<State, kMaxVessels>& states,
+            const std::array<Input, kMaxVessels>& applied, std::array<VesselCommand, kMaxVessels>& out) override;
+  std::string extra_metrics_json(const std::array<std::string, kMaxVessels>& vessel_names) const override;
   std::vector<std::pair<std::string, std::string>> extra_files() const override;
 
   const std::vector<StatusRecord>& status_history() const { return history_; }
@@ -59,7 +59,7 @@ class LockstepMethod final : public FormationMethod {
 
  private:
   bool active(const LockstepFault& f, double t_s, int vessel) const;
-  void publish_sensors(double t_s, const std::array<State, kVesselCount>& states);
+  void publish_sensors(double t_s, const std::array<State, kMaxVessels>& states);
   void collect_plant_frames(double t_s);
   void add_network_faults();
 
@@ -68,11 +68,11 @@ class LockstepMethod final : public FormationMethod {
   hal::SimulatedClock clock_;
   std::unique_ptr<hal::MemoryCanNetwork> network_;
   std::unique_ptr<plant::PlantBus> plant_;
-  std::array<std::unique_ptr<fw::VesselApp>, kVesselCount> apps_;
-  std::array<Input, kVesselCount> held_tau_{};
-  std::array<bool, kVesselCount> got_command_{};
-  std::array<can::ControllerMode, kVesselCount> last_mode_{};
-  std::array<LockstepVesselStats, kVesselCount> stats_{};
+  std::array<std::unique_ptr<fw::VesselApp>, kMaxVessels> apps_;
+  std::array<Input, kMaxVessels> held_tau_{};
+  std::array<bool, kMaxVessels> got_command_{};
+  std::array<can::ControllerMode, kMaxVessels> last_mode_{};
+  std::array<LockstepVesselStats, kMaxVessels> stats_{};
   std::vector<StatusRecord> history_;
 };
 

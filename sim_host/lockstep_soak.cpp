@@ -59,7 +59,7 @@ std::vector<FaultOutcome> fault_outcomes(const RunResult& run, const std::vector
     for (const StepRecord& rec : run.records) {
       if (rec.t_s < f.end_s() || rec.t_s >= window_end) continue;
       any = any || rec.t_s >= deadline_s;  // something to judge after the deadline
-      for (int i = 0; i < kVesselCount; ++i) {
+      for (int i = 0; i < run.scenario.vessel_count(); ++i) {
         if (!(rec.error_m[static_cast<std::size_t>(i)] < band_m)) last_bad = std::max(last_bad, rec.t_s);
       }
     }

@@ -10,7 +10,7 @@ namespace usv::sim {
 ctl::VesselControllerSettings vessel_controller_settings(const Scenario& scenario, int vessel,
                                                          const NmpcOptions& options) {
   ctl::VesselControllerSettings s;
-  s.control.vessel = scenario.vessel;
+  s.control.vessel = scenario.vessels[static_cast<std::size_t>(vessel)];
   s.control.variant = options.variant;
   s.control.q_diagonal = scenario.q_diagonal;
   s.control.period_s = scenario.period_s;
@@ -18,7 +18,13 @@ ctl::VesselControllerSettings vessel_controller_settings(const Scenario& scenari
   s.control.td_speed_factor_radps = scenario.td_speed_factor_radps;
   s.control.td_trigger_m = scenario.td_trigger_m;
   s.leader = vessel == 0;
-  if (vessel > 0) s.offset_body_m = scenario.offsets_body_m[static_cast<std::size_t>(vessel - 1)];
+  if (vessel > 0) {
+    s.offset_body_m = scenario.offsets_body_m[static_cast<std::size_t>(vessel - 1)];
+    if (scenario.reconfigure) {
+      s.offset_change = ctl::OffsetChange{scenario.reconfigure->at_s,
+                                          scenario.reconfigure->offsets_body_m[static_cast<std::size_t>(vessel - 1)]};
+    }
+  }
   s.use_observer = options.use_observer;
   s.observer_gains = options.observer_gains;
   return s;
@@ -26,7 +32,9 @@ ctl::VesselControllerSettings vessel_controller_settings(const Scenario& scenari
 
 void NmpcMethod::reset(const Scenario& scenario) {
   if (options_.qp_dump != nullptr) qp_io::write_qp_text_header(*options_.qp_dump);
-  for (int i = 0; i < kVesselCount; ++i) {
+  vessel_count_ = scenario.vessel_count();
+  for (auto& c : controllers_) c.reset();
+  for (int i = 0; i < vessel_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     controllers_[k].emplace(vessel_controller_settings(scenario, i, options_));
     controllers_[k]->restart(scenario.initial_states[k]);
@@ -56,12 +64,12 @@ void NmpcMethod::record(int vessel, double t_s, const ctl::VesselStep& step) {
   st.iterations_max = std::max(st.iterations_max, report.qp_iterations);
 }
 
-void NmpcMethod::step(double t_s, const std::array<State, kVesselCount>& states,
-                      const std::array<Input, kVesselCount>& /*applied: each controller keeps its own*/,
-                      std::array<VesselCommand, kVesselCount>& out) {
+void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
+                      const std::array<Input, kMaxVessels>& /*applied: each controller keeps its own*/,
+                      std::array<VesselCommand, kMaxVessels>& out) {
   const double dt_s = t_s - last_step_s_;
   last_step_s_ = t_s;
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < vessel_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     ctl::VesselController& c = *controllers_[k];
     const ctl::VesselStep& r = c.step(t_s, states[k], dt_s, i == 0 ? nullptr : &controllers_[0]->broadcast());
@@ -72,12 +80,12 @@ void NmpcMethod::step(double t_s, const std::array<State, kVesselCount>& states,
   }
 }
 
-std::string NmpcMethod::extra_metrics_json(const std::array<std::string, kVesselCount>& names) const {
+std::string NmpcMethod::extra_metrics_json(const std::array<std::string, kMaxVessels>& names) const {
   std::string terminal = ", \"terminal_region_fraction\": {";
   std::string qp = ", \"qp\": {";
   std::string recomputed = ", \"terminal_recomputed_fraction\": {";
   char buf[320];
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < vessel_count_; ++i) {
     const NmpcStats& st = stats_[static_cast<std::size_t>(i)];
     const double steps = st.steps > 0 ? static_cast<double>(st.steps) : 1.0;
     const char* name = names[static_cast<std::size_t>(i)].c_str();

@@ -50,9 +50,9 @@ class NmpcMethod final : public FormationMethod {
   std::string name() const override { return "nmpc"; }
   bool has_disturbance_estimate() const override { return options_.use_observer; }
   void reset(const Scenario& scenario) override;
-  void step(double t_s, const std::array<State, kVesselCount>& states,
-            const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) override;
-  std::string extra_metrics_json(const std::array<std::string, kVesselCount>& vessel_names) const override;
+  void step(double t_s, const std::array<State, kMaxVessels>& states,
+            const std::array<Input, kMaxVessels>& applied, std::array<VesselCommand, kMaxVessels>& out) override;
+  std::string extra_metrics_json(const std::array<std::string, kMaxVessels>& vessel_names) const override;
   /// Counters of vessel i since reset().
   const NmpcStats& stats(int vessel) const { return stats_[static_cast<std::size_t>(vessel)]; }
   /// The horizon chosen at reset() (ctl::horizon_for).
@@ -62,8 +62,9 @@ class NmpcMethod final : public FormationMethod {
   void record(int vessel, double t_s, const ctl::VesselStep& step);
 
   NmpcOptions options_;
-  std::array<std::optional<ctl::VesselController>, kVesselCount> controllers_;
-  std::array<NmpcStats, kVesselCount> stats_{};
+  std::array<std::optional<ctl::VesselController>, kMaxVessels> controllers_;
+  std::array<NmpcStats, kMaxVessels> stats_{};
+  int vessel_count_ = 0;
   double last_step_s_ = 0.0;
 };
 

@@ -17,16 +17,16 @@ class PidMethod final : public FormationMethod {
   std::string name() const override { return "pid"; }
   bool has_disturbance_estimate() const override { return false; }
   void reset(const Scenario& scenario) override;
-  void step(double t_s, const std::array<State, kVesselCount>& states,
-            const std::array<Input, kVesselCount>& applied, std::array<VesselCommand, kVesselCount>& out) override;
+  void step(double t_s, const std::array<State, kMaxVessels>& states,
+            const std::array<Input, kMaxVessels>& applied, std::array<VesselCommand, kMaxVessels>& out) override;
 
  private:
   PidGains gains_;
   Scenario scenario_;
   bool first_step_ = true;
-  std::array<std::optional<DesiredStateGenerator>, kVesselCount> generators_;
-  std::array<std::optional<PidTracker>, kVesselCount> trackers_;
-  std::array<std::optional<FollowerReference>, kFollowerCount> follower_refs_;
+  std::array<std::optional<DesiredStateGenerator>, kMaxVessels> generators_;
+  std::array<std::optional<PidTracker>, kMaxVessels> trackers_;
+  std::array<std::optional<FollowerReference>, kMaxFollowers> follower_refs_;
 };
 
 }  // namespace usv::sim

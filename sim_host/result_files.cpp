@@ -48,7 +48,7 @@ std::string observer_error_json(const RunResult& run) {
     return "";
   }
   std::string out = ", \"observer_rms_error\": {";
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < run.scenario.vessel_count(); ++i) {
     Disturbance sum_sq = Disturbance::Zero();
     long n = 0;
     for (const StepRecord& rec : run.records) {
@@ -69,8 +69,9 @@ std::string observer_error_json(const RunResult& run) {
 }  // namespace
 
 std::string timeseries_csv(const RunResult& run) {
+  const int n = run.scenario.vessel_count();
   std::string out = "t_s";
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < n; ++i) {
     const std::string prefix = std::string(",") + kVesselNames[i] + "_";
     for (const char* c : kStateColumns) out += prefix + c;
     for (const char* c : kDesiredColumns) out += prefix + c;
@@ -84,7 +85,7 @@ std::string timeseries_csv(const RunResult& run) {
   out += '\n';
   for (const StepRecord& rec : run.records) {
     out += number(rec.t_s);
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < n; ++i) {
       for (int c = 0; c < kStateDim; ++c) out += ',' + number(rec.state[i][c]);
       for (int c = 0; c < kStateDim; ++c) out += ',' + number(rec.desired[i][c]);
       for (int c = 0; c < kInputDim; ++c) out += ',' + number(rec.tau[i][c]);
@@ -109,8 +110,9 @@ std::string run_metrics_json(const RunResult& run, int indent) {
                     ", \"substeps_per_period\": " + std::to_string(run.substeps_per_period) +
                     ", \"diverged\": " + (run.diverged ? "true" : "false") +
                     ", \"diverged_at_s\": " + json_optional(run.diverged_at_s) + run.method_metrics_json +
-                    observer_error_json(run) + ", \"vessels\": [";
-  for (int i = 0; i < kVesselCount; ++i) {
+                    observer_error_json(run) + ", \"followers\": " + std::to_string(run.scenario.followers) +
+                    ", \"vessels\": [";
+  for (int i = 0; i < run.scenario.vessel_count(); ++i) {
     const VesselMetrics& m = run.metrics[i];
     out += std::string(i == 0 ? "" : ", ") + "\n" + pad + "  {\"name\": \"" + kVesselNames[i] +
            "\", \"msse_m\": " + json_number(m.msse_m) + ", \"rmse_m\": " + json_number(m.rmse_m) +
@@ -151,7 +153,7 @@ std::string paper_tables_markdown(const std::vector<const RunResult*>& runs) {
              "conv. art. | overshoot ours (m) | overshoot art. |\n";
       out += "|---|---|---|---|---|---|---|---|---|---|\n";
     }
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < run->scenario.vessel_count(); ++i) {
       const VesselMetrics& m = run->metrics[i];
       const auto art = article_figures(run->scenario.case_id, run->method, i);
       const auto a = [&art](double ArticleFigures::*field) -> std::optional<double> {
@@ -176,7 +178,7 @@ std::string metrics_table_text(const RunResult& run) {
   std::snprintf(line, sizeof line, "%-10s %9s %9s %12s %10s %10s\n", "vessel", "MSSE(m)", "RMSE(m)", "converge(s)",
                 "overshoot", "max(m)");
   out += line;
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < run.scenario.vessel_count(); ++i) {
     const VesselMetrics& m = run.metrics[i];
     const std::string conv = m.converged ? fixed(m.convergence_s, 1) : std::string("never");
     std::snprintf(line, sizeof line, "%-10s %9.4f %9.4f %12s %10s %10.3f\n", kVesselNames[i], m.msse_m, m.rmse_m,

@@ -4,13 +4,6 @@ namespace usv::sim {
 
 namespace {
 
-State at_rest(double x_m, double y_m) {
-  State chi = State::Zero();
-  chi[kX] = x_m;
-  chi[kY] = y_m;
-  return chi;
-}
-
 Eigen::Matrix<double, kStateDim, 1> q_weights(double x, double y, double phi, double psi) {
   Eigen::Matrix<double, kStateDim, 1> q;
   q << x, y, phi, psi, 1.0, 1.0, 1.0, 1.0;
@@ -27,8 +20,11 @@ std::optional<Scenario> paper_case(int case_id) {
       s.title = "straight line";
       // x_d = 0.8 t, y_d = 0.4 x_d + 4
       s.leader_path = LeaderPath::line(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32));
-      s.offsets_body_m = {Eigen::Vector2d(-3.0, 6.0), Eigen::Vector2d(-3.0, -6.0)};
-      s.initial_states = {at_rest(3.0, 10.0), at_rest(4.0, 14.0), at_rest(6.0, 3.0)};
+      s.offsets_body_m[0] = Eigen::Vector2d(-3.0, 6.0);
+      s.offsets_body_m[1] = Eigen::Vector2d(-3.0, -6.0);
+      s.initial_states[0] = state_at_rest(3.0, 10.0);
+      s.initial_states[1] = state_at_rest(4.0, 14.0);
+      s.initial_states[2] = state_at_rest(6.0, 3.0);
       s.q_diagonal = q_weights(10.0, 10.0, 10.0, 10.0);
       s.duration_s = 100.0;
       return s;
@@ -36,8 +32,11 @@ std::optional<Scenario> paper_case(int case_id) {
       s.title = "circle";
       // x_d = 25 (sin(0.04 t) + 1), y_d = 25 (1 - cos(0.04 t))
       s.leader_path = LeaderPath::circle(Eigen::Vector2d(25.0, 25.0), 25.0, 0.04, 0.0);
-      s.offsets_body_m = {Eigen::Vector2d(-5.0, 5.0), Eigen::Vector2d(-5.0, -5.0)};
-      s.initial_states = {at_rest(22.0, 5.0), at_rest(10.0, 0.0), at_rest(15.0, 18.0)};
+      s.offsets_body_m[0] = Eigen::Vector2d(-5.0, 5.0);
+      s.offsets_body_m[1] = Eigen::Vector2d(-5.0, -5.0);
+      s.initial_states[0] = state_at_rest(22.0, 5.0);
+      s.initial_states[1] = state_at_rest(10.0, 0.0);
+      s.initial_states[2] = state_at_rest(15.0, 18.0);
       s.q_diagonal = q_weights(5.0, 5.0, 100.0, 5.0);
       s.duration_s = 160.0;
       return s;
@@ -45,8 +44,11 @@ std::optional<Scenario> paper_case(int case_id) {
       s.title = "sine";
       // x_d = 0.75 t, y_d = 10 + 5 sin(0.075 t)
       s.leader_path = LeaderPath::sine(Eigen::Vector2d(0.0, 10.0), 0.75, 5.0, 0.075, 0.0);
-      s.offsets_body_m = {Eigen::Vector2d(0.0, 5.0), Eigen::Vector2d(0.0, -5.0)};
-      s.initial_states = {at_rest(3.0, 10.0), at_rest(4.0, 14.0), at_rest(6.0, 3.0)};
+      s.offsets_body_m[0] = Eigen::Vector2d(0.0, 5.0);
+      s.offsets_body_m[1] = Eigen::Vector2d(0.0, -5.0);
+      s.initial_states[0] = state_at_rest(3.0, 10.0);
+      s.initial_states[1] = state_at_rest(4.0, 14.0);
+      s.initial_states[2] = state_at_rest(6.0, 3.0);
       s.q_diagonal = q_weights(10.0, 10.0, 20.0, 10.0);
       s.duration_s = 100.0;
       return s;

@@ -34,10 +34,18 @@ std::optional<std::string> run_length_error(double duration_s, double period_s) 
 }
 
 std::optional<Scenario> parse_scenario(const std::string& text, const std::string& name, std::string& error) {
-  std::set<std::string> keys = {"title", "case_id", "offset1_m", "offset2_m", "initial.leader", "initial.follower1",
-                                "initial.follower2", "q_diagonal", "duration_s", "period_s", "band_m",
-                                "disturbance_scale", "td_speed_factor_radps", "td_trigger_m"};
+  std::set<std::string> keys = {"title",    "case_id", "followers", "initial.leader", "q_diagonal",
+                                "duration_s", "period_s", "band_m",  "disturbance_scale", "td_speed_factor_radps",
+                                "td_trigger_m", "reconfigure.at_s"};
   keys.insert(cfg::leader_path_keys().begin(), cfg::leader_path_keys().end());
+  for (int i = 0; i < kMaxVessels; ++i) {
+    const std::set<std::string> model = cfg::vessel_param_keys(std::string(kVesselNames[i]) + ".");
+    keys.insert(model.begin(), model.end());
+    if (i == 0) continue;
+    keys.insert(std::string("initial.") + kVesselNames[i]);
+    keys.insert("offset" + std::to_string(i) + "_m");
+    keys.insert("reconfigure.offset" + std::to_string(i) + "_m");
+  }
   std::optional<cfg::KeyValueFile> parsed = cfg::KeyValueFile::parse(text, name, keys, error);
   if (!parsed) return std::nullopt;
   cfg::KeyValueFile& f = *parsed;
@@ -49,10 +57,43 @@ std::optional<Scenario> parse_scenario(const std::string& text, const std::strin
   long case_id = 0;  // docs/scenarios.md: 1-3, 0 = none (a cast of any double to int was undefined)
   if (f.integer_in("case_id", false, bounds::kCaseId, case_id)) s.case_id = static_cast<int>(case_id);
   if (!f.failed()) cfg::read_leader_path(f, s.leader_path);
-  for (int j = 0; j < kFollowerCount && !f.failed(); ++j) {
+  long followers = s.followers;
+  if (!f.failed() && f.integer_in("followers", false, bounds::kFollowers, followers)) s.followers = static_cast<int>(followers);
+  // Keys of followers beyond the fleet are mistakes, not leftovers: refused.
+  for (int i = s.vessel_count(); i < kMaxVessels && !f.failed(); ++i) {
+    const std::string vessel = kVesselNames[i];
+    std::set<std::string> extra = cfg::vessel_param_keys(vessel + ".");
+    extra.insert({"initial." + vessel, "offset" + std::to_string(i) + "_m", "reconfigure.offset" + std::to_string(i) + "_m"});
+    for (const std::string& key : extra) {
+      if (f.has(key)) {
+        f.fail(key, "there is no " + vessel + ": followers = " + std::to_string(s.followers));
+        break;
+      }
+    }
+  }
+  for (int j = 0; j < s.followers && !f.failed(); ++j) {
     cfg::read_offset(f, "offset" + std::to_string(j + 1) + "_m", s.offsets_body_m[j]);
   }
-  for (int i = 0; i < kVesselCount && !f.failed(); ++i) {
+  for (int i = 0; i < s.vessel_count() && !f.failed(); ++i) {
+    cfg::read_vessel_params(f, std::string(kVesselNames[i]) + ".", s.vessels[i]);
+  }
+  if (!f.failed() && f.has("reconfigure.at_s")) {
+    Reconfiguration r;
+    f.number_in("reconfigure.at_s", true, bounds::kReconfigureAtS, r.at_s);
+    for (int j = 0; j < s.followers && !f.failed(); ++j) {
+      cfg::read_offset(f, "reconfigure.offset" + std::to_string(j + 1) + "_m", r.offsets_body_m[j]);
+    }
+    s.reconfigure = r;
+  } else if (!f.failed()) {
+    for (int j = 0; j < s.followers; ++j) {
+      const std::string key = "reconfigure.offset" + std::to_string(j + 1) + "_m";
+      if (f.has(key)) {
+        f.fail(key, "a new offset needs reconfigure.at_s, the time of the change");
+        break;
+      }
+    }
+  }
+  for (int i = 0; i < s.vessel_count() && !f.failed(); ++i) {
     const std::string key = std::string("initial.") + kVesselNames[i];
     if (!f.numbers(key, 3, true, bounds::kLengthM, v)) break;
     if (std::hypot(v[0], v[1]) > bounds::kMaxDistanceFromOriginM) {

@@ -13,25 +13,23 @@ namespace usv::sim {
 namespace {
 constexpr double kDivergedErrorM = 1000.0;
 
-bool all_finite(const std::array<State, kVesselCount>& states) {
-  for (const State& chi : states) {
-    if (!chi.allFinite()) {
-      return false;
-    }
+bool all_finite(const std::array<State, kMaxVessels>& states, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!states[static_cast<std::size_t>(i)].allFinite()) return false;
   }
   return true;
 }
 }  // namespace
 
-void formation_errors(const Scenario& scenario, double t_s, const std::array<State, kVesselCount>& states,
-                      std::array<Eigen::Vector2d, kVesselCount>& reference_m, std::array<double, kVesselCount>& error_m) {
+void formation_errors(const Scenario& scenario, double t_s, const std::array<State, kMaxVessels>& states,
+                      std::array<Eigen::Vector2d, kMaxVessels>& reference_m, std::array<double, kMaxVessels>& error_m) {
   reference_m[0] = evaluate_path(scenario.leader_path, t_s).pos_m;
   const Eigen::Vector2d leader_pos(states[0][kX], states[0][kY]);
   const Eigen::Matrix2d rot = rotation(states[0][kPsi]);
-  for (int j = 0; j < kFollowerCount; ++j) {
-    reference_m[j + 1] = leader_pos + rot * scenario.offsets_body_m[j];
+  for (int j = 0; j < scenario.followers; ++j) {
+    reference_m[j + 1] = leader_pos + rot * scenario.offset_at(j, t_s);
   }
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < scenario.vessel_count(); ++i) {
     error_m[i] = (Eigen::Vector2d(states[i][kX], states[i][kY]) - reference_m[i]).norm();
   }
 }
@@ -44,9 +42,9 @@ RunRecorder::RunRecorder(const Scenario& scenario, std::string method, bool has_
   result_.records.reserve(static_cast<std::size_t>(std::lround(scenario.duration_s / scenario.period_s)) + 1);
 }
 
-bool RunRecorder::record(double t_s, const std::array<State, kVesselCount>& states,
-                         const std::array<State, kVesselCount>& desired, const std::array<Input, kVesselCount>& tau,
-                         const std::array<Disturbance, kVesselCount>& estimate, const Disturbance& disturbance) {
+bool RunRecorder::record(double t_s, const std::array<State, kMaxVessels>& states,
+                         const std::array<State, kMaxVessels>& desired, const std::array<Input, kMaxVessels>& tau,
+                         const std::array<Disturbance, kMaxVessels>& estimate, const Disturbance& disturbance) {
   StepRecord rec;
   rec.t_s = t_s;
   rec.state = states;
@@ -75,7 +73,7 @@ RunResult RunRecorder::finish(std::string method_metrics_json,
   times.reserve(result_.records.size());
   for (const StepRecord& rec : result_.records) times.push_back(rec.t_s);
   std::vector<double> errors(result_.records.size());
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < result_.scenario.vessel_count(); ++i) {
     for (std::size_t k = 0; k < result_.records.size(); ++k) errors[k] = result_.records[k].error_m[static_cast<std::size_t>(i)];
     result_.metrics[static_cast<std::size_t>(i)] = compute_metrics(times, errors, result_.scenario.band_m);
   }
@@ -87,22 +85,26 @@ RunResult run_simulation(const Scenario& scenario, FormationMethod& method) {
   const long steps = std::lround(scenario.duration_s / h);
   const int substeps = static_cast<int>(std::ceil(h / scenario.max_substep_s - 1e-9));
   const double dt = h / substeps;
+  const int n = scenario.vessel_count();
   RunRecorder recorder(scenario, method.name(), method.has_disturbance_estimate(), substeps);
 
   const DisturbanceSource disturbance = disturbance_source(scenario.disturbance);
-  std::array<State, kVesselCount> states = scenario.initial_states;
-  std::array<Input, kVesselCount> applied;
+  std::array<State, kMaxVessels> states = scenario.initial_states;
+  std::array<Input, kMaxVessels> applied;
   applied.fill(Input::Zero());
-  std::array<VesselCommand, kVesselCount> commands;
-  std::array<State, kVesselCount> desired;
-  std::array<Input, kVesselCount> tau;
-  std::array<Disturbance, kVesselCount> estimate;
+  std::array<VesselCommand, kMaxVessels> commands{};
+  std::array<State, kMaxVessels> desired;
+  desired.fill(State::Zero());
+  std::array<Input, kMaxVessels> tau;
+  tau.fill(Input::Zero());
+  std::array<Disturbance, kMaxVessels> estimate;
+  estimate.fill(Disturbance::Zero());
   method.reset(scenario);
 
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * h;
     method.step(t, states, applied, commands);
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < n; ++i) {
       desired[i] = commands[i].desired;
       tau[i] = commands[i].tau;
       estimate[i] = commands[i].estimate;
@@ -111,19 +113,19 @@ RunResult run_simulation(const Scenario& scenario, FormationMethod& method) {
     applied = tau;
     for (int q = 0; q < substeps; ++q) {
       const double tq = t + q * dt;
-      for (int i = 0; i < kVesselCount; ++i) {
-        states[i] = rk4_step(scenario.vessel, states[i], applied[i], disturbance, tq, dt);
+      for (int i = 0; i < n; ++i) {
+        states[i] = rk4_step(scenario.vessels[i], states[i], applied[i], disturbance, tq, dt);
       }
       method.after_substep(states, applied, dt);
     }
-    if (!all_finite(states)) {
+    if (!all_finite(states, n)) {
       recorder.diverged_at(t + h);
       break;
     }
   }
 
-  std::array<std::string, kVesselCount> names;
-  for (int i = 0; i < kVesselCount; ++i) names[i] = kVesselNames[i];
+  std::array<std::string, kMaxVessels> names;
+  for (int i = 0; i < n; ++i) names[i] = kVesselNames[i];
   return recorder.finish(method.extra_metrics_json(names), method.extra_files());
 }
 

@@ -13,13 +13,15 @@ namespace usv::sim {
 /// Everything logged at one control instant t_k = k h.
 struct StepRecord {
   double t_s = 0.0;
-  std::array<State, kVesselCount> state;
-  std::array<State, kVesselCount> desired;           ///< what each vessel's controller tracked
-  std::array<Input, kVesselCount> tau;               ///< input applied over [t_k, t_k + h)
+  // Vessels 0 .. scenario.vessel_count() - 1 are set; the rest stay zero.
+  std::array<State, kMaxVessels> state = filled<State, kMaxVessels>(State::Zero());
+  std::array<State, kMaxVessels> desired = filled<State, kMaxVessels>(State::Zero());  ///< what each controller tracked
+  std::array<Input, kMaxVessels> tau = filled<Input, kMaxVessels>(Input::Zero());  ///< applied over [t_k, t_k + h)
   Disturbance disturbance = Disturbance::Zero();     ///< true disturbance at t_k (same on every vessel)
-  std::array<Disturbance, kVesselCount> estimate;
-  std::array<Eigen::Vector2d, kVesselCount> metric_reference_m;  ///< Y_id of the metrics (docs/metrics.md)
-  std::array<double, kVesselCount> error_m{};        ///< |Y_i - Y_id|
+  std::array<Disturbance, kMaxVessels> estimate = filled<Disturbance, kMaxVessels>(Disturbance::Zero());
+  /// Y_id of the metrics (docs/metrics.md)
+  std::array<Eigen::Vector2d, kMaxVessels> metric_reference_m = filled<Eigen::Vector2d, kMaxVessels>(Eigen::Vector2d::Zero());
+  std::array<double, kMaxVessels> error_m{};        ///< |Y_i - Y_id|
 };
 
 /// A finished run.
@@ -28,7 +30,7 @@ struct RunResult {
   std::string method;
   bool has_estimate = false;
   std::vector<StepRecord> records;
-  std::array<VesselMetrics, kVesselCount> metrics;
+  std::array<VesselMetrics, kMaxVessels> metrics;
   bool diverged = false;                 ///< a state became non-finite or an error exceeded 1 km
   std::optional<double> diverged_at_s;
   int substeps_per_period = 0;
@@ -45,8 +47,8 @@ class RunRecorder {
 
   /// Records the control instant t_s (the formation errors computed here); true when the run
   /// has diverged (an error over 1 km or not finite): the caller stops.
-  bool record(double t_s, const std::array<State, kVesselCount>& states, const std::array<State, kVesselCount>& desired,
-              const std::array<Input, kVesselCount>& tau, const std::array<Disturbance, kVesselCount>& estimate,
+  bool record(double t_s, const std::array<State, kMaxVessels>& states, const std::array<State, kMaxVessels>& desired,
+              const std::array<Input, kMaxVessels>& tau, const std::array<Disturbance, kMaxVessels>& estimate,
               const Disturbance& disturbance);
   /// A plant state became non-finite between control instants.
   void diverged_at(double t_s);
@@ -64,7 +66,7 @@ RunResult run_simulation(const Scenario& scenario, FormationMethod& method);
 
 /// The position error of every vessel at one instant: the leader against its path, a follower
 /// against Y_l + R(psi_l) L_j built from the leader's actual pose.
-void formation_errors(const Scenario& scenario, double t_s, const std::array<State, kVesselCount>& states,
-                      std::array<Eigen::Vector2d, kVesselCount>& reference_m, std::array<double, kVesselCount>& error_m);
+void formation_errors(const Scenario& scenario, double t_s, const std::array<State, kMaxVessels>& states,
+                      std::array<Eigen::Vector2d, kMaxVessels>& reference_m, std::array<double, kMaxVessels>& error_m);
 
 }  // namespace usv::sim

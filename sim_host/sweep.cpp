@@ -23,18 +23,20 @@ SweepVariation sweep_variation(std::uint64_t seed, int index) {
   std::uniform_int_distribution<int> period(0, 2);
   std::uniform_int_distribution<int> coin(0, 1);
   SweepVariation v;
-  for (Eigen::Vector3d& s : v.start_offset) {
-    s = Eigen::Vector3d(position(rng), position(rng), heading(rng));
-  }
+  const auto draw_start = [&]() { return Eigen::Vector3d(position(rng), position(rng), heading(rng)); };
+  // The three-vessel draws first and in their old order, so a seed gives the same runs as before
+  // fleets of any size existed; the starts of vessels 3 .. 8 come after.
+  for (std::size_t i = 0; i < 3; ++i) v.start_offset[i] = draw_start();
   v.disturbance_scale = scale(rng);
   constexpr std::array<double, 3> kPeriods = {0.05, 0.1, 0.2};
   v.period_s = kPeriods[static_cast<std::size_t>(period(rng))];
   v.mirrored = coin(rng) == 1;
+  for (std::size_t i = 3; i < v.start_offset.size(); ++i) v.start_offset[i] = draw_start();
   return v;
 }
 
 Scenario apply_variation(Scenario s, const SweepVariation& v) {
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < s.vessel_count(); ++i) {
     s.initial_states[i][kX] += v.start_offset[i].x();
     s.initial_states[i][kY] += v.start_offset[i].y();
     s.initial_states[i][kPsi] += v.start_offset[i].z();
@@ -43,6 +45,9 @@ Scenario apply_variation(Scenario s, const SweepVariation& v) {
   s.period_s = v.period_s;
   if (v.mirrored) {
     for (Eigen::Vector2d& offset : s.offsets_body_m) offset.y() = -offset.y();
+    if (s.reconfigure) {
+      for (Eigen::Vector2d& offset : s.reconfigure->offsets_body_m) offset.y() = -offset.y();
+    }
   }
   return s;
 }
@@ -62,7 +67,8 @@ std::vector<SweepRun> run_sweep(const Scenario& base, const std::string& method,
       run.index = i;
       run.diverged = r.diverged;
       run.all_converged = !r.diverged;
-      for (int v = 0; v < kVesselCount; ++v) {
+      run.vessel_count = s.vessel_count();
+      for (int v = 0; v < run.vessel_count; ++v) {
         run.msse_m[v] = r.metrics[v].msse_m;
         run.all_converged = run.all_converged && r.metrics[v].converged;
       }
@@ -108,7 +114,8 @@ std::string sweep_summary_json(int case_id, const std::string& method, std::uint
                     "\", \"seed\": " + std::to_string(seed) + ", \"runs\": " + std::to_string(runs.size()) +
                     ", \"converged_runs\": " + std::to_string(converged) + ", \"converged_fraction\": " + num(fraction) +
                     ", \"msse_m\": {";
-  for (int v = 0; v < kVesselCount; ++v) {
+  const int vessels = runs.empty() ? 0 : runs.front().vessel_count;
+  for (int v = 0; v < vessels; ++v) {
     std::vector<double> x;
     for (const SweepRun& r : runs) x.push_back(r.msse_m[v]);
     out += std::string(v == 0 ? "" : ", ") + "\"" + kVesselNames[v] + "\": {\"p50\": " + num(percentile(x, 0.5)) +

@@ -12,7 +12,7 @@ namespace usv::sim {
 /// headings within +-pi of the nominal, disturbance scale in [0, 1.5], control period from
 /// {0.05, 0.1, 0.2} s, and the formation offsets mirrored or not.
 struct SweepVariation {
-  std::array<Eigen::Vector3d, kVesselCount> start_offset;  ///< dx (m), dy (m), psi (rad) per vessel
+  std::array<Eigen::Vector3d, kMaxVessels> start_offset;  ///< dx (m), dy (m), psi (rad) per vessel
   double disturbance_scale = 1.0;
   double period_s = 0.1;
   bool mirrored = false;
@@ -30,7 +30,8 @@ struct SweepRun {
   int index = 0;
   bool all_converged = false;
   bool diverged = false;
-  std::array<double, kVesselCount> msse_m{};
+  int vessel_count = 0;                  ///< the scenario's vessels (the same in every run)
+  std::array<double, kMaxVessels> msse_m{};
 };
 
 /// Runs `runs` variations of `base` with `method` on `threads` threads (0: all cores).

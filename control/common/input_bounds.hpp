@@ -111,10 +111,31 @@ inline constexpr Range kBandM{0.0, 1000.0, true, true};
 /// Disturbance scale: at 10 the surge disturbance (up to 6 N x scale) exceeds the 50 N thrust.
 inline constexpr Range kDisturbanceScale{0.0, 10.0};
 inline constexpr IntRange kCaseId{0, 3};
+/// Followers of one leader: the control path keeps per-vessel arrays of this size (no heap).
+inline constexpr IntRange kFollowers{1, 8};
+/// When a formation change happens: inside a day's run.
+inline constexpr Range kReconfigureAtS{0.0, 86400.0};
+
+// ---- A vessel's model (Table 1), per vessel in scenario files, `model.*` in firmware files ----
+
+/// Rigid-body mass, weight and inertias: positive (a vessel of none is not physical); a small
+/// USV is tens of kilograms, a tonne-sized hull ten thousand times Table 1's is far outside
+/// anything the input limits of Table 2 could move.
+inline constexpr Range kMassKg{0.0, 1e4, true, false};
+inline constexpr Range kWeightN{0.0, 1e5, true, false};
+inline constexpr Range kInertiaKgm2{0.0, 1e4, true, false};
+/// Added-mass derivatives (negative by convention: X_udot < 0 adds mass); the totals
+/// m - X_udot, ... must stay positive, checked beside the ranges.
+inline constexpr Range kAddedMass{-1e4, 1e4};
+/// Damping coefficients: none is negative (a negative one feeds energy in).
+inline constexpr Range kDamping{0.0, 1e5};
+/// Centres of gravity and buoyancy, metres below the waterline reference.
+inline constexpr Range kCentreHeightM{-10.0, 10.0};
 
 // ---- The firmware configuration and usv-fw's options ----
 
-inline constexpr IntRange kVessel{0, 2};
+/// Vessel 0 leads; 1 .. 8 follow (the fleet's compile-time maximum, sim_host/scenario.hpp).
+inline constexpr IntRange kVessel{0, 8};
 /// NMEA 2000 node addresses (254 is null, 255 global).
 inline constexpr IntRange kCanAddress{0, 253};
 /// Sensor and leader timeouts: a timeout of 0 would call every sample stale; a minute at most.

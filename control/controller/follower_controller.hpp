@@ -2,6 +2,7 @@
 /// A follower's side of Method 1: its slot from the leader's broadcast trajectory (through a
 /// feasible transition while far from it), then one MPC step.
 #include <array>
+#include <optional>
 
 #include "controller/controller_settings.hpp"
 #include "controller/leader_broadcast.hpp"
@@ -11,15 +12,23 @@
 
 namespace usv::ctl {
 
+/// A formation change: from mission time at_s on, the follower's slot is offset_body_m.
+struct OffsetChange {
+  double at_s = 0.0;
+  Eigen::Vector2d offset_body_m = Eigen::Vector2d::Zero();
+};
+
 /// Np prediction steps, Nc control moves (Nc <= Np; beyond Nc the input is held).
 template <int Np, int Nc = Np>
 class FollowerController {
  public:
   using Mpc = mpc::QihMpc<Np, Nc>;
 
-  FollowerController(const FormationControlSettings& settings, const Eigen::Vector2d& offset_body_m)
+  FollowerController(const FormationControlSettings& settings, const Eigen::Vector2d& offset_body_m,
+                     const std::optional<OffsetChange>& change = std::nullopt)
       : settings_(settings),
         offset_body_m_(offset_body_m),
+        change_(change),
         generator_(settings.vessel, desired_settings_of(settings)),
         mpc_(settings.vessel, mpc_settings_of(settings)) {}
 
@@ -35,7 +44,12 @@ class FollowerController {
                           const LeaderBroadcast& leader) {
     const double h = settings_.period_s;
     std::array<PathKinematics, Np + 1> slot;
-    for (int s = 0; s <= Np; ++s) slot[s] = formation_slot(pose_at(leader, h, t_s + s * h), offset_body_m_);
+    // The slot over the horizon: after a formation change the new one, so the plan sees it coming.
+    for (int s = 0; s <= Np; ++s) {
+      const double ts = t_s + s * h;
+      slot[s] = formation_slot(pose_at(leader, h, ts), change_ && ts >= change_->at_s ? change_->offset_body_m
+                                                                                        : offset_body_m_);
+    }
     const Eigen::Vector2d pos(chi[kX], chi[kY]);
     if (settings_.variant == ControllerVariant::kOurs) {
       if (!transition_.active(t_s) && (pos - slot[0].pos_m).norm() > transition_.settings().trigger_distance_m) {
@@ -58,6 +72,7 @@ class FollowerController {
  private:
   FormationControlSettings settings_;
   Eigen::Vector2d offset_body_m_;
+  std::optional<OffsetChange> change_;
   bool first_ = true;
   DesiredStateGenerator generator_;
   Mpc mpc_;

@@ -11,7 +11,7 @@ void emplace_controller(const VesselControllerSettings& s, auto& controller) {
   if (s.leader) {
     controller.template emplace<LeaderController<Np, Nc>>(s.control);
   } else {
-    controller.template emplace<FollowerController<Np, Nc>>(s.control, s.offset_body_m);
+    controller.template emplace<FollowerController<Np, Nc>>(s.control, s.offset_body_m, s.offset_change);
   }
 }
 

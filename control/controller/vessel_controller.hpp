@@ -49,6 +49,7 @@ struct VesselControllerSettings {
   FormationControlSettings control;
   bool leader = true;                                        ///< false: a follower
   Eigen::Vector2d offset_body_m = Eigen::Vector2d::Zero();   ///< followers: L_j in the leader's body frame
+  std::optional<OffsetChange> offset_change;                 ///< followers: a formation change
   bool use_observer = true;                                  ///< false: d_hat = 0 (the observer still runs)
   ObserverGains observer_gains = observer_gains_scaled(kOursObserverGainScale);
 };

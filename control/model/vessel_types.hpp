@@ -26,4 +26,13 @@ enum InputIndex : int { kTauU = 0, kTauP = 1, kTauR = 2 };
 /// Indices into Disturbance.
 enum DisturbanceIndex : int { kDu = 0, kDv = 1, kDp = 2, kDr = 3 };
 
+/// A vessel at rest at (x_m, y_m) with heading psi_rad, level.
+inline State state_at_rest(double x_m, double y_m, double psi_rad = 0.0) {
+  State chi = State::Zero();
+  chi[kX] = x_m;
+  chi[kY] = y_m;
+  chi[kPsi] = psi_rad;
+  return chi;
+}
+
 }  // namespace usv

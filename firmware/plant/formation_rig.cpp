@@ -5,17 +5,6 @@
 
 namespace usv::fw {
 
-namespace {
-
-State at_rest(double x_m, double y_m) {
-  State chi = State::Zero();
-  chi[kX] = x_m;
-  chi[kY] = y_m;
-  return chi;
-}
-
-}  // namespace
-
 FormationRig::FormationRig(Token /*token*/, const hal::Clock& clock)
     : network_(std::make_unique<hal::MemoryCanNetwork>(clock, kVessels + 1)) {}
 
@@ -42,7 +31,7 @@ std::unique_ptr<FormationRig> FormationRig::create(const hal::Clock& clock, std:
         rig->configs_[static_cast<std::size_t>(i)], rig->network_->endpoint(static_cast<std::size_t>(i) + 1), clock);
   }
   // Case 3 (docs/scenarios.md): at rest at (3, 10), (4, 14), (6, 3).
-  rig->states_ = {at_rest(3.0, 10.0), at_rest(4.0, 14.0), at_rest(6.0, 3.0)};
+  rig->states_ = {state_at_rest(3.0, 10.0), state_at_rest(4.0, 14.0), state_at_rest(6.0, 3.0)};
   rig->tau_.fill(Input::Zero());
   return rig;
 }

@@ -14,6 +14,8 @@ namespace {
 std::set<std::string> known_keys() {
   std::set<std::string> keys = {"vessel",
                                 "offset_m",
+                                "reconfigure.at_s",
+                                "reconfigure.offset_m",
                                 "variant",
                                 "q_diagonal",
                                 "period_s",
@@ -44,6 +46,8 @@ std::set<std::string> known_keys() {
                                 "rt.fifo_priority",
                                 "rt.cpu",
                                 "can.max_frames_per_cycle"};
+  const std::set<std::string> model = cfg::vessel_param_keys("model.");
+  keys.insert(model.begin(), model.end());
   keys.insert(cfg::leader_path_keys().begin(), cfg::leader_path_keys().end());
   return keys;
 }
@@ -97,6 +101,16 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   } else if (!f.failed() && f.has("offset_m")) {
     f.fail("offset_m", "the leader (vessel 0) has no formation offset");
   }
+  if (!f.failed() && !c.is_leader() && f.has("reconfigure.at_s")) {
+    ctl::OffsetChange change;
+    f.number_in("reconfigure.at_s", true, bounds::kReconfigureAtS, change.at_s);
+    if (!f.failed()) cfg::read_offset(f, "reconfigure.offset_m", change.offset_body_m);
+    c.offset_change = change;
+  } else if (!f.failed() && (f.has("reconfigure.at_s") || f.has("reconfigure.offset_m"))) {
+    f.fail(f.has("reconfigure.at_s") ? "reconfigure.at_s" : "reconfigure.offset_m",
+           c.is_leader() ? "the leader (vessel 0) has no formation offset" : "a new offset needs reconfigure.at_s");
+  }
+  if (!f.failed()) cfg::read_vessel_params(f, "model.", c.control.vessel);
   if (!f.failed()) cfg::read_leader_path(f, c.control.leader_path);
   std::string variant = "ours";
   if (!f.failed()) f.choice("variant", false, {"ours", "article"}, variant);

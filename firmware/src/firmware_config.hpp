@@ -13,7 +13,7 @@
 
 namespace usv::fw {
 
-inline constexpr int kMaxVessel = static_cast<int>(bounds::kVessel.max);  ///< vessel 0 leads, 1 and 2 follow
+inline constexpr int kMaxVessel = static_cast<int>(bounds::kVessel.max);  ///< vessel 0 leads, 1 .. 8 follow
 
 /// Receive timeouts: a required input older than this puts the vessel in failsafe.
 struct SensorTimeouts {
@@ -58,6 +58,7 @@ struct FirmwareConfig {
   int vessel = 0;
   bool is_leader() const { return vessel == 0; }
   Eigen::Vector2d offset_body_m = Eigen::Vector2d::Zero();  ///< followers: L_j in the leader's body frame
+  std::optional<ctl::OffsetChange> offset_change;           ///< followers: a formation change during the mission
   ctl::FormationControlSettings control;
   bool use_observer = true;
   ObserverGains observer_gains;
@@ -77,6 +78,7 @@ inline ctl::VesselControllerSettings vessel_controller_settings(const FirmwareCo
   s.control = c.control;
   s.leader = c.is_leader();
   s.offset_body_m = c.offset_body_m;
+  s.offset_change = c.offset_change;
   s.use_observer = c.use_observer;
   s.observer_gains = c.observer_gains;
   return s;

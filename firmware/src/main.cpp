@@ -26,7 +26,7 @@ volatile std::sig_atomic_t g_stop = 0;  // NOLINT(cppcoreguidelines-avoid-non-co
 void on_signal(int /*signal_number*/) { g_stop = 1; }
 
 const char* const kUsage =
-    "usage: usv-fw --can IFACE --vessel {0|1|2} --config FILE [--cycles N] [--quiet]\n"
+    "usage: usv-fw --can IFACE --vessel {0..8} --config FILE [--cycles N] [--quiet]\n"
     "       usv-fw --bench-loop [--period S] [--seconds S] [--fifo PRIO] [--json]\n"
     "\n"
     "Runs one vessel's formation controller (vessel 0 leads) in a fixed-rate loop on the CAN\n"
@@ -34,7 +34,7 @@ const char* const kUsage =
     "leader's trajectory broadcast and status frames out (docs/can.md, docs/firmware.md).\n"
     "\n"
     "  --can IFACE      CAN interface name\n"
-    "  --vessel N       0 leader, 1 or 2 follower; must match the configuration's 'vessel'\n"
+    "  --vessel N       0 the leader, 1 to 8 a follower; must match the configuration's 'vessel'\n"
     "  --config FILE    configuration file (examples in firmware/config/)\n"
     "  --cycles N       stop after N cycles (default: run until SIGINT/SIGTERM)\n"
     "  --quiet          no start-up messages except errors\n"
@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
         config_path = value;
       } else if (arg == "--vessel") {
         if (!parse_count(value, usv::bounds::kVessel, vessel)) {
-          return value_error("--vessel: expected 0, 1 or 2, got " + usv::cfg::quoted(value));
+          return value_error("--vessel: expected 0 (the leader) to 8, got " + usv::cfg::quoted(value));
         }
       } else if (!parse_count(value, usv::bounds::kCycles, cycles)) {
         return value_error("--cycles: expected a whole number in " + usv::cfg::range_text(usv::bounds::kCycles) +

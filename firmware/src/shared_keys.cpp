@@ -129,4 +129,79 @@ std::string td_step_error(double td_speed_factor_radps, double period_s) {
          " (the differentiator's Euler step)";
 }
 
+namespace {
+
+struct VesselParamKey {
+  const char* name;
+  double VesselParams::*field;
+  bounds::Range range;
+};
+
+// Table 1, in the order of VesselParams.
+constexpr VesselParamKey kVesselParamKeys[] = {
+    {"m_kg", &VesselParams::mass_kg, bounds::kMassKg},
+    {"x_udot_kg", &VesselParams::x_udot_kg, bounds::kAddedMass},
+    {"y_vdot_kg", &VesselParams::y_vdot_kg, bounds::kAddedMass},
+    {"k_pdot_kgm2", &VesselParams::k_pdot_kgm2, bounds::kAddedMass},
+    {"n_rdot_kgm2", &VesselParams::n_rdot_kgm2, bounds::kAddedMass},
+    {"i_x_kgm2", &VesselParams::inertia_x_kgm2, bounds::kInertiaKgm2},
+    {"i_z_kgm2", &VesselParams::inertia_z_kgm2, bounds::kInertiaKgm2},
+    {"x_u_kgps", &VesselParams::x_u_kgps, bounds::kDamping},
+    {"x_uu_kgpm", &VesselParams::x_uu_kgpm, bounds::kDamping},
+    {"y_v_kgps", &VesselParams::y_v_kgps, bounds::kDamping},
+    {"y_vv_kgpm", &VesselParams::y_vv_kgpm, bounds::kDamping},
+    {"k_p_kgm2ps", &VesselParams::k_p_kgm2ps, bounds::kDamping},
+    {"k_pp_kgm2", &VesselParams::k_pp_kgm2, bounds::kDamping},
+    {"n_r_kgm2ps", &VesselParams::n_r_kgm2ps, bounds::kDamping},
+    {"n_rr_kgm2", &VesselParams::n_rr_kgm2, bounds::kDamping},
+    {"w_n", &VesselParams::weight_n, bounds::kWeightN},
+    {"z_g_m", &VesselParams::z_g_m, bounds::kCentreHeightM},
+    {"z_b_m", &VesselParams::z_b_m, bounds::kCentreHeightM},
+};
+
+/// The shortest text that reads back as exactly x.
+std::string shortest(double x) {
+  char buf[64];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    double back = 0.0;
+    if (parse_number(buf, back) && back == x) break;
+  }
+  return buf;
+}
+
+}  // namespace
+
+std::set<std::string> vessel_param_keys(const std::string& prefix) {
+  std::set<std::string> keys;
+  for (const VesselParamKey& k : kVesselParamKeys) keys.insert(prefix + k.name);
+  return keys;
+}
+
+bool read_vessel_params(KeyValueFile& file, const std::string& prefix, VesselParams& params) {
+  std::string last;
+  for (const VesselParamKey& k : kVesselParamKeys) {
+    const std::string key = prefix + k.name;
+    if (!file.has(key)) continue;
+    if (!file.number_in(key, false, k.range, params.*(k.field))) return false;
+    last = key;
+  }
+  if (last.empty()) return true;
+  if (!(params.m11() > 0.0 && params.m22() > 0.0 && params.m33() > 0.0 && params.m44() > 0.0)) {
+    file.fail(last, "the masses and inertias with added mass (m - X_udot, m - Y_vdot, I_x - K_pdot, I_z - N_rdot) "
+                    "must be positive");
+    return false;
+  }
+  return true;
+}
+
+std::string vessel_param_lines(const std::string& prefix, const VesselParams& params) {
+  const VesselParams table1;
+  std::string out;
+  for (const VesselParamKey& k : kVesselParamKeys) {
+    if (params.*(k.field) != table1.*(k.field)) out += prefix + k.name + " = " + shortest(params.*(k.field)) + "\n";
+  }
+  return out;
+}
+
 }  // namespace usv::cfg

@@ -35,10 +35,10 @@ using Mpc = usv::mpc::QihMpc<kNp, kNp>;
 std::unique_ptr<Mpc> make_mpc() {
   const usv::sim::Scenario& s = formation_run().scenario;
   usv::ctl::FormationControlSettings c;
-  c.vessel = s.vessel;
+  c.vessel = s.vessels[0];
   c.q_diagonal = s.q_diagonal;
   c.period_s = s.period_s;
-  return std::make_unique<Mpc>(s.vessel, usv::ctl::mpc_settings_of(c));
+  return std::make_unique<Mpc>(s.vessels[0], usv::ctl::mpc_settings_of(c));
 }
 
 /// A workload: set-up (not measured) and the measured calls, with a hook around each.
@@ -73,7 +73,7 @@ struct FormationWorkload final : Workload {
   FormationWorkload() { formation->reset(formation_run().scenario); }
   long run(void (*before)(), void (*after)()) override {
     const usv::bench::FormationRun& r = formation_run();
-    std::array<usv::sim::VesselCommand, usv::sim::kVesselCount> out;
+    std::array<usv::sim::VesselCommand, usv::sim::kMaxVessels> out;
     for (std::size_t k = 0; k < r.t_s.size(); ++k) {
       before();
       formation->step(r.t_s[k], r.states[k], r.applied[k], out);

@@ -9,7 +9,7 @@ const FormationRun& formation_run() {
     r.scenario = *sim::paper_case(3);
     sim::NmpcMethod method(nmpc_options());
     const sim::RunResult result = sim::run_simulation(r.scenario, method);
-    std::array<Input, sim::kVesselCount> applied;
+    std::array<Input, sim::kMaxVessels> applied;
     applied.fill(Input::Zero());
     for (const sim::StepRecord& rec : result.records) {
       r.t_s.push_back(rec.t_s);
@@ -23,13 +23,13 @@ const FormationRun& formation_run() {
 }
 
 /// Every MPC call of vessel i in the closed-loop run of case 3 (Np = kOursHorizon).
-const std::array<std::vector<MpcCall<ctl::kOursHorizon>>, sim::kVesselCount>& formation_calls() {
-  using Calls = std::array<std::vector<MpcCall<ctl::kOursHorizon>>, sim::kVesselCount>;
+const std::array<std::vector<MpcCall<ctl::kOursHorizon>>, sim::kMaxVessels>& formation_calls() {
+  using Calls = std::array<std::vector<MpcCall<ctl::kOursHorizon>>, sim::kMaxVessels>;
   static const Calls calls = [] {
     Calls c;
     const FormationRun& run = formation_run();
     auto controllers = std::make_unique<FormationControllers<ctl::kOursHorizon>>(run.scenario);
-    std::array<MpcCall<ctl::kOursHorizon>, sim::kVesselCount> step_calls;
+    std::array<MpcCall<ctl::kOursHorizon>, sim::kMaxVessels> step_calls;
     for (std::size_t k = 0; k < run.t_s.size(); ++k) {
       controllers->step(run.t_s[k], run.states[k], run.applied[k], step_calls);
       for (std::size_t i = 0; i < c.size(); ++i) c[i].push_back(step_calls[i]);

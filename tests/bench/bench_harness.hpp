@@ -35,8 +35,8 @@ struct MpcCall {
 struct FormationRun {
   sim::Scenario scenario;
   std::vector<double> t_s;
-  std::vector<std::array<State, sim::kVesselCount>> states;
-  std::vector<std::array<Input, sim::kVesselCount>> applied;  ///< the argument `applied` of step()
+  std::vector<std::array<State, sim::kMaxVessels>> states;
+  std::vector<std::array<Input, sim::kMaxVessels>> applied;  ///< the argument `applied` of step()
 };
 
 inline sim::NmpcOptions nmpc_options() {
@@ -54,15 +54,16 @@ const FormationRun& formation_run();
 template <int Np>
 struct FormationControllers {
   std::optional<ctl::LeaderController<Np>> leader;
-  std::array<std::optional<ctl::FollowerController<Np>>, sim::kFollowerCount> followers;
-  std::array<std::optional<DisturbanceObserver>, sim::kVesselCount> observers;
+  std::array<std::optional<ctl::FollowerController<Np>>, sim::kMaxFollowers> followers;
+  std::array<std::optional<DisturbanceObserver>, sim::kMaxVessels> observers;
+  int followers_count = 0;
   bool started = false;
   double last_t_s = 0.0;
 
-  explicit FormationControllers(const sim::Scenario& s) {
+  explicit FormationControllers(const sim::Scenario& s) : followers_count(s.followers) {
     const sim::NmpcOptions o = nmpc_options();
     ctl::FormationControlSettings c;
-    c.vessel = s.vessel;
+    c.vessel = s.vessels[0];
     c.variant = o.variant;
     c.q_diagonal = s.q_diagonal;
     c.period_s = s.period_s;
@@ -71,20 +72,20 @@ struct FormationControllers {
     c.td_trigger_m = s.td_trigger_m;
     leader.emplace(c);
     leader->reset(s.initial_states[0]);
-    for (int j = 0; j < sim::kFollowerCount; ++j) {
+    for (int j = 0; j < followers_count; ++j) {
       followers[static_cast<std::size_t>(j)].emplace(c, s.offsets_body_m[static_cast<std::size_t>(j)]);
       followers[static_cast<std::size_t>(j)]->reset();
     }
-    for (int i = 0; i < sim::kVesselCount; ++i) {
-      observers[static_cast<std::size_t>(i)].emplace(s.vessel, o.observer_gains);
+    for (int i = 0; i <= followers_count; ++i) {
+      observers[static_cast<std::size_t>(i)].emplace(s.vessels[static_cast<std::size_t>(i)], o.observer_gains);
       observers[static_cast<std::size_t>(i)]->reset(s.initial_states[static_cast<std::size_t>(i)]);
     }
   }
 
   /// One formation step; calls[i] receives vessel i's MPC call.
-  void step(double t_s, const std::array<State, sim::kVesselCount>& x, const std::array<Input, sim::kVesselCount>& u,
-            std::array<MpcCall<Np>, sim::kVesselCount>& calls) {
-    for (int i = 0; i < sim::kVesselCount; ++i) {
+  void step(double t_s, const std::array<State, sim::kMaxVessels>& x, const std::array<Input, sim::kMaxVessels>& u,
+            std::array<MpcCall<Np>, sim::kMaxVessels>& calls) {
+    for (int i = 0; i <= followers_count; ++i) {
       const auto k = static_cast<std::size_t>(i);
       if (started) observers[k]->update(x[k], u[k], t_s - last_t_s);
       calls[k].chi = x[k];
@@ -95,7 +96,7 @@ struct FormationControllers {
     last_t_s = t_s;
     calls[0].tau = leader->step(t_s, x[0], u[0], calls[0].d_hat).tau;
     calls[0].ref = leader->reference();
-    for (int j = 0; j < sim::kFollowerCount; ++j) {
+    for (int j = 0; j < followers_count; ++j) {
       const auto k = static_cast<std::size_t>(j + 1);
       ctl::FollowerController<Np>& f = *followers[static_cast<std::size_t>(j)];
       calls[k].tau = f.step(t_s, x[k], u[k], calls[k].d_hat, leader->broadcast()).tau;
@@ -105,7 +106,7 @@ struct FormationControllers {
 };
 
 /// Every MPC call of vessel i in the closed-loop run of case 3 (Np = kOursHorizon); computed once.
-const std::array<std::vector<MpcCall<ctl::kOursHorizon>>, sim::kVesselCount>& formation_calls();
+const std::array<std::vector<MpcCall<ctl::kOursHorizon>>, sim::kMaxVessels>& formation_calls();
 
 /// The leader alone on case 3's path with horizon Np (any Np: no broadcast), starting on the
 /// path at its desired state: path -> references (build_reference) -> QihMpc<Np, Np> -> RK4 plant
@@ -115,14 +116,14 @@ std::vector<MpcCall<Np>> leader_calls(int steps) {
   const sim::Scenario s = *sim::paper_case(3);
   const sim::NmpcOptions o = nmpc_options();
   ctl::FormationControlSettings c;
-  c.vessel = s.vessel;
+  c.vessel = s.vessels[0];
   c.q_diagonal = s.q_diagonal;
   c.period_s = s.period_s;
   c.leader_path = s.leader_path;
   const double h = s.period_s;
-  DesiredStateGenerator generator(s.vessel, ctl::desired_settings_of(c));
-  auto mpc = std::make_unique<mpc::QihMpc<Np, Np>>(s.vessel, ctl::mpc_settings_of(c));
-  DisturbanceObserver observer(s.vessel, o.observer_gains);
+  DesiredStateGenerator generator(s.vessels[0], ctl::desired_settings_of(c));
+  auto mpc = std::make_unique<mpc::QihMpc<Np, Np>>(s.vessels[0], ctl::mpc_settings_of(c));
+  DisturbanceObserver observer(s.vessels[0], o.observer_gains);
   const DisturbanceSource disturbance = sim::disturbance_source(s.disturbance);
   std::vector<MpcCall<Np>> calls;
   calls.reserve(static_cast<std::size_t>(steps));
@@ -142,7 +143,7 @@ std::vector<MpcCall<Np>> leader_calls(int steps) {
     call.tau = mpc->step(call.chi, call.tau_prev, call.ref, call.d_hat).tau;
     calls.push_back(call);
     u = call.tau;
-    for (int q = 0; q < 10; ++q) x = rk4_step(s.vessel, x, u, disturbance, t + q * 0.1 * h, 0.1 * h);
+    for (int q = 0; q < 10; ++q) x = rk4_step(s.vessels[0], x, u, disturbance, t + q * 0.1 * h, 0.1 * h);
   }
   return calls;
 }

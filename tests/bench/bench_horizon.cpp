@@ -17,10 +17,10 @@ void BM_MPC_Horizon(benchmark::State& state) {
   static const std::vector<usv::bench::MpcCall<Np>> calls = usv::bench::leader_calls<Np>(kSteps);
   const usv::sim::Scenario s = *usv::sim::paper_case(3);
   usv::ctl::FormationControlSettings c;
-  c.vessel = s.vessel;
+  c.vessel = s.vessels[0];
   c.q_diagonal = s.q_diagonal;
   c.period_s = s.period_s;
-  auto mpc = std::make_unique<usv::mpc::QihMpc<Np, Np>>(s.vessel, usv::ctl::mpc_settings_of(c));
+  auto mpc = std::make_unique<usv::mpc::QihMpc<Np, Np>>(s.vessels[0], usv::ctl::mpc_settings_of(c));
   usv::bench::Samples samples;
   std::size_t k = 0;
   long iterations = 0, steps = 0, mismatches = 0, fallbacks = 0;

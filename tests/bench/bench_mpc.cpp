@@ -87,10 +87,10 @@ using Stages = usv::mpc::QihMpcStageAccess<Mpc>;
 std::unique_ptr<Mpc> make_mpc() {
   const usv::sim::Scenario& s = formation_run().scenario;
   usv::ctl::FormationControlSettings c;
-  c.vessel = s.vessel;
+  c.vessel = s.vessels[0];
   c.q_diagonal = s.q_diagonal;
   c.period_s = s.period_s;
-  return std::make_unique<Mpc>(s.vessel, usv::ctl::mpc_settings_of(c));
+  return std::make_unique<Mpc>(s.vessels[0], usv::ctl::mpc_settings_of(c));
 }
 
 void BM_MPC_Step(benchmark::State& state) {
@@ -180,7 +180,7 @@ void BM_Formation_NmpcStep(benchmark::State& state) {
   const usv::bench::FormationRun& run = formation_run();
   auto formation = std::make_unique<usv::sim::NmpcMethod>(usv::bench::nmpc_options());
   formation->reset(run.scenario);
-  std::array<usv::sim::VesselCommand, usv::sim::kVesselCount> out;
+  std::array<usv::sim::VesselCommand, usv::sim::kMaxVessels> out;
   Samples samples, cpu;
   std::size_t k = 0;
   for (auto _ : state) {

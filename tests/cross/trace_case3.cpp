@@ -37,7 +37,7 @@ std::vector<std::vector<double>> trace(int steps) {
   for (const usv::sim::StepRecord& rec : run.records) {
     if (static_cast<int>(rows.size()) == steps) break;
     std::vector<double> row{rec.t_s};
-    for (int i = 0; i < usv::sim::kVesselCount; ++i) {
+    for (int i = 0; i < run.scenario.vessel_count(); ++i) {
       for (int k = 0; k < rec.state[i].size(); ++k) row.push_back(rec.state[i][k]);
       for (int k = 0; k < rec.desired[i].size(); ++k) row.push_back(rec.desired[i][k]);
       for (int k = 0; k < rec.tau[i].size(); ++k) row.push_back(rec.tau[i][k]);

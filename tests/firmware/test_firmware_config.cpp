@@ -84,7 +84,7 @@ TEST(FirmwareConfig, BadValuesNameTheFileLineAndKey) {
     const char* line;
     const char* expect;
   } cases[] = {
-      {"vessel", "vessel = 3", "key 'vessel': expected an integer in [0, 2]"},
+      {"vessel", "vessel = 9", "key 'vessel': expected an integer in [0, 8]"},
       {"offset_m", "offset_m = -3", "key 'offset_m': expected 2 comma-separated numbers"},
       {"period_s", "period_s = 0", "key 'period_s': expected a number in [0.01, 1]"},
       {"can.sensor_address", "can.sensor_address = 255", "key 'can.sensor_address': expected an integer in [0, 253]"},

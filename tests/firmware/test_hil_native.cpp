@@ -48,7 +48,7 @@ class FleetClock final : public hal::Clock {
     std::int64_t period_ns = 0;
   };
   std::int64_t now_ns_ = 0;
-  std::array<Process, kVesselCount> processes_{};
+  std::array<Process, kMaxVessels> processes_{};
 };
 
 /// The in-memory bus, always up.
@@ -78,10 +78,10 @@ TEST(HilNative, ThreeVesselApplicationsHoldTheFormationThroughTheHilLoopAsOfflin
   Scenario scenario = *paper_case(3);
   scenario.duration_s = 40.0;  // as the VM's run
   FleetClock clock;
-  auto network = std::make_unique<hal::MemoryCanNetwork>(clock, kVesselCount + 1);
-  std::array<std::unique_ptr<fw::VesselApp>, kVesselCount> apps;
+  auto network = std::make_unique<hal::MemoryCanNetwork>(clock, kMaxVessels + 1);
+  std::array<std::unique_ptr<fw::VesselApp>, kMaxVessels> apps;
   constexpr std::int64_t kSecondNs = 1'000'000'000;
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
     std::string error;
     const auto config = fw::parse_firmware_config(firmware_config_text(scenario, i), "hil-native", error);
     ASSERT_TRUE(config) << error;
@@ -115,7 +115,7 @@ TEST(HilNative, ThreeVesselApplicationsHoldTheFormationThroughTheHilLoopAsOfflin
   // Time 0 is put 10 ms (publish_lead_s) before the leader's first cycle, which the loop learns
   // of from that cycle's status frame: the first tick is always one late, never more here.
   EXPECT_LE(counters.missed_ticks, 1);
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
     const HilVesselCounters& v = counters.vessels[static_cast<std::size_t>(i)];
     EXPECT_GE(v.commands_accepted, expected) << kVesselNames[i];
     EXPECT_GE(v.status_frames, expected) << kVesselNames[i];
@@ -128,8 +128,8 @@ TEST(HilNative, ThreeVesselApplicationsHoldTheFormationThroughTheHilLoopAsOfflin
     EXPECT_LT(std::abs(diff), i == 0 ? 0.02 : 0.05) << kVesselNames[i];
   }
   // Every publication is in the truth file: ten fields, three vessels, 10 Hz, waiting phase too.
-  EXPECT_GE(truth.size(), static_cast<std::size_t>(10 * kVesselCount * (expected + 1)));
-  EXPECT_GE(status.size(), static_cast<std::size_t>(kVesselCount * expected));
+  EXPECT_GE(truth.size(), static_cast<std::size_t>(10 * kPaperCaseVessels * (expected + 1)));
+  EXPECT_GE(status.size(), static_cast<std::size_t>(kPaperCaseVessels * expected));
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ TEST_P(LockstepCase, ReproducesTheOfflineRunWithoutFailsafe) {
   LockstepMethod lockstep;
   const RunResult run = run_simulation(scenario, lockstep);
   ASSERT_FALSE(run.diverged);
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
     EXPECT_NEAR(run.metrics[i].msse_m, reference.metrics[i].msse_m, 0.01) << kVesselNames[i];
     EXPECT_TRUE(run.metrics[i].converged) << kVesselNames[i];
     const LockstepVesselStats& st = lockstep.stats(i);
@@ -63,11 +63,11 @@ TEST_P(LockstepFaultCase, LeadsToTheDocumentedReasonAndBackToTracking) {
   const RunResult run = run_simulation(scenario, lockstep);
   ASSERT_FALSE(run.diverged);
 
-  std::array<std::set<FailsafeReason>, kVesselCount> seen;
+  std::array<std::set<FailsafeReason>, kMaxVessels> seen;
   for (const StatusRecord& r : lockstep.status_history()) {
     if (r.status.mode == ControllerMode::kFailsafe) seen[static_cast<std::size_t>(r.vessel)].insert(r.status.reason);
   }
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
     EXPECT_EQ(lockstep.stats(i).commands_rejected, 0) << kVesselNames[i];
     for (FailsafeReason reason : seen[static_cast<std::size_t>(i)]) {
       // A leader in failsafe stops broadcasting: its followers then report the leader as stale.
@@ -82,7 +82,7 @@ TEST_P(LockstepFaultCase, LeadsToTheDocumentedReasonAndBackToTracking) {
   const double back_by_s = fault->end_s() + 20.0;
   for (const StepRecord& rec : run.records) {
     if (rec.t_s < back_by_s) continue;
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < kPaperCaseVessels; ++i) {
       ASSERT_LT(rec.error_m[static_cast<std::size_t>(i)], scenario.band_m) << kVesselNames[i] << " at " << rec.t_s;
     }
   }

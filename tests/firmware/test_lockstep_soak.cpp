@@ -55,7 +55,7 @@ TEST(LockstepSoak, EveryRandomFaultIsFollowedByRecoveryWithoutAllocation) {
     EXPECT_TRUE(o.recovered) << to_string(o.fault.kind) << " at " << o.fault.start_s << " s for " << o.fault.duration_s
                              << " s";
   }
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
     EXPECT_EQ(lockstep.stats(i).commands_rejected, 0) << kVesselNames[i];
     EXPECT_EQ(lockstep.stats(i).heap_allocations_after_start, 0) << kVesselNames[i];
     EXPECT_GT(lockstep.stats(i).cycles, 2900) << kVesselNames[i];

@@ -17,7 +17,7 @@ const std::string kConfig = std::string(USV_FIRMWARE_CONFIG_DIR) + "/case1/vesse
 TEST(UsvFwCli, HelpExitsZero) {
   const Outcome o = run_fw("--help");
   EXPECT_EQ(o.status, 0);
-  EXPECT_NE(o.out.find("usage: usv-fw --can IFACE --vessel {0|1|2} --config FILE"), std::string::npos);
+  EXPECT_NE(o.out.find("usage: usv-fw --can IFACE --vessel {0..8} --config FILE"), std::string::npos);
 }
 
 TEST(UsvFwCli, AMalformedCommandLineGivesOneLineUsageAndExitTwo) {
@@ -44,7 +44,7 @@ TEST(UsvFwCli, ABadValueGivesOneLineAndExitTwo) {
     const char* args;
     const char* message;
   } cases[] = {
-      {"--can vcan0 --vessel 3 --config x", "--vessel: expected 0, 1 or 2, got '3'"},
+      {"--can vcan0 --vessel 9 --config x", "--vessel: expected 0 (the leader) to 8, got '9'"},
       {"--can vcan0 --vessel 1 --config x --cycles 0", "--cycles: expected a whole number in [1, 1000000000], got '0'"},
       {"--bench-loop --period 1e-4", "--period: expected a number in [0.01, 1], got '1e-4'"},
       {"--bench-loop --seconds 1e300", "--seconds: expected a number in (0, 86400], got '1e300'"},

@@ -24,7 +24,7 @@ struct Bench {
   plant::PlantBus plant{network->endpoint(0), sim::kOriginLatitudeDeg, sim::kOriginLongitudeDeg};
   std::array<std::unique_ptr<VesselApp>, 3> apps;
   sim::Scenario scenario = *sim::paper_case(1);
-  std::array<State, 3> states = scenario.initial_states;
+  std::array<State, sim::kMaxVessels> states = scenario.initial_states;
   std::array<Input, 3> tau{};
 
   Bench() {
@@ -47,7 +47,7 @@ struct Bench {
     for (int i = 0; i < 3; ++i) {
       for (int q = 0; q < 10; ++q) {
         states[static_cast<std::size_t>(i)] =
-            rk4_step(scenario.vessel, states[static_cast<std::size_t>(i)], tau[static_cast<std::size_t>(i)], DisturbanceSource{}, 0.0, 0.01);
+            rk4_step(scenario.vessels[static_cast<std::size_t>(i)], states[static_cast<std::size_t>(i)], tau[static_cast<std::size_t>(i)], DisturbanceSource{}, 0.0, 0.01);
       }
     }
     clock.advance_ns(100000000);

@@ -24,17 +24,17 @@ TEST_P(NmpcCase, HoldsTheFormationWithEveryInputInsideItsLimits) {
   const RunResult run = run_simulation(scenario, method);
   ASSERT_FALSE(run.diverged);
   const InputLimits limits;
-  std::array<Input, kVesselCount> previous;
+  std::array<Input, kMaxVessels> previous;
   previous.fill(Input::Zero());
   for (const StepRecord& rec : run.records) {
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < kPaperCaseVessels; ++i) {
       ASSERT_TRUE(rec.state[i].allFinite());
       ASSERT_TRUE(within_input_limits(limits, rec.tau[i], previous[i], 1e-9))
           << kVesselNames[i] << " at t = " << rec.t_s << ": " << rec.tau[i].transpose();
       previous[i] = rec.tau[i];
     }
   }
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
     const VesselMetrics& m = run.metrics[i];
     EXPECT_TRUE(m.converged) << kVesselNames[i];
     EXPECT_EQ(method.stats(i).not_optimal, 0) << kVesselNames[i];
@@ -50,7 +50,7 @@ TEST_P(NmpcCase, HalvesThePidBaselinesSteadyError) {
   PidMethod pid;
   const RunResult m1 = run_simulation(scenario, nmpc);
   const RunResult m2 = run_simulation(scenario, pid);
-  for (int i = 0; i < kVesselCount; ++i) {
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
     EXPECT_LE(m1.metrics[i].msse_m, 0.5 * m2.metrics[i].msse_m) << kVesselNames[i];
   }
 }
@@ -62,16 +62,16 @@ TEST(NmpcFormation, ThousandFormationStepsWithoutHeapAllocation) {
   const Scenario scenario = *paper_case(2);
   NmpcMethod method;
   method.reset(scenario);
-  std::array<State, kVesselCount> states = scenario.initial_states;
-  std::array<Input, kVesselCount> applied;
+  std::array<State, kMaxVessels> states = scenario.initial_states;
+  std::array<Input, kMaxVessels> applied;
   applied.fill(Input::Zero());
-  std::array<VesselCommand, kVesselCount> commands;
+  std::array<VesselCommand, kMaxVessels> commands;
   method.step(0.0, states, applied, commands);  // start-up
   usv::test::AllocationCounter counter;
   for (int k = 1; k <= 1000; ++k) {
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < kPaperCaseVessels; ++i) {
       applied[i] = commands[i].tau;
-      states[i] = rk4_step(scenario.vessel, states[i], applied[i], DisturbanceSource{}, 0.0, scenario.period_s);
+      states[i] = rk4_step(scenario.vessels[i], states[i], applied[i], DisturbanceSource{}, 0.0, scenario.period_s);
     }
     method.step(k * scenario.period_s, states, applied, commands);
   }

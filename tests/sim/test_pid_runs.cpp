@@ -16,10 +16,10 @@ TEST_P(PidCase, CompletesWithFiniteOutputsAndEveryInputInsideItsLimits) {
   ASSERT_FALSE(run.diverged);
   ASSERT_EQ(run.records.size(), static_cast<std::size_t>(std::lround(scenario.duration_s / scenario.period_s)) + 1);
   const InputLimits limits;
-  std::array<Input, kVesselCount> previous;
+  std::array<Input, kMaxVessels> previous;
   previous.fill(Input::Zero());
   for (const StepRecord& rec : run.records) {
-    for (int i = 0; i < kVesselCount; ++i) {
+    for (int i = 0; i < kPaperCaseVessels; ++i) {
       ASSERT_TRUE(rec.state[i].allFinite()) << "t = " << rec.t_s;
       ASSERT_TRUE(rec.desired[i].allFinite()) << "t = " << rec.t_s;
       ASSERT_TRUE(within_input_limits(limits, rec.tau[i], previous[i], 1e-12))
@@ -60,14 +60,14 @@ TEST(Simulation, SubstepsNeverExceedTenMilliseconds) {
 
 TEST(Simulation, FollowerErrorUsesTheLeadersActualPose) {
   const Scenario s = *paper_case(1);
-  std::array<State, kVesselCount> states;
+  std::array<State, kMaxVessels> states;
   states.fill(State::Zero());
   states[0][kX] = 10.0;
   states[0][kPsi] = std::acos(0.0);  // heading east
   states[1][kX] = 4.0;               // L_1 = [-3, 6]: slot at x = 10 - 6, y = -3
   states[1][kY] = -3.0;
-  std::array<Eigen::Vector2d, kVesselCount> ref;
-  std::array<double, kVesselCount> err{};
+  std::array<Eigen::Vector2d, kMaxVessels> ref;
+  std::array<double, kMaxVessels> err{};
   formation_errors(s, 0.0, states, ref, err);
   EXPECT_NEAR(err[1], 0.0, 1e-12);
   EXPECT_NEAR(ref[0].y(), 4.0, 1e-12);  // leader's path at t = 0

@@ -20,8 +20,10 @@ TEST_P(ShippedScenario, EqualsTheBuiltInCase) {
   EXPECT_DOUBLE_EQ(loaded->band_m, expected.band_m);
   EXPECT_DOUBLE_EQ(loaded->disturbance.scale, expected.disturbance.scale);
   EXPECT_EQ(loaded->q_diagonal, expected.q_diagonal);
-  for (int j = 0; j < kFollowerCount; ++j) EXPECT_EQ(loaded->offsets_body_m[j], expected.offsets_body_m[j]);
-  for (int i = 0; i < kVesselCount; ++i) EXPECT_EQ(loaded->initial_states[i], expected.initial_states[i]);
+  ASSERT_EQ(loaded->followers, expected.followers);
+  for (int j = 0; j < kMaxFollowers; ++j) EXPECT_EQ(loaded->offsets_body_m[j], expected.offsets_body_m[j]);
+  for (int i = 0; i < kMaxVessels; ++i) EXPECT_EQ(loaded->initial_states[i], expected.initial_states[i]);
+  for (int i = 0; i < kMaxVessels; ++i) EXPECT_EQ(loaded->vessels[i].mass_kg, expected.vessels[i].mass_kg);
   for (double t : {0.0, 13.0, 77.0}) {
     const PathKinematics a = evaluate_path(loaded->leader_path, t);
     const PathKinematics b = evaluate_path(expected.leader_path, t);

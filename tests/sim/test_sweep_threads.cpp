@@ -22,7 +22,7 @@ TEST(SweepThreads, ResultsDoNotDependOnTheNumberOfThreads) {
     EXPECT_EQ(two[k].index, static_cast<int>(k));
     EXPECT_EQ(one[k].all_converged, two[k].all_converged) << k;
     EXPECT_EQ(three[k].all_converged, three_serial[k].all_converged) << k;
-    for (int v = 0; v < kVesselCount; ++v) {
+    for (int v = 0; v < kPaperCaseVessels; ++v) {
       EXPECT_EQ(one[k].msse_m[v], two[k].msse_m[v]) << "run " << k << " vessel " << v;  // bit for bit
       EXPECT_EQ(three[k].msse_m[v], three_serial[k].msse_m[v]) << "run " << k << " vessel " << v;
     }

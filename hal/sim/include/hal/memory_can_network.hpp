@@ -32,7 +32,7 @@ struct CanNetworkCounters {
 
 class MemoryCanNetwork {
  public:
-  static constexpr std::size_t kMaxEndpoints = 4;
+  static constexpr std::size_t kMaxEndpoints = 10;  // a plant and nine vessels (lock-step, one bus)
   static constexpr std::size_t kQueueFrames = 1024;   // receive queue, per endpoint
   static constexpr std::size_t kPendingFrames = 256;  // delayed deliveries, whole network
   static constexpr std::size_t kMaxFaultRules = 8;
