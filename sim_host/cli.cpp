@@ -67,12 +67,12 @@ constexpr const char* kRunUsage =
     "  --sweep-seed S --sweep-index I  run variation I of the sweep campaign S (what 'sweep --emit-jobs' prints)\n";
 
 constexpr const char* kSweepUsage =
-    "usage: usv-sim sweep --case {1|2|3} [--method {nmpc|pid}] [--runs N] [--seed S] [--threads T] [--json]\n"
-    "                     [--emit-jobs] [--out DIR]\n"
+    "usage: usv-sim sweep {--case {1|2|3} | --scenario FILE} [--method {nmpc|pid}] [--runs N] [--seed S]\n"
+    "                     [--threads T] [--json] [--emit-jobs] [--out DIR]\n"
     "\n"
-    "  Runs N variations of a case: initial positions within +-10 m and headings within +-pi of the\n"
-    "  nominal, disturbance scale 0 to 1.5, control period 0.05, 0.1 or 0.2 s, formation offsets mirrored\n"
-    "  or not (docs/sweep.md). Reports the fraction of runs in which every vessel converged and the MSSE\n"
+    "  Runs N variations of a case or scenario (any fleet size): initial positions within +-10 m and\n"
+    "  headings within +-pi of the nominal, disturbance scale 0 to 1.5, control period 0.05, 0.1 or\n"
+    "  0.2 s, formation offsets mirrored or not (docs/sweep.md). Reports the fraction of runs in which every vessel converged and the MSSE\n"
     "  distribution per vessel.\n"
     "  --method M     nmpc (default) or pid\n"
     "  --runs N       number of runs, 1 to 1000000 (default 200)\n"
@@ -256,7 +256,7 @@ int command_paper(int argc, char** argv) {
 
 int command_sweep(int argc, char** argv) {
   Options opts;
-  if (auto err = parse_options(argc, argv, 2, {"--case", "--method", "--runs", "--seed", "--threads", "--out"},
+  if (auto err = parse_options(argc, argv, 2, {"--case", "--scenario", "--method", "--runs", "--seed", "--threads", "--out"},
                                {"--help", "-h", "--json", "--emit-jobs"}, opts)) {
     return usage_error(*err, kSweepUsage);
   }
@@ -264,13 +264,10 @@ int command_sweep(int argc, char** argv) {
     std::fputs(kSweepUsage, stdout);
     return 0;
   }
-  if (!opts.has("--case")) return usage_error("missing --case", kSweepUsage);
-  const std::string case_text = opts.values.at("--case");
   if (opts.has("--out") && !opts.has("--emit-jobs")) return usage_error("--out goes with --emit-jobs", kSweepUsage);
-  if (case_text != "1" && case_text != "2" && case_text != "3") {
-    return value_error("unknown case " + cfg::quoted(case_text) + " (expected 1, 2 or 3)");
-  }
-  const int case_id = case_text[0] - '0';
+  Scenario base;
+  if (const int rc = scenario_from_options(opts, base, kSweepUsage)) return rc;
+  const int case_id = base.case_id;
   const std::string method = opts.has("--method") ? opts.values.at("--method") : "nmpc";
   if (method != "nmpc" && method != "pid") {
     return value_error("unknown method " + cfg::quoted(method) + " (expected nmpc or pid)");
@@ -292,13 +289,15 @@ int command_sweep(int argc, char** argv) {
   if (opts.has("--emit-jobs")) {
     const std::string out = opts.has("--out") ? opts.values.at("--out") : "results/sweep";
     for (long i = 0; i < runs; ++i) {
-      std::printf("usv-sim run --case %d --method %s --sweep-seed %ld --sweep-index %ld --quiet --out %s/run%06ld\n",
-                  case_id, method.c_str(), seed, i, out.c_str(), i);
+      const std::string what = opts.has("--scenario") ? "--scenario " + opts.values.at("--scenario")
+                                                      : "--case " + std::to_string(case_id);
+      std::printf("usv-sim run %s --method %s --sweep-seed %ld --sweep-index %ld --quiet --out %s/run%06ld\n",
+                  what.c_str(), method.c_str(), seed, i, out.c_str(), i);
     }
     return 0;
   }
   const std::vector<SweepRun> results =
-      run_sweep(*paper_case(case_id), method, static_cast<std::uint64_t>(seed), static_cast<int>(runs),
+      run_sweep(base, method, static_cast<std::uint64_t>(seed), static_cast<int>(runs),
                 static_cast<int>(threads));
   const std::string json = sweep_summary_json(case_id, method, static_cast<std::uint64_t>(seed), results);
   if (opts.has("--json")) {

@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""Figures of a `usv-sim paper` output folder, read from its CSV files.
+"""Figures of a `usv-sim paper` or `usv-sim run` output folder, read from its CSV files.
 
 usage: plot_results.py DIR
 
-DIR holds metrics.json (a list of runs) and case<N>_<method>/timeseries.csv. Writes, per case:
-case<N>_trajectories.png, case<N>_errors.png, case<N>_attitude.png, case<N>_velocities.png,
-case<N>_inputs.png, case<N>_disturbances.png.
+DIR holds either metrics.json as a list of runs and case<N>_<method>/timeseries.csv (paper), or
+metrics.json as one run and timeseries.csv (run, lockstep). Every vessel of the fleet is drawn
+(leader, follower1 .. followerN, from the CSV's columns). Writes, per case (a run: prefix
+"run_"): <prefix>trajectories.png, errors.png, attitude.png, velocities.png, inputs.png,
+disturbances.png.
 """
 import csv
 import json
@@ -17,8 +19,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-VESSELS = ["leader", "follower1", "follower2"]
-COLOURS = {"leader": "C0", "follower1": "C1", "follower2": "C2"}
+# Vessel names in fleet order: the leader, then follower1 .. follower8.
+FLEET = ["leader"] + [f"follower{j}" for j in range(1, 9)]
+COLOURS = {v: f"C{k}" for k, v in enumerate(FLEET)}
+
+
+def vessels_of(d):
+    """The vessels whose columns a timeseries has, in fleet order."""
+    return [v for v in FLEET if v + "_x_m" in d]
 STYLES = {"nmpc": "-", "pid": "--"}
 LABELS = {"nmpc": "Method 1 (QIH-MPC)", "pid": "Method 2 (PID)"}
 
@@ -29,6 +37,10 @@ def read_csv(path):
     header, body = rows[0], rows[1:]
     cols = {name: [float(r[k]) for r in body] for k, name in enumerate(header)}
     return cols
+
+
+def heading(case):
+    return f"Case {case}" if isinstance(case, int) and case > 0 else "Run"
 
 
 def style(method):
@@ -42,7 +54,7 @@ def label(method):
 def plot_trajectories(case, runs, out):
     fig, axes = plt.subplots(1, len(runs), figsize=(6.5 * len(runs), 6), squeeze=False)
     for ax, (method, d) in zip(axes[0], runs):
-        for v in VESSELS:
+        for v in vessels_of(d):
             ax.plot(d[v + "_y_m"], d[v + "_x_m"], color=COLOURS[v], lw=1.4, label=v)
             ax.plot(d[v + "_ref_y_m"], d[v + "_ref_x_m"], color=COLOURS[v], lw=0.9, ls=":",
                     label=v + " desired")
@@ -51,7 +63,7 @@ def plot_trajectories(case, runs, out):
         ax.set_ylabel("x, north (m)")
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
-        ax.set_title(f"Case {case}: {label(method)}")
+        ax.set_title(f"{heading(case)}: {label(method)}")
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
@@ -59,9 +71,11 @@ def plot_trajectories(case, runs, out):
 
 
 def plot_per_vessel(case, runs, out, channels, ylabels, title, log_scale=False, band=None):
-    fig, axes = plt.subplots(len(channels), 3, figsize=(16, 3.0 * len(channels)), squeeze=False, sharex=True)
+    vessels = vessels_of(runs[0][1])
+    fig, axes = plt.subplots(len(channels), len(vessels), figsize=(5.3 * len(vessels), 3.0 * len(channels)),
+                             squeeze=False, sharex=True)
     for row, (chan, ylab) in enumerate(zip(channels, ylabels)):
-        for col, v in enumerate(VESSELS):
+        for col, v in enumerate(vessels):
             ax = axes[row][col]
             for method, d in runs:
                 for suffix, extra in chan:
@@ -86,7 +100,7 @@ def plot_per_vessel(case, runs, out, channels, ylabels, title, log_scale=False, 
                 ax.set_xlabel("t (s)")
             if row == 0 and col == 0:
                 ax.legend(fontsize=7)
-    fig.suptitle(f"Case {case}: {title}")
+    fig.suptitle(f"{heading(case)}: {title}")
     fig.tight_layout()
     fig.savefig(out, dpi=100)
     plt.close(fig)
@@ -99,16 +113,21 @@ def main(argv):
     out_dir = argv[1]
     with open(os.path.join(out_dir, "metrics.json")) as f:
         metrics = json.load(f)
-    cases = {}
-    for run in metrics:
-        cases.setdefault(run["case"], []).append(run)
-    for case, case_runs in sorted(cases.items()):
-        runs = []
-        band = case_runs[0].get("band_m", 0.5)
-        for run in case_runs:
-            path = os.path.join(out_dir, f"case{case}_{run['method']}", "timeseries.csv")
-            runs.append((run["method"], read_csv(path)))
-        prefix = os.path.join(out_dir, f"case{case}_")
+    groups = []  # (title, prefix, band, [(method, timeseries)])
+    if isinstance(metrics, dict):  # one run: usv-sim run or lockstep
+        runs = [(metrics["method"], read_csv(os.path.join(out_dir, "timeseries.csv")))]
+        groups.append((metrics.get("case", 0), os.path.join(out_dir, "run_"), metrics.get("band_m", 0.5), runs))
+    else:
+        cases = {}
+        for run in metrics:
+            cases.setdefault(run["case"], []).append(run)
+        for case, case_runs in sorted(cases.items()):
+            runs = []
+            for run in case_runs:
+                path = os.path.join(out_dir, f"case{case}_{run['method']}", "timeseries.csv")
+                runs.append((run["method"], read_csv(path)))
+            groups.append((case, os.path.join(out_dir, f"case{case}_"), case_runs[0].get("band_m", 0.5), runs))
+    for case, prefix, band, runs in groups:
         plot_trajectories(case, runs, prefix + "trajectories.png")
         plot_per_vessel(case, runs, prefix + "errors.png", [[("error_m", "")]], ["position error (m)"],
                         "position errors (band shown)", log_scale=True, band=band)
@@ -126,7 +145,7 @@ def main(argv):
                         [[("d_u_n", " true"), ("dhat_u_n", " estimate")], [("d_v_n", " true"), ("dhat_v_n", " estimate")],
                          [("d_p_nm", " true"), ("dhat_p_nm", " estimate")], [("d_r_nm", " true"), ("dhat_r_nm", " estimate")]],
                         ["d_u (N)", "d_v (N)", "d_p (N m)", "d_r (N m)"], "disturbances and their estimates")
-        print(f"plot_results.py: case {case}: 6 figures in {out_dir}")
+        print(f"plot_results.py: {heading(case).lower()}: 6 figures in {out_dir}")
     return 0
 
 

@@ -263,3 +263,62 @@ TEST(FirmwareConfig, ThrusterTimeoutIsSentAtFiveMillisecondsPerBit) {
 
 }  // namespace
 }  // namespace usv::fw
+
+namespace usv::fw {
+namespace {
+
+TEST(FirmwareConfigFleet, AVesselsOwnModelAndAFormationChangeTravelInItsConfiguration) {
+  sim::Scenario s = *sim::paper_case(1);
+  s.followers = 4;
+  s.offsets_body_m[2] = Eigen::Vector2d(-6.0, 8.0);
+  s.offsets_body_m[3] = Eigen::Vector2d(-6.0, -8.0);
+  s.vessels[4].mass_kg = 45.72;
+  s.vessels[4].n_rr_kgm2 = 14.1;
+  sim::Reconfiguration change;
+  change.at_s = 40.0;
+  change.offsets_body_m[3] = Eigen::Vector2d(-20.0, 0.0);
+  s.reconfigure = change;
+  std::string error;
+  const auto c4 = parse_firmware_config(sim::firmware_config_text(s, 4), "v4.conf", error);
+  ASSERT_TRUE(c4) << error;
+  EXPECT_EQ(c4->vessel, 4);
+  EXPECT_EQ(c4->control.vessel.mass_kg, 45.72);
+  EXPECT_EQ(c4->control.vessel.n_rr_kgm2, 14.1);
+  EXPECT_EQ(c4->control.vessel.x_u_kgps, VesselParams{}.x_u_kgps);
+  ASSERT_TRUE(c4->offset_change.has_value());
+  EXPECT_EQ(c4->offset_change->at_s, 40.0);
+  EXPECT_EQ(c4->offset_change->offset_body_m, Eigen::Vector2d(-20.0, 0.0));
+  EXPECT_EQ(c4->max_frames_per_cycle, 64 * 5);  // one bus shared by five vessels
+  const auto c1 = parse_firmware_config(sim::firmware_config_text(s, 1), "v1.conf", error);
+  ASSERT_TRUE(c1) << error;
+  EXPECT_EQ(c1->control.vessel.mass_kg, VesselParams{}.mass_kg);
+  // The same settings reach the controller as the simulator gives it.
+  const ctl::VesselControllerSettings fw = vessel_controller_settings(*c4);
+  EXPECT_EQ(fw.control.vessel.mass_kg, 45.72);
+  EXPECT_EQ(fw.offset_change->offset_body_m, Eigen::Vector2d(-20.0, 0.0));
+}
+
+TEST(FirmwareConfigFleet, ModelAndReconfigurationKeysAreChecked) {
+  const std::string base = sim::firmware_config_text(*sim::paper_case(1), 1);
+  const struct {
+    const char* line;
+    const char* expect;
+  } cases[] = {
+      {"model.m_kg = 0", "key 'model.m_kg': expected a number in (0, 10000], got '0'"},
+      {"model.colour = 1", "unknown key 'model.colour'"},
+      {"reconfigure.offset_m = 1, 1", "key 'reconfigure.offset_m': a new offset needs reconfigure.at_s"},
+      {"reconfigure.at_s = 40", "missing key 'reconfigure.offset_m'"},
+  };
+  for (const auto& c : cases) {
+    std::string error;
+    EXPECT_FALSE(parse_firmware_config(base + c.line + "\n", "v1.conf", error)) << c.line;
+    EXPECT_NE(error.find(c.expect), std::string::npos) << c.line << ": " << error;
+  }
+  std::string error;
+  const std::string leader = sim::firmware_config_text(*sim::paper_case(1), 0);
+  EXPECT_FALSE(parse_firmware_config(leader + "reconfigure.at_s = 4\n", "v0.conf", error));
+  EXPECT_NE(error.find("the leader (vessel 0) has no formation offset"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace usv::fw

@@ -191,3 +191,102 @@ TEST(ScenarioFile, MissingFileIsAnError) {
 
 }  // namespace
 }  // namespace usv::sim
+
+namespace usv::sim {
+namespace {
+
+/// minimal() with the two followers' keys taken out: the fleet keys of a test are added to it.
+std::string without_followers() {
+  std::string text = minimal();
+  for (const char* key : {"offset1_m = ", "offset2_m = ", "initial.follower1 = ", "initial.follower2 = "}) {
+    const std::size_t at = text.find(key);
+    text.erase(at, text.find('\n', at) + 1 - at);
+  }
+  return text;
+}
+
+std::string fleet_text(int followers) {
+  std::string text = without_followers() + "followers = " + std::to_string(followers) + "\n";
+  for (int j = 1; j <= followers; ++j) {
+    text += "offset" + std::to_string(j) + "_m = -3, " + std::to_string(2 * j) + "\n";
+    text += "initial.follower" + std::to_string(j) + " = -3, " + std::to_string(3 * j) + ", 0\n";
+  }
+  return text;
+}
+
+TEST(ScenarioFleet, ReadsAnyNumberOfFollowersFromOneToEight) {
+  for (int n = 1; n <= kMaxFollowers; ++n) {
+    std::string error;
+    const auto s = parse_scenario(fleet_text(n), "f.scn", error);
+    ASSERT_TRUE(s.has_value()) << n << ": " << error;
+    EXPECT_EQ(s->followers, n);
+    EXPECT_EQ(s->vessel_count(), n + 1);
+    for (int j = 0; j < n; ++j) {
+      EXPECT_EQ(s->offsets_body_m[j], Eigen::Vector2d(-3.0, 2.0 * (j + 1)));
+      EXPECT_EQ(s->initial_states[j + 1][kY], 3.0 * (j + 1));
+    }
+  }
+}
+
+TEST(ScenarioFleet, BadFleetInputNamesTheFileLineAndKey) {
+  const struct {
+    std::string text;
+    const char* expect;
+  } cases[] = {
+      {fleet_text(2) + "followers = 0\n", "key 'followers'"},  // repeated key
+      {without_followers() + "followers = 0\n", "key 'followers': expected an integer in [1, 8], got '0'"},
+      {without_followers() + "followers = 9\n", "key 'followers': expected an integer in [1, 8], got '9'"},
+      {without_followers() + "followers = 2\noffset1_m = 1, 1\ninitial.follower1 = 1, 1, 0\ninitial.follower2 = 2, 2, 0\n",
+       "missing key 'offset2_m'"},
+      {without_followers() + "followers = 1\noffset1_m = 1, 1\n", "missing key 'initial.follower1'"},
+      {fleet_text(2) + "follower1.colour_kg = 3\n", "unknown key 'follower1.colour_kg'"},
+      {fleet_text(4) + "follower5.m_kg = 30\n", "key 'follower5.m_kg': there is no follower5: followers = 4"},
+      {fleet_text(2) + "offset3_m = 1, 1\n", "key 'offset3_m': there is no follower3: followers = 2"},
+      {fleet_text(2) + "follower2.m_kg = 0\n", "key 'follower2.m_kg': expected a number in (0, 10000], got '0'"},
+      {fleet_text(2) + "leader.m_kg = -30\n", "key 'leader.m_kg': expected a number in (0, 10000], got '-30'"},
+      {fleet_text(2) + "follower1.x_u_kgps = -1\n", "key 'follower1.x_u_kgps': expected a number in [0, 100000]"},
+      {fleet_text(2) + "follower1.m_kg = 1\nfollower1.x_udot_kg = 5\n",
+       "must be positive"},  // m - X_udot <= 0: no mass left in surge
+      {fleet_text(2) + "reconfigure.offset1_m = 1, 1\n", "key 'reconfigure.offset1_m': a new offset needs reconfigure.at_s"},
+      {fleet_text(2) + "reconfigure.at_s = 10\nreconfigure.offset1_m = 1, 1\n", "missing key 'reconfigure.offset2_m'"},
+  };
+  for (const auto& c : cases) {
+    std::string error;
+    EXPECT_FALSE(parse_scenario(c.text, "f.scn", error)) << c.expect;
+    EXPECT_EQ(error.rfind("f.scn", 0), 0u) << error;
+    EXPECT_NE(error.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << error;
+  }
+}
+
+TEST(ScenarioFleet, ModelOverridesAndAFormationChangeAreRead) {
+  std::string error;
+  const auto s = parse_scenario(fleet_text(3) + "follower2.m_kg = 45.72\nfollower2.n_rr_kgm2 = 14.1\n"
+                                "reconfigure.at_s = 40\nreconfigure.offset1_m = -5, 0\nreconfigure.offset2_m = -10, 0\n"
+                                "reconfigure.offset3_m = -15, 0\n",
+                                "f.scn", error);
+  ASSERT_TRUE(s.has_value()) << error;
+  const VesselParams table1;
+  EXPECT_EQ(s->vessels[2].mass_kg, 45.72);
+  EXPECT_EQ(s->vessels[2].n_rr_kgm2, 14.1);
+  EXPECT_EQ(s->vessels[2].x_u_kgps, table1.x_u_kgps);
+  for (int i : {0, 1, 3}) EXPECT_EQ(s->vessels[i].mass_kg, table1.mass_kg) << i;
+  ASSERT_TRUE(s->reconfigure.has_value());
+  EXPECT_EQ(s->reconfigure->at_s, 40.0);
+  EXPECT_EQ(s->offset_at(0, 39.9), Eigen::Vector2d(-3.0, 2.0));
+  EXPECT_EQ(s->offset_at(0, 40.0), Eigen::Vector2d(-5.0, 0.0));
+  EXPECT_EQ(s->offset_at(2, 50.0), Eigen::Vector2d(-15.0, 0.0));
+}
+
+class ShippedFleetScenario : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ShippedFleetScenario, Loads) {
+  std::string error;
+  const auto s = load_scenario_file(std::string(USV_SCENARIO_DIR) + "/" + GetParam(), error);
+  ASSERT_TRUE(s.has_value()) << error;
+}
+
+INSTANTIATE_TEST_SUITE_P(Fleets, ShippedFleetScenario,
+                         ::testing::Values("wedge5.scn", "heavy_follower.scn", "reconfigure.scn"));
+
+}  // namespace
+}  // namespace usv::sim
