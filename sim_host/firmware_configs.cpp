@@ -9,15 +9,7 @@ namespace usv::sim {
 
 namespace {
 
-/// The shortest text that reads back as exactly x.
-std::string number(double x) {
-  char buf[64];
-  for (int digits = 6; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
+std::string number(double x) { return cfg::exact_text(x); }
 
 std::string path_lines(const LeaderPath& p) {
   switch (p.kind) {

@@ -28,11 +28,8 @@ using ctl::kOursHorizon;
 /// Per-vessel counters for metrics.json.
 struct NmpcStats {
   long steps = 0;
-  long terminal_inside = 0;
-  long terminal_recomputed = 0;
-  long not_optimal = 0;
-  long fallbacks = 0;
-  long fallbacks_after_5s = 0;
+  long terminal_inside = 0, terminal_recomputed = 0;  ///< steps inside the terminal set; DARE solved
+  long not_optimal = 0, fallbacks = 0, fallbacks_after_5s = 0;
   long iterations_total = 0;
   int iterations_max = 0;
 };

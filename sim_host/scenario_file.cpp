@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "key_value_file.hpp"
@@ -10,27 +11,17 @@
 
 namespace usv::sim {
 
-namespace {
-
-std::string real(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
-}  // namespace
-
 std::optional<std::string> run_length_error(double duration_s, double period_s) {
   switch (bounds::check_run_length(duration_s, period_s)) {
     case bounds::RunLength::kOk:
       return std::nullopt;
     case bounds::RunLength::kShorterThanPeriod:
-      return "duration " + real(duration_s) + " s is shorter than one control period (" + real(period_s) + " s)";
+      return "duration " + cfg::number_text(duration_s) + " s is shorter than one control period (" + cfg::number_text(period_s) + " s)";
     case bounds::RunLength::kTooManyPeriods:
       break;
   }
-  return "duration / period = " + real(duration_s) + " s / " + real(period_s) + " s = " + real(duration_s / period_s) +
-         " control periods, at most " + real(bounds::kMaxControlPeriods);
+  return "duration / period = " + cfg::number_text(duration_s) + " s / " + cfg::number_text(period_s) + " s = " + cfg::number_text(duration_s / period_s) +
+         " control periods, at most " + cfg::number_text(bounds::kMaxControlPeriods);
 }
 
 std::optional<Scenario> parse_scenario(const std::string& text, const std::string& name, std::string& error) {
@@ -97,7 +88,7 @@ std::optional<Scenario> parse_scenario(const std::string& text, const std::strin
     const std::string key = std::string("initial.") + kVesselNames[i];
     if (!f.numbers(key, 3, true, bounds::kLengthM, v)) break;
     if (std::hypot(v[0], v[1]) > bounds::kMaxDistanceFromOriginM) {
-      f.fail(key, "expected x, y within " + real(bounds::kMaxDistanceFromOriginM) + " m of the origin, got " +
+      f.fail(key, "expected x, y within " + cfg::number_text(bounds::kMaxDistanceFromOriginM) + " m of the origin, got " +
                       cfg::quoted(f.text(key)));
     } else if (bounds::check(v[2], bounds::kAngleRad) != bounds::Check::kOk) {
       f.fail(key, "expected the heading in " + cfg::range_text(bounds::kAngleRad) + ", got " + cfg::quoted(f.text(key)));
@@ -116,11 +107,7 @@ std::optional<Scenario> parse_scenario(const std::string& text, const std::strin
   if (!f.failed()) {
     if (const auto err = run_length_error(s.duration_s, s.period_s)) f.fail("duration_s", *err);
   }
-  if (f.failed()) {
-    error = f.error();
-    return std::nullopt;
-  }
-  return s;
+  return f.finish(std::move(s), error);
 }
 
 std::optional<Scenario> load_scenario_file(const std::string& path, std::string& error) {

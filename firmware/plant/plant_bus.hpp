@@ -79,10 +79,8 @@ class PlantBus {
  private:
   struct Vessel {
     bool registered = false;
-    std::uint8_t sensor_address = 0;
-    std::uint8_t controller_address = 0xFF;
-    std::uint8_t sid = 0;
-    std::uint8_t fast_sequence = 0;
+    std::uint8_t sensor_address = 0, controller_address = 0xFF;  ///< 0xFF: no controller
+    std::uint8_t sid = 0, fast_sequence = 0;                      ///< the next publication's counters
   };
   int vessel_of_controller(std::uint8_t source) const;
 

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 
 #include "can/command_messages.hpp"
 #include "key_value_file.hpp"
@@ -180,11 +181,7 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   if (!f.failed() && f.integer_in("can.max_frames_per_cycle", false, bounds::kFramesPerCycle, small)) {
     c.max_frames_per_cycle = static_cast<int>(small);
   }
-  if (f.failed()) {
-    error = f.error();
-    return std::nullopt;
-  }
-  return c;
+  return f.finish(std::move(c), error);
 }
 
 std::optional<FirmwareConfig> load_firmware_config(const std::string& path, std::string& error) {

@@ -38,11 +38,6 @@ std::string_view without_plus(std::string_view text) {
   return text;
 }
 
-std::string real(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
 
 }  // namespace
 
@@ -99,8 +94,24 @@ std::string printable(std::string_view text, std::size_t max_bytes) {
 
 std::string quoted(std::string_view text) { return "'" + printable(text) + "'"; }
 
+std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+std::string exact_text(double x) {
+  char buf[64];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    double back = 0.0;
+    if (parse_number(buf, back) && back == x) break;
+  }
+  return buf;
+}
+
 std::string range_text(const bounds::Range& range) {
-  return concat(range.min_open ? "(" : "[", real(range.min), ", ", real(range.max), range.max_open ? ")" : "]");
+  return concat(range.min_open ? "(" : "[", number_text(range.min), ", ", number_text(range.max), range.max_open ? ")" : "]");
 }
 
 std::string range_text(const bounds::IntRange& range) {

@@ -50,6 +50,15 @@ class KeyValueFile {
   /// "file: missing key 'k'" when the key is absent. `what` must already be printable.
   void fail(const std::string& key, const std::string& what);
   bool failed() const { return failed_; }
+  /// What a reader returns at its end: `value`, or nullopt with the first error in `error`.
+  template <class T>
+  std::optional<T> finish(T value, std::string& error) const {
+    if (failed_) {
+      error = error_;
+      return std::nullopt;
+    }
+    return value;
+  }
   const std::string& error() const { return error_; }
   const std::string& name() const { return name_; }
 
@@ -76,6 +85,10 @@ bool parse_numbers(const std::string& text, std::vector<double>& out);
 std::string printable(std::string_view text, std::size_t max_bytes = kMaxShownBytes);
 /// printable(text) in single quotes.
 std::string quoted(std::string_view text);
+/// x as the messages write it (10 significant digits).
+std::string number_text(double x);
+/// The shortest text that reads back as exactly x (what a written configuration holds).
+std::string exact_text(double x);
 /// "[0.01, 1]", "(0, 86400]": the interval as the messages write it.
 std::string range_text(const bounds::Range& range);
 std::string range_text(const bounds::IntRange& range);

@@ -8,18 +8,12 @@ namespace usv::cfg {
 
 namespace {
 
-std::string real(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
 /// A required point "x, y" within bounds::kMaxDistanceFromOriginM of the origin.
 bool read_position(KeyValueFile& f, const std::string& key, Eigen::Vector2d& out) {
   std::vector<double> v;
   if (!f.numbers(key, 2, true, bounds::kLengthM, v)) return false;
   if (std::hypot(v[0], v[1]) > bounds::kMaxDistanceFromOriginM) {
-    f.fail(key, "expected a point within " + real(bounds::kMaxDistanceFromOriginM) + " m of the origin, got " +
+    f.fail(key, "expected a point within " + cfg::number_text(bounds::kMaxDistanceFromOriginM) + " m of the origin, got " +
                     quoted(f.text(key)));
     return false;
   }
@@ -35,7 +29,7 @@ bool read_one(KeyValueFile& f, const std::string& key, bool required, const boun
 bool speed_ok(KeyValueFile& f, const std::string& key, const LeaderPath& path) {
   const double speed = path_max_speed_mps(path);
   if (speed > bounds::kMaxSpeedMps) {
-    f.fail(key, "the path's speed reaches " + real(speed) + " m/s, at most " + real(bounds::kMaxSpeedMps) +
+    f.fail(key, "the path's speed reaches " + cfg::number_text(speed) + " m/s, at most " + cfg::number_text(bounds::kMaxSpeedMps) +
                     " m/s (the firmware's speed check)");
     return false;
   }
@@ -124,8 +118,8 @@ bool read_controller_keys(KeyValueFile& f, Eigen::Matrix<double, kStateDim, 1>& 
 }
 
 std::string td_step_error(double td_speed_factor_radps, double period_s) {
-  return "td_speed_factor_radps x period_s = " + real(td_speed_factor_radps) + " x " + real(period_s) + " = " +
-         real(td_speed_factor_radps * period_s) + ", at most " + real(bounds::kMaxTdSpeedTimesPeriod) +
+  return "td_speed_factor_radps x period_s = " + cfg::number_text(td_speed_factor_radps) + " x " + cfg::number_text(period_s) + " = " +
+         cfg::number_text(td_speed_factor_radps * period_s) + ", at most " + cfg::number_text(bounds::kMaxTdSpeedTimesPeriod) +
          " (the differentiator's Euler step)";
 }
 
@@ -159,16 +153,6 @@ constexpr VesselParamKey kVesselParamKeys[] = {
     {"z_b_m", &VesselParams::z_b_m, bounds::kCentreHeightM},
 };
 
-/// The shortest text that reads back as exactly x.
-std::string shortest(double x) {
-  char buf[64];
-  for (int digits = 6; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    double back = 0.0;
-    if (parse_number(buf, back) && back == x) break;
-  }
-  return buf;
-}
 
 }  // namespace
 
@@ -199,7 +183,7 @@ std::string vessel_param_lines(const std::string& prefix, const VesselParams& pa
   const VesselParams table1;
   std::string out;
   for (const VesselParamKey& k : kVesselParamKeys) {
-    if (params.*(k.field) != table1.*(k.field)) out += prefix + k.name + " = " + shortest(params.*(k.field)) + "\n";
+    if (params.*(k.field) != table1.*(k.field)) out += prefix + k.name + " = " + exact_text(params.*(k.field)) + "\n";
   }
   return out;
 }

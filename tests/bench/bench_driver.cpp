@@ -1,6 +1,6 @@
 // usv-bench-driver: deterministic cost and memory figures for ./run.sh bench (docs/benchmarks.md).
 //
-//   usv-bench-driver instructions --what {mpc|formation|firmware}
+//   usv-bench-driver instructions --what {mpc|formation|firmware|fleet2|fleet4|fleet8}
 //       Replays case 3 (bench_harness.hpp) and, under `valgrind --tool=callgrind
 //       --instr-atstart=no --collect-atstart=no`, collects exactly the calls measured:
 //         mpc        every QihMpc<20, 20>::step of the three vessels (3 per control instant)
@@ -83,6 +83,23 @@ struct FormationWorkload final : Workload {
   }
 };
 
+// The formation step of a fleet of N followers (fleet_run): instructions per vessel stay flat
+// when nothing but the number of controllers grows with the fleet.
+struct FleetWorkload final : Workload {
+  const usv::bench::FormationRun& r;
+  std::unique_ptr<usv::sim::NmpcMethod> formation = std::make_unique<usv::sim::NmpcMethod>(usv::bench::nmpc_options());
+  explicit FleetWorkload(int followers) : r(usv::bench::fleet_run(followers)) { formation->reset(r.scenario); }
+  long run(void (*before)(), void (*after)()) override {
+    std::array<usv::sim::VesselCommand, usv::sim::kMaxVessels> out;
+    for (std::size_t k = 0; k < r.t_s.size(); ++k) {
+      before();
+      formation->step(r.t_s[k], r.states[k], r.applied[k], out);
+      after();
+    }
+    return static_cast<long>(r.t_s.size());
+  }
+};
+
 struct FirmwareWorkload final : Workload {
   static constexpr int kWarmup = 30;
   static constexpr int kCycles = 1000;
@@ -116,6 +133,9 @@ std::unique_ptr<Workload> make_workload(const std::string& what) {
   if (what == "mpc") return std::make_unique<MpcWorkload>();
   if (what == "formation") return std::make_unique<FormationWorkload>();
   if (what == "firmware") return std::make_unique<FirmwareWorkload>();
+  if (what == "fleet2") return std::make_unique<FleetWorkload>(2);
+  if (what == "fleet4") return std::make_unique<FleetWorkload>(4);
+  if (what == "fleet8") return std::make_unique<FleetWorkload>(8);
   return nullptr;
 }
 
@@ -126,7 +146,7 @@ int instructions(const std::string& what) {
   (void)formation_calls();  // the recorded run, before instrumentation starts
   std::unique_ptr<Workload> w = make_workload(what);
   if (!w) {
-    std::fprintf(stderr, "usv-bench-driver: --what mpc|formation|firmware\n");
+    std::fprintf(stderr, "usv-bench-driver: --what mpc|formation|firmware|fleet2|fleet4|fleet8\n");
     return 2;
   }
   CALLGRIND_START_INSTRUMENTATION;
@@ -216,7 +236,7 @@ int main(int argc, char** argv) {
   if (mode == "instructions" && argc == 4 && std::strcmp(argv[2], "--what") == 0) return instructions(argv[3]);
   if (mode == "memory" && argc == 2) return memory();
   std::fprintf(stderr,
-               "usage: usv-bench-driver instructions --what {mpc|formation|firmware}\n"
+               "usage: usv-bench-driver instructions --what {mpc|formation|firmware|fleet2|fleet4|fleet8}\n"
                "       usv-bench-driver memory\n");
   return 2;
 }

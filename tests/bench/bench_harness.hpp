@@ -49,6 +49,11 @@ inline sim::NmpcOptions nmpc_options() {
 /// Case 3 with Method 1 as `usv-sim run --case 3 --method nmpc` runs it (Np = 20); computed once.
 const FormationRun& formation_run();
 
+/// Case 3 with `followers` followers (1 .. 8): case 3's two, then abreast at 10 m and a second
+/// rank 5 m astern; each starts at rest 1 m off its slot. The closed-loop run of Method 1,
+/// computed once per size (the fleet benchmark replays it).
+const FormationRun& fleet_run(int followers);
+
 /// The three controllers and observers as ctl::VesselController drives them, with every MPC call
 /// exposed (the benchmarks replay them one stage at a time).
 template <int Np>

@@ -202,6 +202,36 @@ void BM_Formation_NmpcStep(benchmark::State& state) {
   cpu.report(state, "cpu_");
 }
 
+// The formation step of fleets of 2, 4 and 8 followers (fleet_run): the step and its cost per
+// vessel (the p50 divided by the vessels), which stays flat when nothing grows with the fleet
+// but the number of controllers.
+void BM_Formation_Fleet(benchmark::State& state) {
+  const usv::bench::FormationRun& run = usv::bench::fleet_run(static_cast<int>(state.range(0)));
+  auto formation = std::make_unique<usv::sim::NmpcMethod>(usv::bench::nmpc_options());
+  formation->reset(run.scenario);
+  std::array<usv::sim::VesselCommand, usv::sim::kMaxVessels> out;
+  Samples samples;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k == run.t_s.size()) {
+      k = 0;
+      formation->reset(run.scenario);
+    }
+    const std::int64_t t0 = now_ns();
+    formation->step(run.t_s[k], run.states[k], run.applied[k], out);
+    const std::int64_t dt = now_ns() - t0;
+    ++k;
+    state.SetIterationTime(1e-9 * static_cast<double>(dt));
+    samples.add(dt);
+    benchmark::DoNotOptimize(out);
+  }
+  samples.report(state);
+  const double vessels = static_cast<double>(run.scenario.vessel_count());
+  state.counters["vessels"] = vessels;
+  state.counters["per_vessel_p50_us"] = samples.quantile_us(0.5) / vessels;
+  state.counters["per_vessel_p99_us"] = samples.quantile_us(0.99) / vessels;
+}
+
 void BM_Formation_FirmwareCycle(benchmark::State& state) {
   usv::hal::SimulatedClock clock;
   std::string error;
@@ -243,6 +273,7 @@ void BM_Formation_FirmwareCycle(benchmark::State& state) {
 BENCHMARK(BM_MPC_Step)->ArgName("vessel")->DenseRange(0, 2)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MPC_Stages)->ArgName("vessel")->DenseRange(0, 2)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Formation_NmpcStep)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Formation_Fleet)->ArgName("followers")->Arg(2)->Arg(4)->Arg(8)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Formation_FirmwareCycle)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -80,6 +80,13 @@ def main():
     figures["formation_step_cpu_max_us"] = counter_stat("BM_Formation_NmpcStep/manual_time", "cpu_max_us")
     for v in range(3):
         figures[f"mpc_step_vessel{v}_cpu_p99_us"] = counter_stat(f"BM_MPC_Step/vessel:{v}/manual_time", "cpu_p99_us")
+    fleet = {}  # the formation step of 2, 4, 8 followers, and per vessel
+    for n in (2, 4, 8):
+        name = f"BM_Formation_Fleet/followers:{n}/manual_time"
+        if name in runs:
+            fleet[str(n)] = {k: counter_stat(name, k)["median"]
+                             for k in ("p50_us", "p99_us", "per_vessel_p50_us", "per_vessel_p99_us")}
+    figures["formation_fleet"] = fleet
     figures["firmware_cycle_p50_us"] = counter_stat("BM_Formation_FirmwareCycle/manual_time", "p50_us")
     figures["firmware_cycle_p99_us"] = counter_stat("BM_Formation_FirmwareCycle/manual_time", "p99_us")
     stages = {}
@@ -106,7 +113,9 @@ def main():
         cpu += 1
 
     instr = {}
-    for what in ("mpc", "formation", "firmware"):
+    for what in ("mpc", "formation", "firmware", "fleet2", "fleet8"):
+        if not os.path.exists(os.path.join(out, f"callgrind_{what}.json")):
+            continue
         calls = load(os.path.join(out, f"callgrind_{what}.json"))["calls"]
         total = callgrind_total(os.path.join(out, f"callgrind_{what}.out"))
         instr[what] = {"calls": calls, "instructions_total": total, "per_call": total / calls}
@@ -127,6 +136,9 @@ def main():
         "mpc_step_instructions": round(instr["mpc"]["per_call"]),
         "formation_step_instructions": round(instr["formation"]["per_call"]),
         "firmware_cycle_instructions": round(instr["firmware"]["per_call"]),
+        # The formation step of 2 and 8 followers, per vessel (flat when only the count grows).
+        "fleet_instructions_per_vessel": {n: round(instr[f"fleet{n}"]["per_call"] / (int(n) + 1))
+                                          for n in ("2", "8") if f"fleet{n}" in instr},
         "loop_wakeup_p99_us": loop["wakeup_latency"]["p99_us"],
         "heap_bytes_after_init": max(memory[w]["heap_bytes_after_init"] for w in ("mpc", "formation", "firmware")),
         "heap_allocations_after_init": max(memory[w]["heap_allocations_after_init"] for w in ("mpc", "formation", "firmware")),
@@ -162,6 +174,10 @@ def main():
     if pinned:
         print("  " + "  same, pinned (p50 / p99):".ljust(40) + "  " +
               "; ".join(f"{k} {v['p50_us']:.2f} / {v['p99_us']:.2f}" for k, v in pinned.items()))
+    if f["formation_fleet"]:
+        print("  " + "formation step, N followers (p50 / p99; per vessel p50):".ljust(40) + "  " +
+              "; ".join(f"{n}: {v['p50_us']:.1f} / {v['p99_us']:.1f}; {v['per_vessel_p50_us']:.1f}"
+                        for n, v in f["formation_fleet"].items()))
     s, p = f["firmware_cycle_p50_us"], f["firmware_cycle_p99_us"]
     print(f"  {'firmware cycle, 3 VesselApp (p50 / p99)':40s} {s['median']:9.2f} / {p['median']:.2f}  "
           f"[p50 {s['min']:.2f} .. {s['max']:.2f}]")
@@ -170,6 +186,9 @@ def main():
     print("  horizon Np=Nc, p50 us:      " + ", ".join(f"{k}: {v['p50_us']:.1f}" for k, v in horizon.items()))
     print(f"  instructions per MPC step {instr['mpc']['per_call']:.0f}, per formation step "
           f"{instr['formation']['per_call']:.0f}, per firmware cycle {instr['firmware']['per_call']:.0f} (callgrind)")
+    if "fleet8" in instr:
+        print(f"  instructions per vessel of a formation step: 2 followers {instr['fleet2']['per_call'] / 3:.0f}, "
+              f"8 followers {instr['fleet8']['per_call'] / 9:.0f}")
     w = loop["wakeup_latency"]
     c = loop["compute_three_vessels"]
     print(f"  bench-loop 0.1 s x {loop['cycles']}: wake-up p50 {w['median_us']:.1f} p99 {w['p99_us']:.1f} max "
