@@ -75,44 +75,7 @@ class QihMpc {
 
   /// One control step from the measured state chi, the input applied until now and the desired
   /// trajectory; d_hat is held constant over the horizon (Eq. 17).
-  MpcStepReport step(const State& chi, const Input& tau_prev, const Reference& ref_in, const Disturbance& d_hat) {
-    MpcStepReport report;
-    // The desired heading on the branch nearest the vessel's, so errors are wrapped.
-    Reference ref = ref_in;
-    const double turns = std::round((chi[kPsi] - ref.chi[0][kPsi]) / (2.0 * kPi));
-    for (State& x : ref.chi) x[kPsi] += 2.0 * kPi * turns;
-
-    terminal_ingredients(ref, report);
-    prediction_model(chi, tau_prev, ref, d_hat);
-    condense(chi, tau_prev, ref);
-
-    const bool solved = solver_.solve(problem_, shifted_working_set(), settings_.qp) == qp::QpStatus::optimal;
-    report.qp_status = solver_.status();
-    report.qp_iterations = solver_.iterations();
-    Decision u = Decision::Zero();
-    if (solved) {
-      u = solver_.x();
-      working_set_ = solver_.working_set();
-      report.dtau = u.template head<kInputDim>();
-      report.tau = tau_prev + report.dtau;
-    } else {
-      // Terminal law dtau = K xi at the current point, within the limits.
-      working_set_.clear();
-      Eigen::Matrix<double, kXiDim, 1> xi0;
-      xi0 << chi - ref.chi[0], tau_prev - ref.tau[0];
-      xi0[kPsi] = wrap_angle_rad(xi0[kPsi]);
-      report.tau = apply_input_limits(settings_.limits, tau_prev + gain_ * xi0, tau_prev);
-      report.dtau = report.tau - tau_prev;
-      report.fallback = true;
-      u.template head<kInputDim>() = report.dtau;
-    }
-    predict(tau_prev, u, ref);
-    const Eigen::Matrix<double, kXiDim, 1> xi_n = terminal_state(ref);
-    report.terminal_value = xi_n.dot(terminal_weight_ * xi_n);
-    report.terminal_level = terminal_level_;
-    report.terminal_inside = report.terminal_value <= terminal_level_;
-    return report;
-  }
+  MpcStepReport step(const State& chi, const Input& tau_prev, const Reference& ref_in, const Disturbance& d_hat);
 
   /// Predicted states x(s|k), s = k .. k+Np+1 (the last by the terminal law), after step().
   const std::array<State, Np + 2>& predicted_states() const { return predicted_states_; }
@@ -307,5 +270,54 @@ class QihMpc {
   std::array<State, Np + 2> predicted_states_{};
   std::array<Input, Np + 1> predicted_inputs_{};
 };
+
+// Out of the class body, so that a translation unit that sees an `extern template` below does not
+// compile the controller again.
+template <int Np, int Nc>
+MpcStepReport QihMpc<Np, Nc>::step(const State& chi, const Input& tau_prev, const Reference& ref_in,
+                                   const Disturbance& d_hat) {
+  MpcStepReport report;
+  // The desired heading on the branch nearest the vessel's, so errors are wrapped.
+  Reference ref = ref_in;
+  const double turns = std::round((chi[kPsi] - ref.chi[0][kPsi]) / (2.0 * kPi));
+  for (State& x : ref.chi) x[kPsi] += 2.0 * kPi * turns;
+
+  terminal_ingredients(ref, report);
+  prediction_model(chi, tau_prev, ref, d_hat);
+  condense(chi, tau_prev, ref);
+
+  const bool solved = solver_.solve(problem_, shifted_working_set(), settings_.qp) == qp::QpStatus::optimal;
+  report.qp_status = solver_.status();
+  report.qp_iterations = solver_.iterations();
+  Decision u = Decision::Zero();
+  if (solved) {
+    u = solver_.x();
+    working_set_ = solver_.working_set();
+    report.dtau = u.template head<kInputDim>();
+    report.tau = tau_prev + report.dtau;
+  } else {
+    // Terminal law dtau = K xi at the current point, within the limits.
+    working_set_.clear();
+    Eigen::Matrix<double, kXiDim, 1> xi0;
+    xi0 << chi - ref.chi[0], tau_prev - ref.tau[0];
+    xi0[kPsi] = wrap_angle_rad(xi0[kPsi]);
+    report.tau = apply_input_limits(settings_.limits, tau_prev + gain_ * xi0, tau_prev);
+    report.dtau = report.tau - tau_prev;
+    report.fallback = true;
+    u.template head<kInputDim>() = report.dtau;
+  }
+  predict(tau_prev, u, ref);
+  const Eigen::Matrix<double, kXiDim, 1> xi_n = terminal_state(ref);
+  report.terminal_value = xi_n.dot(terminal_weight_ * xi_n);
+  report.terminal_level = terminal_level_;
+  report.terminal_inside = report.terminal_value <= terminal_level_;
+  return report;
+}
+
+// The horizons the product runs (control/controller/controller_settings.hpp: kArticleHorizon,
+// kOursHorizon, kFineHorizon / kFineControlHorizon), compiled once in control/instances/.
+extern template class QihMpc<7, 7>;
+extern template class QihMpc<20, 20>;
+extern template class QihMpc<40, 20>;
 
 }  // namespace usv::mpc

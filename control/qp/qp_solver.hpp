@@ -194,10 +194,8 @@ class QpSolver {
   /// x_unc = -H^-1 g and the constraint values Abar x_unc.
   template <class HInverse>
   void unconstrained(const Problem& qp, const HInverse& h_inv) {
-    rhs_.setZero();
     rhs_.template head<N>() = qp.g;
-    h_inv.negative_solve(rhs_, xp_);
-    for (int i = 0; i < N; ++i) x_unc_[at(i)] = xp_(i);
+    h_inv.negative_solve(rhs_, x_unc_);
     rows_.values(x_unc_.data(), v_unc_.data());
   }
 
@@ -213,7 +211,7 @@ class QpSolver {
 
   /// The result when x_unc is feasible: at most kRefinements refinement steps on H x + g = 0.
   void finish_unconstrained(const Problem& qp) {
-    for (int i = 0; i < N; ++i) x_(i) = x_unc_[at(i)];
+    x_ = x_unc_.template head<N>();
     const double scale = 1.0 + qp.g.template lpNorm<Eigen::Infinity>();
     hx_.noalias() = qp.H * x_;
     for (int pass = 0; pass < kRefinements; ++pass) {
@@ -469,7 +467,6 @@ class QpSolver {
 
   /// rhs_ = g + Abar_W' s lambda_W, O(N + |W| N).
   void stationarity_rhs(const Problem& qp) {
-    rhs_.setZero();
     rhs_.template head<N>() = qp.g;
     for (int q = 0; q < ws_.size(); ++q) {
       const int i = ws_.index(q);
@@ -494,7 +491,6 @@ class QpSolver {
     const double scale = 1.0 + rhs_.template lpNorm<Eigen::Infinity>();
     hx_.noalias() = qp.H * x_;
     for (int pass = 0; pass < kRefinements; ++pass) {
-      resid_.setZero();
       resid_.template head<N>() = hx_ + rhs_.template head<N>();
       if (!(resid_.template lpNorm<Eigen::Infinity>() > kRefineThreshold * scale)) return;
       h_inv.negative_solve(resid_, xp_);
@@ -563,12 +559,12 @@ class QpSolver {
   SweptInverse<N> sweep_;                ///< -H^-1 (Gram rows from the sweep)
   RowStructure<N, M> rows_;              ///< cumulative-row structure of A, cached while A is unchanged
   WorkingSetFactor<N, C> ws_;            ///< W, its orientations, multipliers and the factor of G_WW
-  // ---- per solve ----
+  // ---- per solve (padded vectors: only their first N entries are ever written, the rest stay 0) ----
   VectorP rhs_ = VectorP::Zero();        ///< g + Abar_W' lambda (padded), P
   VectorP xp_ = VectorP::Zero();         ///< -H^-1 (g + Abar_W' lambda) (padded), P
   VectorP resid_ = VectorP::Zero();      ///< stationarity residual (padded), P
+  VectorP x_unc_ = VectorP::Zero();      ///< unconstrained minimizer -H^-1 g (padded), P
   VectorN hx_ = VectorN::Zero();         ///< H x at the returned x, N
-  std::array<double, kN> x_unc_{};       ///< unconstrained minimizer -H^-1 g, N
   std::array<double, kC * kG> gram_{};   ///< G = Abar H^-1 Abar', (N + M) x (N + M + 1) row-major, symmetric;
                                          ///< columns 0..N-1 per solve, N..N+M-1 per row on demand,
                                          ///< column N + M always 0 (parent of root rows)
@@ -593,7 +589,7 @@ class QpSolver {
 };
 
 // Out of the class body, so that a translation unit that sees an `extern template` below does
-// not compile the solver again (control/product_instances.cpp compiles it once).
+// not compile the solver again (control/instances/ does, once).
 template <int N, int M>
 QpStatus QpSolver<N, M>::solve(const Problem& qp, const QpSettings& settings) {
   warm_.clear();
@@ -605,5 +601,13 @@ QpStatus QpSolver<N, M>::solve(const Problem& qp, const WorkingSet& warm, const 
   warm_ = warm;
   return solve_impl(qp, settings, true);
 }
+
+// The sizes the product runs, compiled once in control/instances/: the MPC's QPs
+// (3 Nc variables and rows: Nc = 7 in the article's variant, 20 in ours) and usv-qp's shapes
+// for the shared sequences (21 x 35) and for any other file (padded to 60 x 120).
+extern template class QpSolver<21, 21>;
+extern template class QpSolver<21, 35>;
+extern template class QpSolver<60, 60>;
+extern template class QpSolver<60, 120>;
 
 }  // namespace usv::qp

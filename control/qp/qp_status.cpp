@@ -1,4 +1,4 @@
-#include "qp/qp_solver.hpp"
+#include "qp/qp_types.hpp"
 
 namespace usv::qp {
 
@@ -17,9 +17,5 @@ const char* to_string(QpStatus status) {
   }
   return "invalid";
 }
-
-// Instantiate the MPC sizes here so control/ compile flags (-fno-exceptions, warnings) see them.
-template class QpSolver<21, 21>;
-template class QpSolver<21, 35>;
 
 }  // namespace usv::qp

@@ -42,6 +42,8 @@ endfunction()
 usv_fuzz_sources_of(usv_control control_sources)
 # The MPC's terminal ingredients (a fifth of the compile time of control/) are not reached.
 list(FILTER control_sources EXCLUDE REGEX "/mpc/terminal_ingredients\\.cpp$")
+# Nor the product sizes of QihMpc and QpSolver (instances/): the targets have their own.
+list(FILTER control_sources EXCLUDE REGEX "/instances/[^/]*\\.cpp$")
 usv_fuzz_library(usv_fuzz_control ${control_sources})
 target_include_directories(usv_fuzz_control PUBLIC ${PROJECT_SOURCE_DIR}/control)
 target_compile_definitions(usv_fuzz_control PUBLIC EIGEN_NO_AUTOMATIC_RESIZING)
