@@ -193,7 +193,7 @@ void LockstepMethod::step(double t_s, const std::array<State, kVesselCount>& sta
     out[static_cast<std::size_t>(i)].estimate = r.estimate;
     if (r.solved) {
       ++st.solves;
-      st.not_optimal += r.mpc.qp_status == qp::QpStatus::optimal ? 0 : 1;
+      st.not_optimal += r.mpc.qp_status == qp::QpStatus::kOptimal ? 0 : 1;
       st.fallbacks += r.mpc.fallback ? 1 : 0;
       st.fallbacks_after_5s += (r.mpc.fallback && t_s > 5.0) ? 1 : 0;
       st.iterations_total += r.mpc.qp_iterations;

@@ -68,7 +68,7 @@ void NmpcFormation<Np, Nc>::record(int vessel, double t_s, const Mpc& mpc, const
   ++st.steps;
   st.terminal_inside += report.terminal_inside ? 1 : 0;
   st.terminal_recomputed += report.terminal_recomputed ? 1 : 0;
-  st.not_optimal += report.qp_status == qp::QpStatus::optimal ? 0 : 1;
+  st.not_optimal += report.qp_status == qp::QpStatus::kOptimal ? 0 : 1;
   st.fallbacks += report.fallback ? 1 : 0;
   st.fallbacks_after_5s += (report.fallback && t_s > 5.0) ? 1 : 0;
   st.iterations_total += report.qp_iterations;

@@ -28,7 +28,7 @@ struct MpcReference {
 struct MpcStepReport {
   Input tau = Input::Zero();               ///< applied input tau(k) = tau(k-1) + dtau(k|k)
   Input dtau = Input::Zero();
-  qp::QpStatus qp_status = qp::QpStatus::invalid;
+  qp::QpStatus qp_status = qp::QpStatus::kInvalid;
   int qp_iterations = 0;
   bool fallback = false;                   ///< the terminal law was applied instead of the QP
   bool terminal_inside = false;            ///< xi(k+Np)' P xi(k+Np) <= a after the solve
@@ -286,7 +286,7 @@ MpcStepReport QihMpc<Np, Nc>::step(const State& chi, const Input& tau_prev, cons
   prediction_model(chi, tau_prev, ref, d_hat);
   condense(chi, tau_prev, ref);
 
-  const bool solved = solver_.solve(problem_, shifted_working_set(), settings_.qp) == qp::QpStatus::optimal;
+  const bool solved = solver_.solve(problem_, shifted_working_set(), settings_.qp) == qp::QpStatus::kOptimal;
   report.qp_status = solver_.status();
   report.qp_iterations = solver_.iterations();
   Decision u = Decision::Zero();

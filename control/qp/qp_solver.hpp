@@ -129,11 +129,11 @@ class QpSolver {
     cycle_detected_ = false;
     ws_.clear();
     swept_ = false;
-    if (!validate(qp) || !rows_.update(qp.A)) return fail(QpStatus::invalid);
+    if (!validate(qp) || !rows_.update(qp.A)) return fail(QpStatus::kInvalid);
     const bool shortcut = warm && warm_.size() == 0;
     const bool from_factor = kRowsFromFactor && !(warm && warm_.size() > kLazyGramLimit);
     if (shortcut || from_factor) {
-      if (!cholesky_.factor(qp.H, settings.convexity_tol)) return fail(QpStatus::not_convex);
+      if (!cholesky_.factor(qp.H, settings.convexity_tol)) return fail(QpStatus::kNotConvex);
       unconstrained(qp, cholesky_);
       if (shortcut && unconstrained_feasible(settings)) {
         finish_unconstrained(qp);
@@ -144,7 +144,7 @@ class QpSolver {
       row_state_.fill(RowState::kEmpty);
       return dual_solve(qp, settings, warm, cholesky_);
     }
-    if (!sweep_.factor(qp.H, settings.convexity_tol)) return fail(QpStatus::not_convex);
+    if (!sweep_.factor(qp.H, settings.convexity_tol)) return fail(QpStatus::kNotConvex);
     swept_ = true;
     build_gram();
     unconstrained(qp, sweep_);
@@ -225,7 +225,7 @@ class QpSolver {
     lambda_rows_.setZero();
     result_set_.clear();
     objective_ = 0.5 * x_.dot(hx_) + qp.g.dot(x_);
-    status_ = QpStatus::optimal;
+    status_ = QpStatus::kOptimal;
   }
 
   /// Fills the first N columns of every Gram row from the sweep's -H^-1: the bound block is
@@ -310,13 +310,13 @@ class QpSolver {
   void load_working_set(const QpSettings& settings) {
     for (int i = 0; i < C && ws_.size() < kMaxActive; ++i) {
       const QpActive side = warm_.side[at(i)];
-      if (side == QpActive::inactive) continue;
+      if (side == QpActive::kInactive) continue;
       const bool equal = lo_[at(i)] == hi_[at(i)];
       double sign = 1.0;
-      if (side == QpActive::lower) {
+      if (side == QpActive::kLower) {
         if (lo_[at(i)] == -Problem::kInf()) continue;
         sign = -1.0;
-      } else if (side == QpActive::upper) {
+      } else if (side == QpActive::kUpper) {
         if (hi_[at(i)] == Problem::kInf()) continue;
       } else if (!equal) {
         continue;
@@ -338,7 +338,7 @@ class QpSolver {
   /// The DAQP-form dual active-set loop. Every pass either stops or changes the working set.
   void iterate(const QpSettings& settings) {
     const int cap = cap_of(settings);
-    status_ = QpStatus::iteration_limit;
+    status_ = QpStatus::kIterationLimit;
     double last_dual = -Problem::kInf();
     int stalls = 0;
     // Bound: each pass below increments iterations_ or returns; iterations_ <= cap.
@@ -388,7 +388,7 @@ class QpSolver {
         }
       }
       if (p < 0) {
-        status_ = QpStatus::optimal;
+        status_ = QpStatus::kOptimal;
         return;
       }
       // Cycle guard: the dual objective 1/2 d_W' lambda* must rise between additions.
@@ -447,7 +447,7 @@ class QpSolver {
         }
       }
       if (block < 0) {
-        status_ = QpStatus::infeasible;
+        status_ = QpStatus::kInfeasible;
         return false;
       }
       if (iterations_ >= cap_of(settings)) return false;
@@ -546,7 +546,7 @@ class QpSolver {
         lambda_rows_(i - N) = lam;
       }
       result_set_.side[at(i)] =
-          ws_.is_equality(q) ? QpActive::equality : (ws_.sign(q) > 0.0 ? QpActive::upper : QpActive::lower);
+          ws_.is_equality(q) ? QpActive::kEquality : (ws_.sign(q) > 0.0 ? QpActive::kUpper : QpActive::kLower);
     }
     objective_ = 0.5 * x_.dot(hx_) + qp.g.dot(x_);
   }
@@ -577,7 +577,7 @@ class QpSolver {
   std::array<double, kN> ray_{};         ///< dual ray for a dependent addition, |W|
   WorkingSet warm_{};                    ///< warm-start request of the current solve
   // ---- results ----
-  QpStatus status_ = QpStatus::invalid;      ///< status of the last solve
+  QpStatus status_ = QpStatus::kInvalid;      ///< status of the last solve
   VectorN x_ = VectorN::Zero();              ///< solution, N
   VectorN lambda_bounds_ = VectorN::Zero();  ///< bound multipliers, N
   VectorM lambda_rows_ = VectorM::Zero();    ///< row multipliers, M

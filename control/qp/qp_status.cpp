@@ -4,16 +4,18 @@ namespace usv::qp {
 
 const char* to_string(QpStatus status) {
   switch (status) {
-    case QpStatus::optimal:
+    case QpStatus::kOptimal:
       return "optimal";
-    case QpStatus::infeasible:
+    case QpStatus::kInfeasible:
       return "infeasible";
-    case QpStatus::iteration_limit:
+    case QpStatus::kIterationLimit:
       return "iteration_limit";
-    case QpStatus::not_convex:
+    case QpStatus::kNotConvex:
       return "not_convex";
-    case QpStatus::invalid:
+    case QpStatus::kInvalid:
       return "invalid";
+    case QpStatus::kIllConditioned:
+      return "ill_conditioned";
   }
   return "invalid";
 }

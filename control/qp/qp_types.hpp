@@ -17,25 +17,29 @@
 
 namespace usv::qp {
 
-/// Outcome of one solve.
+/// Outcome of one solve. The values go on the wire (the controller status frame's
+/// solver_status, docs/can.md, hal/can/usv.dbc): pinned, never renumbered.
 enum class QpStatus : std::uint8_t {
-  optimal,          ///< KKT point found to the settings' tolerances.
-  infeasible,       ///< the constraints have no common point (dual unbounded ray found).
-  iteration_limit,  ///< the iteration cap or the cycle guard stopped the solve; see QpSolver::solve.
-  not_convex,       ///< H is not (numerically) positive definite: an LDL' pivot below tolerance.
-  invalid,          ///< bad input: a non-finite entry in H, g or A, a NaN bound, lb > ub or lbA > ubA.
+  kOptimal = 0,          ///< KKT point found to the settings' tolerances.
+  kInfeasible = 1,       ///< the constraints have no common point (dual unbounded ray found).
+  kIterationLimit = 2,   ///< the iteration cap or the cycle guard stopped the solve; see QpSolver::solve.
+  kNotConvex = 3,        ///< H is indefinite (or has no positive diagonal entry): see QpSettings::convexity_tol.
+  kInvalid = 4,          ///< bad input: a non-finite entry in H, g or A, a NaN bound, lb > ub or lbA > ubA.
+  kIllConditioned = 5,   ///< H is singular or too ill-conditioned for double precision (QpSettings::convexity_tol),
+                         ///< or the returned point would miss primal_tol: the problem needs rescaling.
 };
 
-/// Lower-case name of a status ("optimal", "infeasible", "iteration_limit", "not_convex", "invalid").
+/// Lower-case name of a status ("optimal", "infeasible", "iteration_limit", "not_convex", "invalid",
+/// "ill_conditioned").
 /// Returns a pointer to a static string; never null.
 const char* to_string(QpStatus status);
 
 /// Which side of a constraint is in the working set.
 enum class QpActive : std::int8_t {
-  inactive = 0,  ///< not in the working set.
-  lower = -1,    ///< held at its lower bound (multiplier <= 0).
-  upper = 1,     ///< held at its upper bound (multiplier >= 0).
-  equality = 2,  ///< lower == upper; multiplier of either sign.
+  kInactive = 0,  ///< not in the working set.
+  kLower = -1,    ///< held at its lower bound (multiplier <= 0).
+  kUpper = 1,     ///< held at its upper bound (multiplier >= 0).
+  kEquality = 2,  ///< lower == upper; multiplier of either sign.
 };
 
 /// Working set over all N + M constraints (bounds first, then rows).
@@ -46,10 +50,10 @@ struct QpWorkingSet {
   std::array<QpActive, static_cast<std::size_t>(N + M)> side{};  ///< per constraint, (N + M)
 
   /// Marks every constraint inactive (a cold start).
-  void clear() { side.fill(QpActive::inactive); }
+  void clear() { side.fill(QpActive::kInactive); }
   /// Number of constraints that are not inactive.
   int size() const {
-    return static_cast<int>(std::count_if(side.begin(), side.end(), [](QpActive s) { return s != QpActive::inactive; }));
+    return static_cast<int>(std::count_if(side.begin(), side.end(), [](QpActive s) { return s != QpActive::kInactive; }));
   }
 };
 
@@ -82,7 +86,11 @@ struct QpSettings {
   double dual_tol = 1e-12;
   /// A working-set pivot below pivot_tol * (its Gram diagonal) marks linear dependence.
   double pivot_tol = 1e-11;
-  /// An LDL' pivot of H (sweep pivot) below convexity_tol * max(diag H) reports not_convex.
+  /// H counts as positive definite when every LDL' pivot of its factor exceeds convexity_tol *
+  /// max(diag H). When one does not, H + delta I with delta = 16 (convexity_tol + N eps) max(diag H)
+  /// is factored too: not_convex when that fails as well (an eigenvalue of H below about -delta, or
+  /// no positive diagonal entry), else ill_conditioned (H is positive semidefinite to within delta:
+  /// singular, or a condition number beyond about 1 / convexity_tol).
   double convexity_tol = 1e-14;
   /// Consecutive additions without strict dual-objective increase before the cycle guard stops.
   int cycle_guard = 16;

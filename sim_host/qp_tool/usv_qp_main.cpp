@@ -83,7 +83,7 @@ void print_number(double v) {
 }
 
 struct Outcome {
-  QpStatus status = QpStatus::invalid;
+  QpStatus status = QpStatus::kInvalid;
   int iterations = 0;
   double objective = 0.0;
   std::vector<double> x;
@@ -134,12 +134,12 @@ int run(const std::vector<QpRecord>& records, const Options& opt) {
   double worst_diff = 0.0;
   for (std::size_t k = 0; k < outcomes.size(); ++k) {
     const Outcome& o = outcomes[k];
-    optimal += o.status == QpStatus::optimal ? 1 : 0;
+    optimal += o.status == QpStatus::kOptimal ? 1 : 0;
     if (opt.check) {
       double diff = 0.0;
       for (std::size_t i = 0; i < o.x.size(); ++i)
         diff = std::max(diff, std::abs(o.x[i] - records[k].x_ref(static_cast<Eigen::Index>(i))));
-      if (o.status == QpStatus::optimal && diff <= opt.tol) {
+      if (o.status == QpStatus::kOptimal && diff <= opt.tol) {
         ++checked_ok;
       } else {
         std::fprintf(stderr, "usv-qp: QP %zu: status %s, |x - x_ref|_inf = %.3g\n", k, usv::qp::to_string(o.status),

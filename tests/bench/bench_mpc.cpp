@@ -41,7 +41,7 @@ struct QihMpcStageAccess<QihMpc<Np, Nc>> {
   }
   static WorkingSet shift(const Mpc& m) { return m.shifted_working_set(); }
   static bool solve(Mpc& m, const WorkingSet& ws) {
-    return m.solver_.solve(m.problem_, ws, m.settings_.qp) == qp::QpStatus::optimal;
+    return m.solver_.solve(m.problem_, ws, m.settings_.qp) == qp::QpStatus::kOptimal;
   }
   /// The rest of step(): accept the solution (or the terminal law), predict, terminal check.
   static void finish(Mpc& m, bool solved, const State& chi, const Input& tau_prev, const Reference& ref,

@@ -60,7 +60,7 @@ void solve_sequence(benchmark::State& state, const char* name, bool warm) {
     const QpStatus st = warm ? solver->solve(qp, solver->working_set()) : solver->solve(qp);
     benchmark::DoNotOptimize(st);
     iterations += solver->iterations();
-    not_optimal += st == QpStatus::optimal ? 0 : 1;
+    not_optimal += st == QpStatus::kOptimal ? 0 : 1;
     ++solves;
     k = (k + 1 == problems->size()) ? 0 : k + 1;
   }

@@ -1,7 +1,8 @@
 usv_add_gtest(test_firmware test_firmware_config.cpp test_failsafe_monitor.cpp test_sensor_inputs.cpp
-              test_vessel_loop.cpp)
+              test_vessel_loop.cpp test_wire_values.cpp)
 target_link_libraries(test_firmware PRIVATE usv_firmware usv_sim usv_hal_sim usv_alloc_counter)
-target_compile_definitions(test_firmware PRIVATE USV_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
+target_compile_definitions(test_firmware PRIVATE USV_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config"
+                                                USV_DBC_FILE="${PROJECT_SOURCE_DIR}/hal/can/usv.dbc")
 
 # Label lockstep, not firmware: whole simulated missions, not unit tests (the aarch64-unit preset).
 usv_add_gtest(test_lockstep LABEL lockstep test_lockstep.cpp test_lockstep_soak.cpp)

@@ -133,8 +133,8 @@ void decode_problem(ByteReader& in, QpProblem<N, M>& qp, QpWorkingSet<N, M>& war
   }
   c.warm = (flags & 16u) != 0;
   c.resolve = (flags & 32u) != 0;
-  static constexpr QpActive kSides[4] = {QpActive::inactive, QpActive::lower, QpActive::upper, QpActive::equality};
-  for (auto& side : warm.side) side = c.warm ? kSides[in.byte() % 4u] : QpActive::inactive;
+  static constexpr QpActive kSides[4] = {QpActive::kInactive, QpActive::kLower, QpActive::kUpper, QpActive::kEquality};
+  for (auto& side : warm.side) side = c.warm ? kSides[in.byte() % 4u] : QpActive::kInactive;
 }
 
 bool finite_all(const double* p, int n) {
@@ -289,10 +289,10 @@ QpStatus solve_checked(QpSolver<N, M>& solver, const QpProblem<N, M>& qp, const 
   Eigen::internal::set_is_malloc_allowed(true);
   FUZZ_CHECK(counter.allocations() == 0, "solve allocated");
 
-  FUZZ_CHECK(static_cast<unsigned>(s) <= static_cast<unsigned>(QpStatus::invalid), "a documented status");
+  FUZZ_CHECK(static_cast<unsigned>(s) <= static_cast<unsigned>(QpStatus::kInvalid), "a documented status");
   FUZZ_CHECK(s == solver.status(), "status() is the returned status");
-  FUZZ_CHECK((s == QpStatus::invalid) == !valid(qp), "invalid exactly for data the validation refuses");
-  if (s == QpStatus::invalid || s == QpStatus::not_convex) {
+  FUZZ_CHECK((s == QpStatus::kInvalid) == !valid(qp), "invalid exactly for data the validation refuses");
+  if (s == QpStatus::kInvalid || s == QpStatus::kNotConvex) {
     FUZZ_CHECK(solver.x().isZero(0.0) && solver.bound_multipliers().isZero(0.0), "zero x on invalid / not_convex");
     if constexpr (M > 0) FUZZ_CHECK(solver.row_multipliers().isZero(0.0), "zero row multipliers");
     FUZZ_CHECK(solver.working_set().size() == 0, "cleared working set on invalid / not_convex");
@@ -316,7 +316,7 @@ void run(ByteReader& in) {
   double lambda_min = 0.0;
   if (!checked_regime(qp, lambda_min)) return;
 
-  if (s == QpStatus::not_convex) {
+  if (s == QpStatus::kNotConvex) {
     dump(qp, solver, "not_convex");
     std::fprintf(stderr, "lambda_min(H) %.17g\n", lambda_min);
     FUZZ_CHECK(false, "not_convex for an H with cond <= 1e8");
@@ -324,11 +324,11 @@ void run(ByteReader& in) {
   bool constrained = false;
   for (int i = 0; i < N; ++i) constrained = constrained || std::isfinite(qp.lb(i)) || std::isfinite(qp.ub(i));
   for (int r = 0; r < M; ++r) constrained = constrained || std::isfinite(qp.lbA(r)) || std::isfinite(qp.ubA(r));
-  if (!constrained && s != QpStatus::optimal) {
+  if (!constrained && s != QpStatus::kOptimal) {
     dump(qp, solver, "not optimal without constraints");
     FUZZ_CHECK(false, "a QP without a finite bound is optimal");
   }
-  if (s != QpStatus::optimal) return;
+  if (s != QpStatus::kOptimal) return;
   double tol1 = 0.0;
   if (const char* bad = kkt_violation(qp, solver, lambda_min, tol1)) {
     dump(qp, solver, bad);
@@ -339,7 +339,7 @@ void run(ByteReader& in) {
   first = solver;
   const double f1 = solver.objective();
   const QpWorkingSet<N, M> from = solver.working_set();
-  if (solve_checked(solver, qp, &from, c.settings) != QpStatus::optimal) return;
+  if (solve_checked(solver, qp, &from, c.settings) != QpStatus::kOptimal) return;
   double tol2 = 0.0;
   if (const char* bad = kkt_violation(qp, solver, lambda_min, tol2)) {
     dump(qp, first, "first solve");

@@ -66,14 +66,14 @@ TEST(QihMpcPaths, FallsBackToTheTerminalLawWhenTheQpIsNotSolved) {
 
   Mpc solved(params, settings);
   const MpcStepReport normal = solved.step(chi, tau_prev, ref, Disturbance::Zero());
-  ASSERT_EQ(normal.qp_status, qp::QpStatus::optimal);
+  ASSERT_EQ(normal.qp_status, qp::QpStatus::kOptimal);
   ASSERT_FALSE(normal.fallback);
   ASSERT_GT(normal.qp_iterations, 0);  // the limits are active: a zero cap cannot solve it
 
   settings.qp.max_iterations = 0;
   Mpc capped(params, settings);
   const MpcStepReport r = capped.step(chi, tau_prev, ref, Disturbance::Zero());
-  EXPECT_EQ(r.qp_status, qp::QpStatus::iteration_limit);
+  EXPECT_EQ(r.qp_status, qp::QpStatus::kIterationLimit);
   EXPECT_TRUE(r.fallback);
   // dtau = K xi(k), xi = (chi - chi_d, tau_prev - tau_d) with the heading error wrapped, then limited.
   Eigen::Matrix<double, kXiDim, 1> xi0;

@@ -169,7 +169,7 @@ TEST(QihMpc, StepsWithoutHeapAllocation) {
   for (int k = 0; k < 2000; ++k) {
     const Mpc::Reference& ref = refs[static_cast<std::size_t>(k % 8)];
     const MpcStepReport r = mpc.step(perturbed(ref.chi[0], rng), tau, ref, Disturbance::Zero());
-    optimal += r.qp_status == qp::QpStatus::optimal ? 1 : 0;
+    optimal += r.qp_status == qp::QpStatus::kOptimal ? 1 : 0;
     tau = r.tau;
   }
   Eigen::internal::set_is_malloc_allowed(true);

@@ -15,14 +15,14 @@ namespace usv::qp::test {
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Kinds of random rows.
-enum class RowKind { dense, cumulative };
+enum class RowKind { kDense, kCumulative };
 
 /// Options of the random generator.
 struct RandomOptions {
   double h_condition = 1e2;      ///< target condition number of H
   double infinite_share = 0.15;  ///< share of bound sides set to +-inf
   double equality_share = 0.05;  ///< share of rows made equalities (at a feasible point)
-  RowKind rows = RowKind::dense;
+  RowKind rows = RowKind::kDense;
   bool box_on_all = false;       ///< every variable gets finite bounds
 };
 
@@ -52,7 +52,7 @@ void random_qp(std::mt19937_64& rng, const RandomOptions& opt, QpProblem<N, M>& 
     }
   }
   for (int r = 0; r < M; ++r) {
-    if (opt.rows == RowKind::cumulative) {
+    if (opt.rows == RowKind::kCumulative) {
       // Cumulative sums over a stride of 3 channels, as in the condensed MPC.
       qp.A.row(r).setZero();
       const int channel = r % 3;

@@ -42,7 +42,7 @@ void solve_many_without_allocation(int problems, int rounds, std::uint64_t seed,
   for (int round = 0; round < rounds; ++round) {
     for (std::size_t k = 0; k < qps.size(); ++k) {
       const QpStatus st = (k % 2 == 0) ? solver->solve(qps[k]) : solver->solve(qps[k], solver->working_set());
-      count += st == QpStatus::optimal ? 1 : 0;
+      count += st == QpStatus::kOptimal ? 1 : 0;
     }
   }
   Eigen::internal::set_is_malloc_allowed(true);
@@ -55,7 +55,7 @@ TEST(QpAlloc, ThousandsOfSolvesAllocateNothing) {
   RandomOptions opt;
   solve_many_without_allocation<5, 8>(200, 5, 1, opt);
   solve_many_without_allocation<30, 40>(100, 3, 2, opt);
-  opt.rows = RowKind::cumulative;
+  opt.rows = RowKind::kCumulative;
   opt.box_on_all = true;
   opt.equality_share = 0.0;
   solve_many_without_allocation<21, 21>(500, 4, 3, opt);

@@ -102,7 +102,7 @@ void compare_with_brute_force(int count, std::uint64_t seed, double infinite_sha
     ASSERT_LE(cons.size(), 8U);
     Eigen::VectorXd ref;
     ASSERT_TRUE(brute_force(qp.H, qp.g, cons, ref)) << "k=" << k;
-    ASSERT_EQ(solver.solve(qp), QpStatus::optimal) << "k=" << k;
+    ASSERT_EQ(solver.solve(qp), QpStatus::kOptimal) << "k=" << k;
     const double diff = (solver.x() - Eigen::Matrix<double, N, 1>(ref)).template lpNorm<Eigen::Infinity>();
     EXPECT_LE(diff, 1e-7 * (1.0 + ref.template lpNorm<Eigen::Infinity>())) << "k=" << k;
     ++compared;

@@ -25,7 +25,7 @@ Qp4 simple_qp() {
 TEST(QpEdge, UnconstrainedOptimumInsideBoxNeedsNoIteration) {
   const Qp4 qp = simple_qp();
   Solver4 s;
-  ASSERT_EQ(s.solve(qp), QpStatus::optimal);
+  ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
   const Eigen::Vector4d expect = -qp.H.ldlt().solve(qp.g);
   EXPECT_LE((s.x() - expect).lpNorm<Eigen::Infinity>(), 1e-12);
   EXPECT_EQ(s.iterations(), 0);
@@ -42,11 +42,11 @@ TEST(QpEdge, EmptyWarmStartTakesTheUnconstrainedShortcutWhenItIsFeasible) {
   Solver4::WorkingSet empty;
   empty.clear();
   Solver4::WorkingSet stale = empty;
-  stale.side[0] = QpActive::upper;
-  stale.side[2] = QpActive::lower;
+  stale.side[0] = QpActive::kUpper;
+  stale.side[2] = QpActive::kLower;
   for (const Solver4::WorkingSet& warm : {empty, stale}) {
     Solver4 s;
-    ASSERT_EQ(s.solve(qp, warm), QpStatus::optimal);
+    ASSERT_EQ(s.solve(qp, warm), QpStatus::kOptimal);
     EXPECT_LE((s.x() - expect).lpNorm<Eigen::Infinity>(), 1e-12);
     EXPECT_EQ(s.working_set().size(), 0);
     EXPECT_EQ(s.bound_multipliers().lpNorm<Eigen::Infinity>(), 0.0);
@@ -56,19 +56,19 @@ TEST(QpEdge, EmptyWarmStartTakesTheUnconstrainedShortcutWhenItIsFeasible) {
   // A bound cutting the minimizer off by less than primal_tol counts as satisfied ...
   Qp4 tight = qp;
   tight.ub(0) = expect(0) - 0.5e-9;
-  ASSERT_EQ(s.solve(tight, empty), QpStatus::optimal);
+  ASSERT_EQ(s.solve(tight, empty), QpStatus::kOptimal);
   EXPECT_EQ(s.working_set().size(), 0);
   // ... by more, the shortcut falls through to the dual method and the bound becomes active.
   tight.ub(0) = expect(0) - 1e-6;
-  ASSERT_EQ(s.solve(tight, empty), QpStatus::optimal);
+  ASSERT_EQ(s.solve(tight, empty), QpStatus::kOptimal);
   EXPECT_EQ(s.working_set().size(), 1);
   EXPECT_NEAR(s.x()(0), tight.ub(0), 1e-12);
   EXPECT_GT(s.bound_multipliers()(0), 0.0);
   // Not convex is reported by the shortcut's factorization as by the sweep's.
   Qp4 indefinite = qp;
   indefinite.H(3, 3) = -1.0;
-  EXPECT_EQ(s.solve(indefinite, empty), QpStatus::not_convex);
-  EXPECT_EQ(s.solve(indefinite), QpStatus::not_convex);
+  EXPECT_EQ(s.solve(indefinite, empty), QpStatus::kNotConvex);
+  EXPECT_EQ(s.solve(indefinite), QpStatus::kNotConvex);
 }
 
 TEST(QpEdge, EveryBoundActiveGivesTheClampedCorner) {
@@ -78,11 +78,11 @@ TEST(QpEdge, EveryBoundActiveGivesTheClampedCorner) {
   qp.lb.setConstant(-1.0);
   qp.ub.setConstant(1.0);
   Solver4 s;
-  ASSERT_EQ(s.solve(qp), QpStatus::optimal);
+  ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
   EXPECT_EQ(s.x(), Eigen::Vector4d(1, -1, 1, -1));
   EXPECT_EQ(s.working_set().size(), 4);
-  EXPECT_EQ(s.working_set().side[0], QpActive::upper);
-  EXPECT_EQ(s.working_set().side[1], QpActive::lower);
+  EXPECT_EQ(s.working_set().side[0], QpActive::kUpper);
+  EXPECT_EQ(s.working_set().side[1], QpActive::kLower);
   EXPECT_NEAR(s.bound_multipliers()(0), 99.0, 1e-12);
   EXPECT_NEAR(s.bound_multipliers()(1), -99.0, 1e-12);
   EXPECT_LE(kkt(qp, s).worst(), 1e-12);
@@ -100,19 +100,19 @@ TEST(QpEdge, DuplicatedAndRedundantRowsDoNotChangeTheOptimum) {
   one.lbA << -kInf;
   one.ubA << -1.0;
   QpSolver<4, 1> s1;
-  ASSERT_EQ(s1.solve(one), QpStatus::optimal);
+  ASSERT_EQ(s1.solve(one), QpStatus::kOptimal);
   // The same row twice plus a redundant, implied row 2 x0 + 2 x1 <= -2.
   Qp4 dup = base;
   dup.A << 1, 1, 0, 0, 1, 1, 0, 0, 2, 2, 0, 0;
   dup.lbA << -kInf, -kInf, -kInf;
   dup.ubA << -1.0, -1.0, -2.0;
   Solver4 s;
-  ASSERT_EQ(s.solve(dup), QpStatus::optimal);
+  ASSERT_EQ(s.solve(dup), QpStatus::kOptimal);
   EXPECT_LE((s.x() - s1.x()).lpNorm<Eigen::Infinity>(), 1e-10);
   EXPECT_LE(kkt(dup, s).worst(), 1e-10);
   // Only one of the three parallel rows can be in the working set.
   int rows_active = 0;
-  for (int r = 0; r < 3; ++r) rows_active += s.working_set().side[static_cast<std::size_t>(4 + r)] != QpActive::inactive;
+  for (int r = 0; r < 3; ++r) rows_active += s.working_set().side[static_cast<std::size_t>(4 + r)] != QpActive::kInactive;
   EXPECT_EQ(rows_active, 1);
 }
 
@@ -122,11 +122,11 @@ TEST(QpEdge, EqualityRowsHoldExactly) {
   qp.lbA << 2.0, 0.5, -kInf;
   qp.ubA << 2.0, 0.5, kInf;
   Solver4 s;
-  ASSERT_EQ(s.solve(qp), QpStatus::optimal);
+  ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
   EXPECT_NEAR(qp.A.row(0).dot(s.x()), 2.0, 1e-12);
   EXPECT_NEAR(qp.A.row(1).dot(s.x()), 0.5, 1e-12);
-  EXPECT_EQ(s.working_set().side[4], QpActive::equality);
-  EXPECT_EQ(s.working_set().side[5], QpActive::equality);
+  EXPECT_EQ(s.working_set().side[4], QpActive::kEquality);
+  EXPECT_EQ(s.working_set().side[5], QpActive::kEquality);
   // Independent check: the equality-constrained KKT system.
   Eigen::Matrix<double, 6, 6> k = Eigen::Matrix<double, 6, 6>::Zero();
   k.topLeftCorner<4, 4>() = qp.H;
@@ -145,12 +145,12 @@ TEST(QpEdge, InfiniteBoundsEverywhereIsUnconstrained) {
   qp.ub.setConstant(kInf);
   qp.A.setRandom();
   Solver4 s;
-  ASSERT_EQ(s.solve(qp), QpStatus::optimal);
+  ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
   EXPECT_LE((s.x() + qp.H.ldlt().solve(qp.g)).lpNorm<Eigen::Infinity>(), 1e-12);
   // One-sided bounds: only the finite side can become active.
   qp.ub(0) = -1.0;
   qp.lb(1) = 5.0;
-  ASSERT_EQ(s.solve(qp), QpStatus::optimal);
+  ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
   EXPECT_DOUBLE_EQ(s.x()(0), -1.0);
   EXPECT_DOUBLE_EQ(s.x()(1), 5.0);
   EXPECT_LE(kkt(qp, s).worst(), 1e-12);
@@ -166,19 +166,19 @@ TEST(QpEdge, PrimalInfeasibleSetReturnsInfeasibleQuickly) {
   Solver4 s;
   QpSettings settings;
   settings.max_iterations = 100000;
-  EXPECT_EQ(s.solve(qp, settings), QpStatus::infeasible);
+  EXPECT_EQ(s.solve(qp, settings), QpStatus::kInfeasible);
   EXPECT_LE(s.iterations(), 8);
   // Contradicting equalities.
   qp.A << 1, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0;
   qp.lbA << 0.5, 0.25, -kInf;
   qp.ubA << 0.5, 0.25, kInf;
-  EXPECT_EQ(s.solve(qp, settings), QpStatus::infeasible);
+  EXPECT_EQ(s.solve(qp, settings), QpStatus::kInfeasible);
   EXPECT_LE(s.iterations(), 8);
   // A zero row whose bounds exclude zero.
   qp.A.setZero();
   qp.lbA << 1.0, -kInf, -kInf;
   qp.ubA << 2.0, kInf, kInf;
-  EXPECT_EQ(s.solve(qp, settings), QpStatus::infeasible);
+  EXPECT_EQ(s.solve(qp, settings), QpStatus::kInfeasible);
 }
 
 TEST(QpEdge, RandomInfeasibleProblemsAreDetected) {
@@ -194,7 +194,7 @@ TEST(QpEdge, RandomInfeasibleProblemsAreDetected) {
     qp.ubA(0) = kInf;
     qp.lbA(1) = 0.0;
     qp.ubA(1) = kInf;  // -a x >= 0 -> a x <= 0 < 1
-    EXPECT_EQ(s.solve(qp), QpStatus::infeasible) << k;
+    EXPECT_EQ(s.solve(qp), QpStatus::kInfeasible) << k;
     EXPECT_LE(s.iterations(), 100);
   }
 }
@@ -207,7 +207,7 @@ TEST(QpEdge, IllConditionedHessianStillSolves) {
   QpSolver<8, 6> s;
   for (int k = 0; k < 200; ++k) {
     random_qp<8, 6>(rng, opt, qp);
-    ASSERT_EQ(s.solve(qp), QpStatus::optimal) << k;
+    ASSERT_EQ(s.solve(qp), QpStatus::kOptimal) << k;
     const KktReport rep = kkt(qp, s);
     EXPECT_LE(rep.stationarity, 1e-8) << k;
     EXPECT_LE(rep.primal, 1e-8) << k;
@@ -220,12 +220,12 @@ TEST(QpEdge, IndefiniteOrSingularHessianIsNotConvex) {
   Qp4 qp = simple_qp();
   qp.H(3, 3) = -1.0;
   Solver4 s;
-  EXPECT_EQ(s.solve(qp), QpStatus::not_convex);
+  EXPECT_EQ(s.solve(qp), QpStatus::kNotConvex);
   qp.H.setZero();
-  EXPECT_EQ(s.solve(qp), QpStatus::not_convex);
+  EXPECT_EQ(s.solve(qp), QpStatus::kNotConvex);
   qp.H = Eigen::Matrix4d::Identity();
   qp.H(2, 2) = 0.0;
-  EXPECT_EQ(s.solve(qp), QpStatus::not_convex);
+  EXPECT_EQ(s.solve(qp), QpStatus::kNotConvex);
   EXPECT_TRUE(std::isnan(s.objective()));
   EXPECT_EQ(s.x(), Eigen::Vector4d::Zero());
 }
@@ -239,9 +239,9 @@ TEST(QpEdge, WarmStartFromOptimalWorkingSetReturnsWithinOneIteration) {
   int nontrivial = 0;
   for (int k = 0; k < 300; ++k) {
     random_qp<10, 12>(rng, opt, qp);
-    ASSERT_EQ(cold.solve(qp), QpStatus::optimal);
+    ASSERT_EQ(cold.solve(qp), QpStatus::kOptimal);
     nontrivial += cold.iterations() > 2;
-    ASSERT_EQ(warm.solve(qp, cold.working_set()), QpStatus::optimal);
+    ASSERT_EQ(warm.solve(qp, cold.working_set()), QpStatus::kOptimal);
     EXPECT_LE(warm.iterations(), 1) << k;
     EXPECT_LE((warm.x() - cold.x()).lpNorm<Eigen::Infinity>(), 1e-9) << k;
   }
@@ -257,10 +257,10 @@ TEST(QpEdge, WarmStartFromWrongWorkingSetIsStillOptimal) {
   QpSolver<10, 12> warm;
   for (int k = 0; k < 300; ++k) {
     random_qp<10, 12>(rng, opt, qp);
-    ASSERT_EQ(cold.solve(qp), QpStatus::optimal);
+    ASSERT_EQ(cold.solve(qp), QpStatus::kOptimal);
     QpWorkingSet<10, 12> wrong;
     for (auto& side : wrong.side) side = static_cast<QpActive>(pick(rng));  // random, often inconsistent
-    ASSERT_EQ(warm.solve(qp, wrong), QpStatus::optimal) << k;
+    ASSERT_EQ(warm.solve(qp, wrong), QpStatus::kOptimal) << k;
     EXPECT_LE((warm.x() - cold.x()).lpNorm<Eigen::Infinity>(), 1e-9) << k;
     EXPECT_LE(kkt(qp, warm).worst(), 1e-9) << k;
   }
@@ -277,11 +277,11 @@ TEST(QpEdge, IterationCapStopsWithTheLastIterate) {
   for (int k = 0; k < 100; ++k) {
     random_qp<10, 20>(rng, opt, qp);
     const QpStatus st = s.solve(qp, settings);
-    if (st == QpStatus::optimal) {
+    if (st == QpStatus::kOptimal) {
       EXPECT_LE(s.iterations(), 2);
       continue;
     }
-    ASSERT_EQ(st, QpStatus::iteration_limit);
+    ASSERT_EQ(st, QpStatus::kIterationLimit);
     ++capped;
     EXPECT_EQ(s.iterations(), 2);
     EXPECT_FALSE(s.cycle_detected());
@@ -295,7 +295,7 @@ TEST(QpEdge, IterationCapStopsWithTheLastIterate) {
   EXPECT_GT(capped, 50);
   settings.max_iterations = 0;
   random_qp<10, 20>(rng, opt, qp);
-  EXPECT_EQ(s.solve(qp, settings), QpStatus::iteration_limit);
+  EXPECT_EQ(s.solve(qp, settings), QpStatus::kIterationLimit);
   EXPECT_EQ(s.iterations(), 0);
 }
 
@@ -327,26 +327,26 @@ TEST(QpEdge, InvalidInputIsReportedWithoutAllocation) {
   bad.lb(0) = kInf;
   const QpStatus lb_plus_inf = s.solve(bad);
   const std::uint64_t allocations = counter.allocations();
-  EXPECT_EQ(lb_gt_ub, QpStatus::invalid);
-  EXPECT_EQ(nan_h, QpStatus::invalid);
-  EXPECT_EQ(nan_g, QpStatus::invalid);
-  EXPECT_EQ(inf_a, QpStatus::invalid);
-  EXPECT_EQ(nan_row_bound, QpStatus::invalid);
-  EXPECT_EQ(row_lo_gt_hi, QpStatus::invalid);
-  EXPECT_EQ(lb_plus_inf, QpStatus::invalid);
+  EXPECT_EQ(lb_gt_ub, QpStatus::kInvalid);
+  EXPECT_EQ(nan_h, QpStatus::kInvalid);
+  EXPECT_EQ(nan_g, QpStatus::kInvalid);
+  EXPECT_EQ(inf_a, QpStatus::kInvalid);
+  EXPECT_EQ(nan_row_bound, QpStatus::kInvalid);
+  EXPECT_EQ(row_lo_gt_hi, QpStatus::kInvalid);
+  EXPECT_EQ(lb_plus_inf, QpStatus::kInvalid);
   EXPECT_EQ(allocations, 0U);
   EXPECT_EQ(s.working_set().size(), 0);
   EXPECT_TRUE(std::isnan(s.objective()));
   // The workspace is fully usable afterwards.
-  EXPECT_EQ(s.solve(good), QpStatus::optimal);
+  EXPECT_EQ(s.solve(good), QpStatus::kOptimal);
 }
 
 TEST(QpEdge, StatusNamesAreTheDocumentedWords) {
-  EXPECT_STREQ(to_string(QpStatus::optimal), "optimal");
-  EXPECT_STREQ(to_string(QpStatus::infeasible), "infeasible");
-  EXPECT_STREQ(to_string(QpStatus::iteration_limit), "iteration_limit");
-  EXPECT_STREQ(to_string(QpStatus::not_convex), "not_convex");
-  EXPECT_STREQ(to_string(QpStatus::invalid), "invalid");
+  EXPECT_STREQ(to_string(QpStatus::kOptimal), "optimal");
+  EXPECT_STREQ(to_string(QpStatus::kInfeasible), "infeasible");
+  EXPECT_STREQ(to_string(QpStatus::kIterationLimit), "iteration_limit");
+  EXPECT_STREQ(to_string(QpStatus::kNotConvex), "not_convex");
+  EXPECT_STREQ(to_string(QpStatus::kInvalid), "invalid");
 }
 
 TEST(QpEdge, SingleVariableAndNoRowsWork) {
@@ -356,7 +356,7 @@ TEST(QpEdge, SingleVariableAndNoRowsWork) {
   qp.lb << -1.0;
   qp.ub << 3.0;
   QpSolver<1, 0> s;
-  ASSERT_EQ(s.solve(qp), QpStatus::optimal);
+  ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
   EXPECT_DOUBLE_EQ(s.x()(0), 3.0);
   EXPECT_NEAR(s.bound_multipliers()(0), 4.0, 1e-12);
 }

@@ -80,7 +80,7 @@ TEST(QpTextFormat, ReaderAcceptsTheDocumentedExample) {
   QpProblem<2, 1> qp;
   qp_io::to_problem<2, 1>(read[0], qp);
   QpSolver<2, 1> s;
-  ASSERT_EQ(s.solve(qp), QpStatus::optimal);
+  ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
   // min (x0 - 1)^2 + (x1 - 2.5)^2 - const, x0 + x1 <= 2, x1 <= 1.5 -> x = (0.5, 1.5),
   // multipliers 1 (row) and 1 (upper bound of x1).
   EXPECT_NEAR(s.x()(0), 0.5, 1e-12);

@@ -23,8 +23,8 @@ ShapeStats run_shape(int count, std::uint64_t seed, const RandomOptions& opt, bo
     random_qp<N, M>(rng, opt, *qp);
     const QpStatus st = warm_chain && k > 0 ? solver->solve(*qp, solver->working_set()) : solver->solve(*qp);
     ++stats.solves;
-    EXPECT_EQ(st, QpStatus::optimal) << "N=" << N << " M=" << M << " k=" << k;
-    if (st != QpStatus::optimal) continue;
+    EXPECT_EQ(st, QpStatus::kOptimal) << "N=" << N << " M=" << M << " k=" << k;
+    if (st != QpStatus::kOptimal) continue;
     ++stats.optimal;
     const KktReport rep = kkt(*qp, *solver);
     stats.worst = std::max(stats.worst, rep.worst());
@@ -47,7 +47,7 @@ TEST(QpKkt, SmallDenseShapesSatisfyKkt) {
 
 TEST(QpKkt, MpcShapedCumulativeRowsSatisfyKkt) {
   RandomOptions opt;
-  opt.rows = RowKind::cumulative;
+  opt.rows = RowKind::kCumulative;
   opt.box_on_all = true;
   opt.equality_share = 0.0;
   const ShapeStats a = run_shape<21, 21>(600, 21, opt, false);

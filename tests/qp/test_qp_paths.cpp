@@ -28,17 +28,17 @@ TEST(QpPaths, EveryIterationCapStopsOnTheProjectionOntoItsWorkingSet) {
   int capped = 0;
   for (int k = 0; k < 60; ++k) {
     random_qp<10, 20>(rng, opt, qp);
-    ASSERT_EQ(reference.solve(qp), QpStatus::optimal) << k;
+    ASSERT_EQ(reference.solve(qp), QpStatus::kOptimal) << k;
     for (int cap = 1; cap <= reference.iterations(); ++cap) {
       QpSettings settings;
       settings.max_iterations = cap;
       const QpStatus st = s.solve(qp, settings);
-      if (st == QpStatus::optimal) {
+      if (st == QpStatus::kOptimal) {
         EXPECT_LE(s.iterations(), cap);
         EXPECT_LE((s.x() - reference.x()).lpNorm<Eigen::Infinity>(), 1e-9) << k << " cap " << cap;
         continue;
       }
-      ASSERT_EQ(st, QpStatus::iteration_limit) << k << " cap " << cap;
+      ASSERT_EQ(st, QpStatus::kIterationLimit) << k << " cap " << cap;
       ++capped;
       EXPECT_EQ(s.iterations(), cap);
       EXPECT_TRUE(s.x().allFinite());
@@ -47,11 +47,11 @@ TEST(QpPaths, EveryIterationCapStopsOnTheProjectionOntoItsWorkingSet) {
       const Eigen::Matrix<double, 20, 1> ax = qp.A * s.x();
       for (int i = 0; i < 30; ++i) {
         const QpActive side = s.working_set().side[static_cast<std::size_t>(i)];
-        if (side == QpActive::inactive) continue;
+        if (side == QpActive::kInactive) continue;
         const double value = i < 10 ? s.x()(i) : ax(i - 10);
         const double lo = i < 10 ? qp.lb(i) : qp.lbA(i - 10);
         const double hi = i < 10 ? qp.ub(i) : qp.ubA(i - 10);
-        const double bound = side == QpActive::lower ? lo : hi;
+        const double bound = side == QpActive::kLower ? lo : hi;
         EXPECT_NEAR(value, bound, 1e-9 * (1.0 + std::fabs(bound))) << k << " cap " << cap << " constraint " << i;
       }
     }
@@ -67,15 +67,15 @@ TEST(QpPaths, IterationCapIsClampedToZeroAndToTheHardCap) {
   QpSolver<10, 20> reference;
   do {
     random_qp<10, 20>(rng, opt, qp);
-    ASSERT_EQ(reference.solve(qp), QpStatus::optimal);
+    ASSERT_EQ(reference.solve(qp), QpStatus::kOptimal);
   } while (reference.iterations() < 3);
   QpSettings settings;
   settings.max_iterations = -7;  // as 0: no working-set change at all
-  EXPECT_EQ(s.solve(qp, settings), QpStatus::iteration_limit);
+  EXPECT_EQ(s.solve(qp, settings), QpStatus::kIterationLimit);
   EXPECT_EQ(s.iterations(), 0);
   EXPECT_EQ(s.working_set().size(), 0);
   settings.max_iterations = INT_MAX;  // as 100000; a cap + 1 loop bound must not overflow
-  ASSERT_EQ(s.solve(qp, settings), QpStatus::optimal);
+  ASSERT_EQ(s.solve(qp, settings), QpStatus::kOptimal);
   EXPECT_EQ(s.iterations(), reference.iterations());
   EXPECT_LE((s.x() - reference.x()).lpNorm<Eigen::Infinity>(), 1e-12);
   EXPECT_EQ((QpSolver<10, 20>::kIterationHardCap), 100000);
@@ -101,14 +101,14 @@ TEST(QpPaths, EmptyWarmStartRefusesANonConvexHessianLikeAColdSolve) {
   Eigen::Matrix4d no_positive_diagonal = -good;
   for (const Eigen::Matrix4d& h : {Eigen::Matrix4d(Eigen::Matrix4d::Zero()), no_positive_diagonal, indefinite, singular}) {
     qp.H = h;
-    EXPECT_EQ(s.solve(qp, empty), QpStatus::not_convex);
+    EXPECT_EQ(s.solve(qp, empty), QpStatus::kNotConvex);
     EXPECT_EQ(s.x(), Eigen::Vector4d::Zero());
     EXPECT_TRUE(std::isnan(s.objective()));
     EXPECT_EQ(s.working_set().size(), 0);
-    EXPECT_EQ(s.solve(qp), QpStatus::not_convex);  // cold: the same answer
+    EXPECT_EQ(s.solve(qp), QpStatus::kNotConvex);  // cold: the same answer
   }
   qp.H = good;
-  ASSERT_EQ(s.solve(qp, empty), QpStatus::optimal);
+  ASSERT_EQ(s.solve(qp, empty), QpStatus::kOptimal);
   EXPECT_LE(kkt(qp, s).worst(), 1e-12);
 }
 
@@ -124,7 +124,7 @@ TEST(QpPaths, ShortcutRefinesAnIllConditionedUnconstrainedSolution) {
     QpProblem<8, 0> qp;
     qp.H = random_spd<8>(rng, 1e12);
     for (int i = 0; i < 8; ++i) qp.g(i) = normal(rng);
-    ASSERT_EQ(s.solve(qp, empty), QpStatus::optimal) << k;
+    ASSERT_EQ(s.solve(qp, empty), QpStatus::kOptimal) << k;
     EXPECT_EQ(s.iterations(), 0);
     const Eigen::Matrix<double, 8, 1> residual = qp.H * s.x() + qp.g;
     const double scale = qp.H.lpNorm<Eigen::Infinity>() * s.x().lpNorm<Eigen::Infinity>() +
@@ -167,15 +167,15 @@ TEST(QpPaths, GramRowsFromTheFactorAndFromTheSweepGiveTheSameSolution) {
     qp.lbA.setConstant(-0.3);
     qp.ubA.setConstant(0.3);
     qp.g *= k % 2 == 0 ? 10.0 : 0.1;
-    ASSERT_EQ(cold.solve(qp), QpStatus::optimal) << k;
+    ASSERT_EQ(cold.solve(qp), QpStatus::kOptimal) << k;
     EXPECT_FALSE(cold.inverted_hessian()) << k;  // a cold solve starts empty
     QpWorkingSet<kN, kM> start = cold.working_set();
     std::uniform_int_distribution<int> pick(0, kN + kM - 1);
     for (int flips = 0; flips < 3; ++flips) {
       auto& side = start.side[static_cast<std::size_t>(pick(rng))];
-      side = side == QpActive::inactive ? QpActive::upper : QpActive::inactive;
+      side = side == QpActive::kInactive ? QpActive::kUpper : QpActive::kInactive;
     }
-    ASSERT_EQ(warm.solve(qp, start), QpStatus::optimal) << k;
+    ASSERT_EQ(warm.solve(qp, start), QpStatus::kOptimal) << k;
     const bool expect_sweep = start.size() > Solver::kLazyGramLimit;
     EXPECT_EQ(warm.inverted_hessian(), expect_sweep) << k;
     (expect_sweep ? swept : lazy) += 1;
@@ -188,14 +188,14 @@ TEST(QpPaths, GramRowsFromTheFactorAndFromTheSweepGiveTheSameSolution) {
   QpProblem<12, 12> small;
   QpSolver<12, 12> s;
   random_qp<12, 12>(rng, opt, small);
-  ASSERT_EQ(s.solve(small), QpStatus::optimal);
+  ASSERT_EQ(s.solve(small), QpStatus::kOptimal);
   EXPECT_TRUE(s.inverted_hessian());
   EXPECT_LE(kkt(small, s).worst(), 1e-9);
 }
 
 TEST(QpPaths, StatusNameOfAValueOutsideTheEnumerationIsNeverNull) {
   EXPECT_STREQ(to_string(static_cast<QpStatus>(77)), "invalid");
-  EXPECT_STREQ(to_string(QpStatus::invalid), "invalid");
+  EXPECT_STREQ(to_string(QpStatus::kInvalid), "invalid");
 }
 
 }  // namespace

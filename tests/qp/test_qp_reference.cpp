@@ -31,7 +31,7 @@ SequenceResult run_sequence(const std::vector<qp_io::QpRecord>& records, bool wa
     const QpStatus st = (warm && k > 0) ? solver->solve(problems[k], solver->working_set()) : solver->solve(problems[k]);
     ++res.solves;
     res.iterations += solver->iterations();
-    if (st != QpStatus::optimal) continue;
+    if (st != QpStatus::kOptimal) continue;
     ++res.optimal;
     const double diff = (solver->x() - records[k].x_ref).template lpNorm<Eigen::Infinity>();
     res.worst_diff = std::max(res.worst_diff, diff);
@@ -79,7 +79,7 @@ TEST(QpReference, CumulativeRowsAreRecognised) {
   QpProblem<21, 21> qp;
   qp_io::to_problem<21, 21>(records[0], qp);
   QpSolver<21, 21> s;
-  ASSERT_EQ(s.solve(qp), QpStatus::optimal);
+  ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
   EXPECT_EQ(s.structured_rows(), 21);
 }
 

@@ -161,7 +161,7 @@ void text_file_round_trip(const RandomOptions& opt, std::uint64_t seed, const st
 
 TEST(QpTool, TextFileOfMpcShapeSolvesLikeTheLibrary) {
   RandomOptions opt;
-  opt.rows = RowKind::cumulative;
+  opt.rows = RowKind::kCumulative;
   opt.box_on_all = true;
   opt.equality_share = 0.0;
   text_file_round_trip<21, 21>(opt, 51, "");

@@ -5,22 +5,26 @@
 
 namespace usv::can {
 
+// The values of both enumerations go on the wire (docs/can.md, usv.dbc): pinned, never
+// renumbered (tests/can/test_status_codec.cpp checks them against usv.dbc).
 enum class ControllerMode : std::uint8_t { kStartup = 0, kTracking = 1, kFailsafe = 2, kStopped = 3 };
 
 enum class FailsafeReason : std::uint8_t {
   kNone = 0,
-  kPositionStale,
-  kAttitudeStale,
-  kRateOfTurnStale,
-  kSpeedStale,
-  kRollRateStale,
-  kSensorNotFinite,
-  kSensorOutOfRange,
-  kLeaderStale,
-  kLeaderInvalid,
-  kBusDown,
+  kPositionStale = 1,
+  kAttitudeStale = 2,
+  kRateOfTurnStale = 3,
+  kSpeedStale = 4,
+  kRollRateStale = 5,
+  kSensorNotFinite = 6,
+  kSensorOutOfRange = 7,
+  kLeaderStale = 8,
+  kLeaderInvalid = 9,
+  kBusDown = 10,
 };
 inline constexpr std::uint8_t kFailsafeReasonCount = 11;
+static_assert(static_cast<std::uint8_t>(FailsafeReason::kBusDown) + 1 == kFailsafeReasonCount,
+              "kFailsafeReasonCount is one past the last reason");
 
 const char* to_string(ControllerMode mode);
 const char* to_string(FailsafeReason reason);
