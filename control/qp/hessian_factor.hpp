@@ -14,6 +14,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 
 #include "qp/qp_kernels.hpp"
 
@@ -30,17 +32,19 @@ class CholeskyFactor {
   using VectorP = Eigen::Matrix<double, kPad, 1>;         ///< padded vector, P
   using MatrixN = Eigen::Matrix<double, N, N>;            ///< N x N
 
-  /// Factors h. False when a pivot L(j, j)^2 is not above convexity_tol * max diag(h), or when no
-  /// diagonal entry is positive; the factor is then incomplete and must not be used.
-  bool factor(const MatrixN& h, double convexity_tol) {
+  /// Factors h + diagonal_shift I. False when a pivot L(j, j)^2 is not above convexity_tol *
+  /// max diag(h + diagonal_shift I), or when no diagonal entry is positive; the factor is then
+  /// incomplete and must not be used.
+  bool factor(const MatrixN& h, double convexity_tol, double diagonal_shift = 0.0) {
     double max_diag = 0.0;
     for (int i = 0; i < N; ++i) max_diag = h(i, i) > max_diag ? h(i, i) : max_diag;
     if (!(max_diag > 0.0)) return false;
-    const double pivot_floor = convexity_tol * max_diag;
+    const double pivot_floor = convexity_tol * (max_diag + diagonal_shift);
     for (int j = 0; j < N; ++j) {
       const double* hj = h.data() + at(j) * kN;  // column j of h (its lower part is used)
       double* c = col(j);
       for (int i = j; i < N; ++i) c[i] = hj[i];
+      if (diagonal_shift != 0.0) c[j] += diagonal_shift;
     }
     for (int j = 0; j < N; j += 2) {
       double* c0 = col(j);
@@ -129,6 +133,34 @@ class CholeskyFactor {
   alignas(16) std::array<double, kN * kN> rows_{};  ///< the same L row-major (row i holds L(i, 0..i)), N x N
   std::array<double, kN> inv_diag_{};               ///< 1 / L(i, i), N
 };
+
+/// Why H could not be factored. A pivot of an SPD matrix carries a rounding error of about
+/// N eps max diag(H), so a small pivot alone cannot tell a singular or very ill-conditioned H from
+/// an indefinite one; H + delta I can: it is positive definite for every H whose eigenvalues are
+/// all above -delta, and indefinite for every H with one below about -delta.
+enum class HessianFailure : std::uint8_t {
+  kIndefinite,       ///< H + delta I is not positive definite either, or H has no positive diagonal entry
+  kIllConditioned,   ///< H + delta I is: H is positive semidefinite to within delta
+};
+
+/// The shift delta of classify_failure(): 16 (convexity_tol + N eps) max diag(H), well above both
+/// the pivot floor and the rounding of the pivots.
+template <int N>
+double failure_shift(const Eigen::Matrix<double, N, N>& h, double convexity_tol) {
+  double max_diag = 0.0;
+  for (int i = 0; i < N; ++i) max_diag = h(i, i) > max_diag ? h(i, i) : max_diag;
+  return 16.0 * (convexity_tol + N * std::numeric_limits<double>::epsilon()) * max_diag;
+}
+
+/// After a factor of h failed: factors h + delta I into `scratch` (whose previous content is
+/// lost) and says which kind of failure it was. O(N^3 / 6); only on the failure path.
+template <int N>
+HessianFailure classify_failure(const Eigen::Matrix<double, N, N>& h, double convexity_tol,
+                                CholeskyFactor<N>& scratch) {
+  const double delta = failure_shift<N>(h, convexity_tol);
+  if (!(delta > 0.0)) return HessianFailure::kIndefinite;  // no positive diagonal entry
+  return scratch.factor(h, convexity_tol, delta) ? HessianFailure::kIllConditioned : HessianFailure::kIndefinite;
+}
 
 /// -H^-1 of an N x N symmetric matrix by the symmetric sweep operator (Gauss-Jordan on the SPD
 /// matrix), on a copy padded to even size P so that every column is an aligned pair of lanes.

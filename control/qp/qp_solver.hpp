@@ -133,18 +133,19 @@ class QpSolver {
     const bool shortcut = warm && warm_.size() == 0;
     const bool from_factor = kRowsFromFactor && !(warm && warm_.size() > kLazyGramLimit);
     if (shortcut || from_factor) {
-      if (!cholesky_.factor(qp.H, settings.convexity_tol)) return fail(QpStatus::kNotConvex);
+      if (!cholesky_.factor(qp.H, settings.convexity_tol)) return fail(hessian_failure(qp, settings));
       unconstrained(qp, cholesky_);
       if (shortcut && unconstrained_feasible(settings)) {
         finish_unconstrained(qp);
-        return status_;
+        if (primal_feasible(settings)) return status_;
+        // Refinement moved x past a bound (rounding of an ill-conditioned H): the dual method.
       }
     }
     if (from_factor) {
       row_state_.fill(RowState::kEmpty);
       return dual_solve(qp, settings, warm, cholesky_);
     }
-    if (!sweep_.factor(qp.H, settings.convexity_tol)) return fail(QpStatus::kNotConvex);
+    if (!sweep_.factor(qp.H, settings.convexity_tol)) return fail(hessian_failure(qp, settings));
     swept_ = true;
     build_gram();
     unconstrained(qp, sweep_);
@@ -153,12 +154,47 @@ class QpSolver {
   }
 
   /// The dual iterations and the primal solution, with H^-1 applied by `h_inv` (either factor).
+  /// `optimal` only when the returned x itself satisfies every constraint within primal_tol: the
+  /// iteration judges feasibility by v = Abar x_unc - G s lambda, differences of terms as large as
+  /// |x_unc| whose rounding the returned x does not share. When x misses, the iteration is
+  /// re-anchored at x (reanchor()) and continues, at most kReanchors times; a point that still
+  /// misses is reported ill_conditioned.
   template <class HInverse>
   QpStatus dual_solve(const Problem& qp, const QpSettings& settings, bool warm, const HInverse& h_inv) {
     if (warm) load_working_set(settings);
-    iterate(settings);
-    finish(qp, h_inv);
-    return status_;
+    // Bound: kReanchors + 1 rounds of a bounded iterate() and finish().
+    for (int round = 0; round <= kReanchors; ++round) {
+      iterate(settings);
+      finish(qp, h_inv);
+      if (status_ != QpStatus::kOptimal || primal_feasible(settings)) return status_;
+      reanchor();
+    }
+    return fail(QpStatus::kIllConditioned);
+  }
+
+  /// True when x_ satisfies every bound and row within primal_tol, evaluated at x_ itself (into
+  /// v_x_). O(N + M) for cumulative rows, O(N) per dense row. A NaN is a violation.
+  bool primal_feasible(const QpSettings& settings) {
+    rows_.values(x_.data(), v_x_.data());
+    for (int i = 0; i < C; ++i) {
+      const double v = v_x_[at(i)];
+      if (!(v - hi_[at(i)] <= settings.primal_tol) || !(lo_[at(i)] - v <= settings.primal_tol)) return false;
+    }
+    return true;
+  }
+
+  /// v_unc += Abar x - v(lambda): afterwards the constraint values the iteration computes at the
+  /// current multipliers are those of the returned x (in v_x_), and so are the slacks of W.
+  void reanchor() {
+    constraint_values();
+    for (int i = 0; i < C; ++i) v_unc_[at(i)] += v_x_[at(i)] - v_[at(i)];
+  }
+
+  /// The status of a Hessian that a factor refused: not_convex or ill_conditioned.
+  QpStatus hessian_failure(const Problem& qp, const QpSettings& settings) {
+    return classify_failure<N>(qp.H, settings.convexity_tol, cholesky_) == HessianFailure::kIllConditioned
+               ? QpStatus::kIllConditioned
+               : QpStatus::kNotConvex;
   }
 
   QpStatus fail(QpStatus status) {
@@ -513,7 +549,29 @@ class QpSolver {
     return s * (v - (s > 0.0 ? hi_[at(i)] : lo_[at(i)]));
   }
 
-  /// x_, then at most kRefinements corrections G_WW delta = residual_W of the multipliers
+  /// x -= H^-1 Abar_W' s delta for the multiplier correction delta in star_, and H x. Moves x onto
+  /// the active constraints without forming g + Abar_W' lambda again, whose rounding (eps |g|,
+  /// times |H^-1|) a correction of that sum could not get below: 1.4e-6 on a bound of an MPC QP
+  /// with |g| = 5.5e11 (docs/qp.md).
+  template <class HInverse>
+  void correct_primal(const Problem& qp, const HInverse& h_inv) {
+    resid_.template head<N>().setZero();
+    for (int q = 0; q < ws_.size(); ++q) {
+      const int i = ws_.index(q);
+      const double d = ws_.sign(q) * star_[at(q)];
+      if (i < N) {
+        resid_(i) += d;
+      } else if constexpr (M > 0) {
+        const double* a = rows_.row(i - N);
+        for (int j = 0; j < N; ++j) resid_(j) += d * a[j];
+      }
+    }
+    h_inv.negative_solve(resid_, xp_);
+    x_ += xp_.template head<N>();
+    hx_.noalias() = qp.H * x_;
+  }
+
+  /// x_, then at most kRefinements corrections G_WW delta = residual_W of the multipliers and of x
   /// (iterative refinement against the rounding of H^-1 when H is ill-conditioned), then the
   /// multipliers, working set and objective.
   template <class HInverse>
@@ -532,7 +590,7 @@ class QpSolver {
       if (!(worst > kRefineThreshold)) break;
       ws_.solve(star_.data());
       for (int q = 0; q < ws_.size(); ++q) ws_.lambda(q) += star_[at(q)];
-      primal_from_multipliers(qp, h_inv);
+      correct_primal(qp, h_inv);
     }
     lambda_bounds_.setZero();
     lambda_rows_.setZero();
@@ -552,6 +610,7 @@ class QpSolver {
   }
 
   static constexpr int kRefinements = 2;             ///< cap on refinement passes in finish()
+  static constexpr int kReanchors = 2;               ///< cap on re-anchored continuations in dual_solve()
   static constexpr double kRefineThreshold = 1e-13;  ///< relative residual that triggers a refinement
 
   // ---- parts (hessian_factor.hpp, row_structure.hpp, working_set_factor.hpp) ----
@@ -572,7 +631,8 @@ class QpSolver {
   std::array<double, kC> lo_{};          ///< lower bounds [lb; lbA], N + M
   std::array<double, kC> hi_{};          ///< upper bounds [ub; ubA], N + M
   std::array<double, kC> v_unc_{};       ///< Abar x_unc, N + M
-  std::array<double, kC> v_{};           ///< Abar x(lambda), N + M
+  std::array<double, kC> v_{};           ///< Abar x(lambda) from the Gram matrix, N + M
+  std::array<double, kC> v_x_{};         ///< Abar x at the returned x, from x itself, N + M
   std::array<double, kN> star_{};        ///< lambda* of the equality-constrained dual, |W|
   std::array<double, kN> ray_{};         ///< dual ray for a dependent addition, |W|
   WorkingSet warm_{};                    ///< warm-start request of the current solve

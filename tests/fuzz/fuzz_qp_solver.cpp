@@ -9,16 +9,17 @@
 // zero once the input is exhausted. See decode_problem().
 //
 // Checked on every solve:
-//  - the status is one of the five; `invalid` exactly when the data break the documented validation
+//  - the status is one of the six; `invalid` exactly when the data break the documented validation
 //    (a non-finite entry of H, g or A, a NaN bound, lb > ub, a lower bound at +inf or an upper at -inf);
-//  - not_convex / invalid: zero x and multipliers, an empty working set, NaN objective;
+//  - not_convex / ill_conditioned / invalid: zero x and multipliers, an empty working set, NaN objective;
+//  - optimal: every bound and row holds within primal_tol at the returned x;
 //  - iterations within the documented bound (cap + 2 passes, each at most N + 2 dependent rounds);
 //  - no heap allocation inside solve (tests/support alloc_counter: operator new under ASan; and
 //    Eigen's EIGEN_RUNTIME_NO_MALLOC guard);
 // and, when the problem is in the checked regime (H exactly symmetric, every entry of H, g, A and
 // every finite bound of magnitude <= 1e6, eigenvalues of H >= 1e-6 and cond(H) <= 1e8 by an
 // independent eigen-decomposition; qp_types.hpp: the defaults suit entries of order 1e-3..1e3):
-//  - not_convex never happens; with no finite constraint the status is optimal;
+//  - not_convex and ill_conditioned never happen; with no finite constraint the status is optimal;
 //  - optimal: x, multipliers and objective finite; KKT holds with relative tolerances
 //    (kkt_violation() below); a second, warm solve from the returned working set that is also
 //    optimal has the same objective (within the first-order effect of the primal tolerances).
@@ -289,14 +290,27 @@ QpStatus solve_checked(QpSolver<N, M>& solver, const QpProblem<N, M>& qp, const 
   Eigen::internal::set_is_malloc_allowed(true);
   FUZZ_CHECK(counter.allocations() == 0, "solve allocated");
 
-  FUZZ_CHECK(static_cast<unsigned>(s) <= static_cast<unsigned>(QpStatus::kInvalid), "a documented status");
+  FUZZ_CHECK(static_cast<unsigned>(s) <= static_cast<unsigned>(QpStatus::kIllConditioned), "a documented status");
   FUZZ_CHECK(s == solver.status(), "status() is the returned status");
   FUZZ_CHECK((s == QpStatus::kInvalid) == !valid(qp), "invalid exactly for data the validation refuses");
-  if (s == QpStatus::kInvalid || s == QpStatus::kNotConvex) {
-    FUZZ_CHECK(solver.x().isZero(0.0) && solver.bound_multipliers().isZero(0.0), "zero x on invalid / not_convex");
+  if (s == QpStatus::kInvalid || s == QpStatus::kNotConvex || s == QpStatus::kIllConditioned) {
+    FUZZ_CHECK(solver.x().isZero(0.0) && solver.bound_multipliers().isZero(0.0), "zero x on a refused problem");
     if constexpr (M > 0) FUZZ_CHECK(solver.row_multipliers().isZero(0.0), "zero row multipliers");
-    FUZZ_CHECK(solver.working_set().size() == 0, "cleared working set on invalid / not_convex");
-    FUZZ_CHECK(std::isnan(solver.objective()), "NaN objective on invalid / not_convex");
+    FUZZ_CHECK(solver.working_set().size() == 0, "cleared working set on a refused problem");
+    FUZZ_CHECK(std::isnan(solver.objective()), "NaN objective on a refused problem");
+  }
+  if (s == QpStatus::kOptimal) {
+    const Eigen::Matrix<double, M, 1> ax = qp.A * solver.x();
+    bool feasible = true;
+    for (int i = 0; i < N; ++i) {
+      feasible = feasible && solver.x()(i) - qp.ub(i) <= settings.primal_tol && qp.lb(i) - solver.x()(i) <= settings.primal_tol;
+    }
+    for (int r = 0; r < M; ++r) {
+      // A x by Eigen, not the solver's recursion: allow the rounding of a sum of N terms.
+      const double tol = settings.primal_tol + 1e-14 * N * qp.A.row(r).cwiseAbs().dot(solver.x().cwiseAbs());
+      feasible = feasible && ax(r) - qp.ubA(r) <= tol && qp.lbA(r) - ax(r) <= tol;
+    }
+    FUZZ_CHECK(feasible, "optimal: every constraint within primal_tol at x");
   }
   const long cap = std::clamp(settings.max_iterations, 0, QpSolver<N, M>::kIterationHardCap);
   FUZZ_CHECK(solver.iterations() >= 0 && solver.iterations() <= (cap + 2) * (N + 3), "iterations bounded");
@@ -316,10 +330,10 @@ void run(ByteReader& in) {
   double lambda_min = 0.0;
   if (!checked_regime(qp, lambda_min)) return;
 
-  if (s == QpStatus::kNotConvex) {
-    dump(qp, solver, "not_convex");
+  if (s == QpStatus::kNotConvex || s == QpStatus::kIllConditioned) {
+    dump(qp, solver, to_string(s));
     std::fprintf(stderr, "lambda_min(H) %.17g\n", lambda_min);
-    FUZZ_CHECK(false, "not_convex for an H with cond <= 1e8");
+    FUZZ_CHECK(false, "not_convex or ill_conditioned for an H with cond <= 1e8");
   }
   bool constrained = false;
   for (int i = 0; i < N; ++i) constrained = constrained || std::isfinite(qp.lb(i)) || std::isfinite(qp.ub(i));

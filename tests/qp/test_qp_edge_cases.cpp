@@ -216,16 +216,16 @@ TEST(QpEdge, IllConditionedHessianStillSolves) {
   }
 }
 
-TEST(QpEdge, IndefiniteOrSingularHessianIsNotConvex) {
+TEST(QpEdge, IndefiniteHessianIsNotConvexSingularIsIllConditioned) {
   Qp4 qp = simple_qp();
   qp.H(3, 3) = -1.0;
   Solver4 s;
   EXPECT_EQ(s.solve(qp), QpStatus::kNotConvex);
-  qp.H.setZero();
+  qp.H.setZero();  // no positive diagonal entry
   EXPECT_EQ(s.solve(qp), QpStatus::kNotConvex);
   qp.H = Eigen::Matrix4d::Identity();
-  qp.H(2, 2) = 0.0;
-  EXPECT_EQ(s.solve(qp), QpStatus::kNotConvex);
+  qp.H(2, 2) = 0.0;  // positive semidefinite, singular
+  EXPECT_EQ(s.solve(qp), QpStatus::kIllConditioned);
   EXPECT_TRUE(std::isnan(s.objective()));
   EXPECT_EQ(s.x(), Eigen::Vector4d::Zero());
 }
@@ -347,6 +347,7 @@ TEST(QpEdge, StatusNamesAreTheDocumentedWords) {
   EXPECT_STREQ(to_string(QpStatus::kIterationLimit), "iteration_limit");
   EXPECT_STREQ(to_string(QpStatus::kNotConvex), "not_convex");
   EXPECT_STREQ(to_string(QpStatus::kInvalid), "invalid");
+  EXPECT_STREQ(to_string(QpStatus::kIllConditioned), "ill_conditioned");
 }
 
 TEST(QpEdge, SingleVariableAndNoRowsWork) {

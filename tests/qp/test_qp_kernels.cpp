@@ -34,8 +34,8 @@ TEST(QpKernels, DotIsWithinRoundingOfALongDoubleSum) {
       long double exact = 0.0L;
       long double magnitude = 0.0L;
       for (int i = 0; i < n; ++i) {
-        exact += static_cast<long double>(a[i]) * b[i];
-        magnitude += std::fabs(static_cast<long double>(a[i]) * b[i]);
+        exact += static_cast<long double>(a[i]) * static_cast<long double>(b[i]);
+        magnitude += std::fabs(static_cast<long double>(a[i]) * static_cast<long double>(b[i]));
       }
       const double tol = 2.0 * (n + 1) * std::numeric_limits<double>::epsilon() * static_cast<double>(magnitude);
       EXPECT_NEAR(dot(a.data(), b.data(), n), static_cast<double>(exact), tol) << "n " << n;

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <climits>
 #include <cmath>
+#include <utility>
 
 #include "qp_test_support.hpp"
 
@@ -82,7 +83,8 @@ TEST(QpPaths, IterationCapIsClampedToZeroAndToTheHardCap) {
 }
 
 TEST(QpPaths, EmptyWarmStartRefusesANonConvexHessianLikeAColdSolve) {
-  // The warm-start shortcut factors H by Cholesky first: the same refusals as the sweep.
+  // The warm-start shortcut factors H by Cholesky first: the same refusals as the sweep (singular:
+  // ill_conditioned; indefinite or without a positive diagonal: not_convex).
   QpProblem<4, 2> qp;
   qp.g << 1, -2, 0.5, 3;
   qp.lb.setConstant(-1.0);
@@ -99,13 +101,17 @@ TEST(QpPaths, EmptyWarmStartRefusesANonConvexHessianLikeAColdSolve) {
   Eigen::Matrix4d singular = good;
   singular(2, 2) = 0.0;
   Eigen::Matrix4d no_positive_diagonal = -good;
-  for (const Eigen::Matrix4d& h : {Eigen::Matrix4d(Eigen::Matrix4d::Zero()), no_positive_diagonal, indefinite, singular}) {
+  const std::pair<Eigen::Matrix4d, QpStatus> cases[] = {{Eigen::Matrix4d::Zero(), QpStatus::kNotConvex},
+                                                        {no_positive_diagonal, QpStatus::kNotConvex},
+                                                        {indefinite, QpStatus::kNotConvex},
+                                                        {singular, QpStatus::kIllConditioned}};
+  for (const auto& [h, expected] : cases) {
     qp.H = h;
-    EXPECT_EQ(s.solve(qp, empty), QpStatus::kNotConvex);
+    EXPECT_EQ(s.solve(qp, empty), expected);
     EXPECT_EQ(s.x(), Eigen::Vector4d::Zero());
     EXPECT_TRUE(std::isnan(s.objective()));
     EXPECT_EQ(s.working_set().size(), 0);
-    EXPECT_EQ(s.solve(qp), QpStatus::kNotConvex);  // cold: the same answer
+    EXPECT_EQ(s.solve(qp), expected);  // cold: the same answer
   }
   qp.H = good;
   ASSERT_EQ(s.solve(qp, empty), QpStatus::kOptimal);
@@ -147,7 +153,7 @@ TEST(QpPaths, GramRowsFromTheFactorAndFromTheSweepGiveTheSameSolution) {
   // some entries). Below N = 40 every solve past the shortcut takes the sweep.
   std::mt19937_64 rng(37);
   RandomOptions opt;
-  opt.rows = RowKind::cumulative;
+  opt.rows = RowKind::kCumulative;
   opt.box_on_all = true;
   opt.equality_share = 0.0;
   constexpr int kN = 40;
