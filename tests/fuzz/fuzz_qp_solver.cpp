@@ -9,16 +9,17 @@
 // zero once the input is exhausted. See decode_problem().
 //
 // Checked on every solve:
-//  - the status is one of the five; `invalid` exactly when the data break the documented validation
+//  - the status is one of the six; `invalid` exactly when the data break the documented validation
 //    (a non-finite entry of H, g or A, a NaN bound, lb > ub, a lower bound at +inf or an upper at -inf);
-//  - not_convex / invalid: zero x and multipliers, an empty working set, NaN objective;
+//  - not_convex / ill_conditioned / invalid: zero x and multipliers, an empty working set, NaN objective;
+//  - optimal: every bound and row holds within primal_tol at the returned x;
 //  - iterations within the documented bound (cap + 2 passes, each at most N + 2 dependent rounds);
 //  - no heap allocation inside solve (tests/support alloc_counter: operator new under ASan; and
 //    Eigen's EIGEN_RUNTIME_NO_MALLOC guard);
 // and, when the problem is in the checked regime (H exactly symmetric, every entry of H, g, A and
 // every finite bound of magnitude <= 1e6, eigenvalues of H >= 1e-6 and cond(H) <= 1e8 by an
 // independent eigen-decomposition; qp_types.hpp: the defaults suit entries of order 1e-3..1e3):
-//  - not_convex never happens; with no finite constraint the status is optimal;
+//  - not_convex and ill_conditioned never happen; with no finite constraint the status is optimal;
 //  - optimal: x, multipliers and objective finite; KKT holds with relative tolerances
 //    (kkt_violation() below); a second, warm solve from the returned working set that is also
 //    optimal has the same objective (within the first-order effect of the primal tolerances).
@@ -133,8 +134,8 @@ void decode_problem(ByteReader& in, QpProblem<N, M>& qp, QpWorkingSet<N, M>& war
   }
   c.warm = (flags & 16u) != 0;
   c.resolve = (flags & 32u) != 0;
-  static constexpr QpActive kSides[4] = {QpActive::inactive, QpActive::lower, QpActive::upper, QpActive::equality};
-  for (auto& side : warm.side) side = c.warm ? kSides[in.byte() % 4u] : QpActive::inactive;
+  static constexpr QpActive kSides[4] = {QpActive::kInactive, QpActive::kLower, QpActive::kUpper, QpActive::kEquality};
+  for (auto& side : warm.side) side = c.warm ? kSides[in.byte() % 4u] : QpActive::kInactive;
 }
 
 bool finite_all(const double* p, int n) {
@@ -289,14 +290,27 @@ QpStatus solve_checked(QpSolver<N, M>& solver, const QpProblem<N, M>& qp, const 
   Eigen::internal::set_is_malloc_allowed(true);
   FUZZ_CHECK(counter.allocations() == 0, "solve allocated");
 
-  FUZZ_CHECK(static_cast<unsigned>(s) <= static_cast<unsigned>(QpStatus::invalid), "a documented status");
+  FUZZ_CHECK(static_cast<unsigned>(s) <= static_cast<unsigned>(QpStatus::kIllConditioned), "a documented status");
   FUZZ_CHECK(s == solver.status(), "status() is the returned status");
-  FUZZ_CHECK((s == QpStatus::invalid) == !valid(qp), "invalid exactly for data the validation refuses");
-  if (s == QpStatus::invalid || s == QpStatus::not_convex) {
-    FUZZ_CHECK(solver.x().isZero(0.0) && solver.bound_multipliers().isZero(0.0), "zero x on invalid / not_convex");
+  FUZZ_CHECK((s == QpStatus::kInvalid) == !valid(qp), "invalid exactly for data the validation refuses");
+  if (s == QpStatus::kInvalid || s == QpStatus::kNotConvex || s == QpStatus::kIllConditioned) {
+    FUZZ_CHECK(solver.x().isZero(0.0) && solver.bound_multipliers().isZero(0.0), "zero x on a refused problem");
     if constexpr (M > 0) FUZZ_CHECK(solver.row_multipliers().isZero(0.0), "zero row multipliers");
-    FUZZ_CHECK(solver.working_set().size() == 0, "cleared working set on invalid / not_convex");
-    FUZZ_CHECK(std::isnan(solver.objective()), "NaN objective on invalid / not_convex");
+    FUZZ_CHECK(solver.working_set().size() == 0, "cleared working set on a refused problem");
+    FUZZ_CHECK(std::isnan(solver.objective()), "NaN objective on a refused problem");
+  }
+  if (s == QpStatus::kOptimal) {
+    const Eigen::Matrix<double, M, 1> ax = qp.A * solver.x();
+    bool feasible = true;
+    for (int i = 0; i < N; ++i) {
+      feasible = feasible && solver.x()(i) - qp.ub(i) <= settings.primal_tol && qp.lb(i) - solver.x()(i) <= settings.primal_tol;
+    }
+    for (int r = 0; r < M; ++r) {
+      // A x by Eigen, not the solver's recursion: allow the rounding of a sum of N terms.
+      const double tol = settings.primal_tol + 1e-14 * N * qp.A.row(r).cwiseAbs().dot(solver.x().cwiseAbs());
+      feasible = feasible && ax(r) - qp.ubA(r) <= tol && qp.lbA(r) - ax(r) <= tol;
+    }
+    FUZZ_CHECK(feasible, "optimal: every constraint within primal_tol at x");
   }
   const long cap = std::clamp(settings.max_iterations, 0, QpSolver<N, M>::kIterationHardCap);
   FUZZ_CHECK(solver.iterations() >= 0 && solver.iterations() <= (cap + 2) * (N + 3), "iterations bounded");
@@ -316,19 +330,19 @@ void run(ByteReader& in) {
   double lambda_min = 0.0;
   if (!checked_regime(qp, lambda_min)) return;
 
-  if (s == QpStatus::not_convex) {
-    dump(qp, solver, "not_convex");
+  if (s == QpStatus::kNotConvex || s == QpStatus::kIllConditioned) {
+    dump(qp, solver, to_string(s));
     std::fprintf(stderr, "lambda_min(H) %.17g\n", lambda_min);
-    FUZZ_CHECK(false, "not_convex for an H with cond <= 1e8");
+    FUZZ_CHECK(false, "not_convex or ill_conditioned for an H with cond <= 1e8");
   }
   bool constrained = false;
   for (int i = 0; i < N; ++i) constrained = constrained || std::isfinite(qp.lb(i)) || std::isfinite(qp.ub(i));
   for (int r = 0; r < M; ++r) constrained = constrained || std::isfinite(qp.lbA(r)) || std::isfinite(qp.ubA(r));
-  if (!constrained && s != QpStatus::optimal) {
+  if (!constrained && s != QpStatus::kOptimal) {
     dump(qp, solver, "not optimal without constraints");
     FUZZ_CHECK(false, "a QP without a finite bound is optimal");
   }
-  if (s != QpStatus::optimal) return;
+  if (s != QpStatus::kOptimal) return;
   double tol1 = 0.0;
   if (const char* bad = kkt_violation(qp, solver, lambda_min, tol1)) {
     dump(qp, solver, bad);
@@ -339,7 +353,7 @@ void run(ByteReader& in) {
   first = solver;
   const double f1 = solver.objective();
   const QpWorkingSet<N, M> from = solver.working_set();
-  if (solve_checked(solver, qp, &from, c.settings) != QpStatus::optimal) return;
+  if (solve_checked(solver, qp, &from, c.settings) != QpStatus::kOptimal) return;
   double tol2 = 0.0;
   if (const char* bad = kkt_violation(qp, solver, lambda_min, tol2)) {
     dump(qp, first, "first solve");
