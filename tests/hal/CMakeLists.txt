@@ -1,11 +1,12 @@
-# HAL tests: in-memory implementations (hal/sim), the loop timer, and the Linux clock and
+# HAL tests: in-memory implementations (hal/sim: CAN network, fleet link), the loop timer, and the Linux clock and
 # real-time start-up (hal/linux). See docs/hal.md.
 usv_add_gtest(test_hal_sim test_fixed_queue.cpp test_simulated_clock.cpp test_loop_timer.cpp
-              test_memory_can_network.cpp test_can_faults.cpp test_can_status.cpp)
+              test_memory_can_network.cpp test_can_faults.cpp test_can_status.cpp
+              test_memory_fleet_link.cpp)
 target_link_libraries(test_hal_sim PRIVATE usv_hal_sim)
 
 # Its own executable: the counting operator new / malloc hooks replace the global ones.
-usv_add_gtest(test_hal_sim_alloc test_memory_can_network_alloc.cpp)
+usv_add_gtest(test_hal_sim_alloc test_memory_can_network_alloc.cpp test_memory_fleet_link_alloc.cpp)
 target_link_libraries(test_hal_sim_alloc PRIVATE usv_hal_sim usv_alloc_counter)
 
 usv_add_gtest(test_hal_linux test_monotonic_clock.cpp)
