@@ -1,8 +1,8 @@
-# HAL tests: in-memory implementations (hal/sim: CAN network, fleet link), the loop timer, and the Linux clock and
+# HAL tests: in-memory implementations (hal/sim: CAN network, fleet link, --link spec), the loop timer, and the Linux clock and
 # real-time start-up (hal/linux). See docs/hal.md.
 usv_add_gtest(test_hal_sim test_fixed_queue.cpp test_simulated_clock.cpp test_loop_timer.cpp
               test_memory_can_network.cpp test_can_faults.cpp test_can_status.cpp
-              test_memory_fleet_link.cpp)
+              test_memory_fleet_link.cpp test_link_spec.cpp)
 target_link_libraries(test_hal_sim PRIVATE usv_hal_sim)
 
 # Its own executable: the counting operator new / malloc hooks replace the global ones.
