@@ -15,3 +15,7 @@ target_link_libraries(test_hal_linux PRIVATE usv_hal_linux)
 # Its own executable: it may change the process's scheduling, affinity and memory locking.
 usv_add_gtest(test_hal_realtime test_realtime.cpp)
 target_link_libraries(test_hal_realtime PRIVATE usv_hal_linux)
+
+# The UDP fleet link on 127.0.0.1 only; its own executable for the counting allocator.
+usv_add_gtest(test_hal_udp test_udp_fleet_link.cpp)
+target_link_libraries(test_hal_udp PRIVATE usv_hal_linux usv_alloc_counter)
