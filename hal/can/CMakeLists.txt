@@ -6,6 +6,7 @@ add_library(usv_can STATIC
   src/command_codec.cpp
   src/status_codec.cpp
   src/trajectory_codec.cpp
+  src/time_codec.cpp
   src/fast_packet.cpp
   src/reassembler.cpp
   src/geodetic.cpp)

@@ -193,6 +193,11 @@ Fields fields_of(const ThrusterControl& m) {
           {"CommandTimeout", m.command_timeout_s},
           {"AzimuthControl", m.azimuth_rad}};
 }
+Fields fields_of(const SystemTime& m) {
+  std::optional<double> date;
+  if (m.date_days) date = *m.date_days;
+  return {{"SID", num(m.sid)}, {"Source", num(m.source)}, {"Date", date}, {"Time", m.time_s}};
+}
 Fields fields_of(const RollRate& m) {
   return {{"ProprietaryHeader", num(kProprietaryHeader)}, {"SID", num(m.sid)}, {"RollRate", m.roll_rate_radps}};
 }
@@ -264,6 +269,7 @@ std::vector<Case> cases() {
           make_case("RateOfTurn", kPgnRateOfTurn, RateOfTurn{9, -0.05}, RateOfTurn{}),
           make_case("Rudder", kPgnRudder, RudderOrder{3, 5, 0.3, -0.2}, RudderOrder{}),
           make_case("ThrusterControlStatus", kPgnThrusterControl, thr, ThrusterControl{}),
+          make_case("SystemTime", kPgnSystemTime, SystemTime{5, kTimeSourceGlonass, 19783, 45296.789}, SystemTime{}),
           make_case("UsvRollRate", kPgnRollRate, RollRate{3, -0.3}, RollRate{}),
           make_case("UsvForceCommand", kPgnForceCommand, ForceCommand{17, 25.0, -1.5, 3.25}, ForceCommand{}),
           make_case("UsvControllerStatus", kPgnControllerStatus, st, ControllerStatus{})};
@@ -277,7 +283,7 @@ const Dbc& usv_dbc() {
 TEST(UsvDbc, ReadsAndNamesTheCodecsSingleFrameMessages) {
   const Dbc& dbc = usv_dbc();
   EXPECT_TRUE(dbc.errors.empty()) << dbc.errors.front();
-  ASSERT_EQ(dbc.messages.size(), 8u);
+  ASSERT_EQ(dbc.messages.size(), 9u);
   std::set<std::uint32_t> pgns;
   for (const Case& c : cases()) {
     const DbcMessage* m = dbc.message(c.name);
@@ -291,7 +297,7 @@ TEST(UsvDbc, ReadsAndNamesTheCodecsSingleFrameMessages) {
     pgns.insert(id.pgn);
     for (const DbcSignal& s : m->signals) EXPECT_TRUE(s.intel) << c.name << "." << s.name;
   }
-  EXPECT_EQ(pgns.size(), 8u);
+  EXPECT_EQ(pgns.size(), 9u);
   for (const auto& [key, table] : dbc.values) {
     bool found = false;
     for (const DbcMessage& m : dbc.messages) {
@@ -391,7 +397,7 @@ TEST(UsvDbc, NotAvailableValuesAreListedForEverySignalThatHasThem) {
       EXPECT_GE(s.min, static_cast<double>(bottom_raw(s)) * s.factor + s.offset - 1e-9) << what;
     }
   }
-  EXPECT_EQ(reserving, 20);  // the DBC's VAL_ NotAvailable lines, one per such signal
+  EXPECT_EQ(reserving, 23);  // the DBC's VAL_ NotAvailable lines, one per such signal
   // The lookups keep their own names in the same VAL_ line.
   const DbcMessage* thr = dbc.message("ThrusterControlStatus");
   ASSERT_NE(thr, nullptr);

@@ -1,9 +1,9 @@
 // Writes, in `candump -L` form on stdout, frames of our own encoder for the canboat check of
 // tests/hil/check_hil.py (`canboat-sample`, CTest hil_canboat_sample): one message of each
 // proprietary PGN (0xFF10 roll rate, 0xFF11 force command, 0xFF12 controller status, the
-// fast-packet 0x1FF10 leader trajectory, 3 points) and a 128006 thruster order with a 0.5 s command
-// timeout, from the addresses the HIL run uses (controller 0x10, sensors 0x20). Exit 1 if an
-// encoding fails.
+// fast-packet 0x1FF10 leader trajectory, 3 points), a 128006 thruster order with a 0.5 s command
+// timeout and a 126992 system time (2024-03-01 12:34:56.789 UTC, GPS), from the addresses the HIL
+// run uses (controller 0x10, sensors 0x20). Exit 1 if an encoding fails.
 #include <cstdio>
 
 #include "can/codec.hpp"
@@ -61,6 +61,13 @@ int main() {
   thr.command_timeout_s = 0.5;
   thr.azimuth_rad = 1.5;
   ok = single(encode(thr, from(0x10), f), f, "thruster control") && ok;
+  SystemTime time;
+  time.sid = 7;
+  time.source = kTimeSourceGps;
+  ok = system_time_from_unix_ns(1'709'296'496'789'012'345, time) == CodecStatus::kOk && ok;
+  Identifier time_id = from(0x20);
+  time_id.priority = default_priority(kPgnSystemTime);
+  ok = single(encode(time, time_id, f), f, "system time") && ok;
 
   LeaderTrajectory t;
   t.time_ms = 123456;

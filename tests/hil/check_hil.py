@@ -8,8 +8,8 @@
 
 canboat-sample runs the proprietary and 128006 checks of `canboat` on the candump log PROGRAM
 writes (tests/hil/can_sample.cpp: our encoder's frames) or on FILE, without the VM; every
-proprietary PGN must be there and 128006 must carry a 0.5 s timeout. --manufacturer defaults to
-kManufacturerCode of hal/can/include/can/pgn.hpp.
+proprietary PGN must be there, 128006 must carry a 0.5 s timeout and 126992 the sample's system
+time. --manufacturer defaults to kManufacturerCode of hal/can/include/can/pgn.hpp.
 
 Exit 0 pass, 1 fail, 77 skip (no VM results: the boot test was skipped).
 """
@@ -305,6 +305,14 @@ def check_thruster_timeouts(messages, expected_s=None):
           + (f" = {expected_s:g} s" if expected_s is not None else "") + f" ({len(bad)} bad: {bad[:3]})")
 
 
+def check_system_time(messages):
+    """126992 of can_sample.cpp: canboatjs reads SID 7, GPS, 2024-03-01 12:34:56.7890 UTC."""
+    want = {"SID": 7, "Source": "GPS", "Date": "2024.03.01", "Time": "12:34:56.78900"}
+    got = [msg.get("fields", {}) for msg in messages if msg.get("pgn") == 126992]
+    check(len(got) == 1 and all(got[0].get(k) == v for k, v in want.items()),
+          f"126992: canboatjs reads {got} as {want}")
+
+
 def canboat_sample(a):
     if not os.path.exists(a.analyzer):
         print(f"FAIL: {a.analyzer} missing: run tests/hil/install_decoder.sh")
@@ -324,6 +332,8 @@ def canboat_sample(a):
         check(not warnings, f"no warning from analyzerjs --show-warnings ({len(warnings)}: {warnings[:3]})")
         check_proprietary(messages, log, manufacturer, required=set(PROPRIETARY), cut_log=False)
         check_thruster_timeouts(messages, expected_s=0.5)
+        if a.sample:
+            check_system_time(messages)
 
 
 def canboat(a):

@@ -42,6 +42,7 @@ std::uint8_t default_priority(std::uint32_t pgn) {
     case kPgnRudder:
     case kPgnThrusterControl: return 2;
     case kPgnAttitude:
+    case kPgnSystemTime:
     case kPgnLeaderTrajectory: return 3;
     default: return 6;
   }

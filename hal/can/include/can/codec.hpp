@@ -12,6 +12,7 @@
 #include "can/identifier.hpp"
 #include "can/sensor_messages.hpp"
 #include "can/status_messages.hpp"
+#include "can/time_messages.hpp"
 #include "can/trajectory_messages.hpp"
 #include "hal/can_frame.hpp"
 
@@ -26,6 +27,7 @@ CodecStatus encode(const ForceCommand& msg, const Identifier& id, hal::CanFrame&
 CodecStatus encode(const RudderOrder& msg, const Identifier& id, hal::CanFrame& out);
 CodecStatus encode(const ThrusterControl& msg, const Identifier& id, hal::CanFrame& out);
 CodecStatus encode(const ControllerStatus& msg, const Identifier& id, hal::CanFrame& out);
+CodecStatus encode(const SystemTime& msg, const Identifier& id, hal::CanFrame& out);
 
 // Fast-packet messages; sequence is the 3-bit fast-packet counter (0..7).
 CodecStatus encode(const SpeedComponents& msg, const Identifier& id, std::uint8_t sequence,
@@ -47,6 +49,7 @@ CodecStatus decode(const std::uint8_t* payload, std::size_t length, ForceCommand
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, RudderOrder& out);
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, ThrusterControl& out);
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, ControllerStatus& out);
+CodecStatus decode(const std::uint8_t* payload, std::size_t length, SystemTime& out);
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, LeaderTrajectory& out);
 
 }  // namespace usv::can

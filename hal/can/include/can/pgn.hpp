@@ -12,6 +12,7 @@ inline constexpr std::uint32_t kPgnRateOfTurn = 127251;
 inline constexpr std::uint32_t kPgnSpeedComponents = 130578;
 inline constexpr std::uint32_t kPgnRudder = 127245;
 inline constexpr std::uint32_t kPgnThrusterControl = 128006;
+inline constexpr std::uint32_t kPgnSystemTime = 126992;
 
 // Proprietary PGNs of ours: single-frame broadcast 0xFF10..0xFF12, fast-packet broadcast 0x1FF10.
 inline constexpr std::uint32_t kPgnRollRate = 0xFF10;           // 65296
@@ -31,7 +32,8 @@ inline constexpr std::size_t kFastPacketMaxBytes = 223;
 
 // True for the fast-packet PGNs of our table and the proprietary fast-packet ranges.
 bool is_fast_packet(std::uint32_t pgn);
-// Default priority of a PGN on our bus (sensors 2-3, commands 2, status 6, trajectory 3); 6 if unknown.
+// Default priority of a PGN on our bus (sensors 2-3, commands 2, status 6, trajectory 3, system
+// time 3 as canboat); 6 if unknown.
 std::uint8_t default_priority(std::uint32_t pgn);
 
 }  // namespace usv::can
