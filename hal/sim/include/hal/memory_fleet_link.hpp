@@ -4,7 +4,7 @@
 /// directed pair: delay, jitter, independent and Gilbert-Elliott loss, duplication, reordering,
 /// corruption, blackouts) and receivable once the network clock reaches its arrival time. Random
 /// numbers come from one splitmix64 generator, so a seed gives the same run on every platform.
-/// All storage is inside the object (about 400 KiB: give it static storage or a long-lived heap
+/// All storage is inside the object (about 390 KiB: give it static storage or a long-lived heap
 /// owner, not a thread stack); nothing allocates after construction, nothing blocks, every loop is
 /// bounded by a capacity. Single-threaded (lock-step).
 #include <array>
