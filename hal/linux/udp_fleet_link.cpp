@@ -70,7 +70,8 @@ bool UdpFleetLink::fail(std::string& error, const std::string& reason) {
 }
 
 const UdpPeerCounters& UdpFleetLink::peer_counters(std::size_t index) const {
-  return index < peer_count_ ? peer_counters_[index] : zero_peer_counters_;
+  if (index >= peer_count_) return zero_peer_counters_;
+  return peer_counters_[index];
 }
 
 bool UdpFleetLink::open(const UdpLinkOptions& options, std::string& error) {
@@ -84,7 +85,8 @@ bool UdpFleetLink::open(const UdpLinkOptions& options, std::string& error) {
     return fail(error, "bad bind address '" + options.bind_address +
                            "' (a numeric IPv4 address expected, e.g. 0.0.0.0 or 127.0.0.1)");
   }
-  std::uint32_t group_be = 0, interface_be = 0;
+  std::uint32_t group_be = 0;
+  std::uint32_t interface_be = 0;
   if (multicast_) {
     if (!parse_ipv4(options.multicast_group, group_be) || !is_multicast(group_be)) {
       return fail(error, "bad multicast group '" + options.multicast_group +
@@ -202,8 +204,8 @@ LinkStatus UdpFleetLink::send(const std::uint8_t* data, std::size_t length) {
   for (std::size_t i = 0; i < peer_count_; ++i) {
     const sockaddr_in to = socket_address(peers_[i].address_be, peers_[i].port_be);
     // NOLINTNEXTLINE(cppcoreguidelines-pro-type-reinterpret-cast): sendto() takes the generic sockaddr
-    const ssize_t n = ::sendto(fd_, data, length, MSG_DONTWAIT | MSG_NOSIGNAL,
-                               reinterpret_cast<const sockaddr*>(&to), sizeof to);
+    const auto* to_address = reinterpret_cast<const sockaddr*>(&to);
+    const ssize_t n = ::sendto(fd_, data, length, MSG_DONTWAIT | MSG_NOSIGNAL, to_address, sizeof to);
     LinkStatus status = LinkStatus::kOk;
     if (n == static_cast<ssize_t>(length)) {
       ++counters_.sent;
@@ -226,7 +228,7 @@ LinkStatus UdpFleetLink::send(const std::uint8_t* data, std::size_t length) {
 LinkStatus UdpFleetLink::receive(ReceivedDatagram& out) {
   if (fd_ < 0) return LinkStatus::kDown;
   for (int attempt = 0; attempt < kMaxSkippedPerReceive; ++attempt) {
-    std::array<std::uint8_t, kMaxDatagramBytes> buffer;  // `out` is written only on kOk
+    std::array<std::uint8_t, kMaxDatagramBytes> buffer{};  // `out` is written only on kOk
     iovec iov{buffer.data(), buffer.size()};
     alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec))> control{};
     msghdr msg{};

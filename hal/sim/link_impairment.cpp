@@ -29,7 +29,8 @@ double gilbert_elliott_mean_loss(const GilbertElliott& chain) {
   return (1.0 - bad_share) * chain.loss_good + bad_share * chain.loss_bad;
 }
 
-bool link_impairment_valid(const LinkImpairment& s) {
+bool link_impairment_valid(const LinkImpairment& impairment) {
+  const LinkImpairment& s = impairment;
   if (!in_delay_range(s.delay_s) || !in_delay_range(s.jitter_s)) return false;
   if (!is_probability(s.loss_probability) || !is_probability(s.duplicate_probability) ||
       !is_probability(s.reorder_probability) || !is_probability(s.corrupt_probability)) {

@@ -1,5 +1,6 @@
 #include "hal/link_spec.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -21,9 +22,9 @@ std::string printable(std::string_view text) {
     if (byte >= 0x20 && byte < 0x7F) {
       out += ch;
     } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02X", static_cast<unsigned>(byte));
-      out += buf;
+      std::array<char, 8> buf{};
+      (void)std::snprintf(buf.data(), buf.size(), "\\x%02X", static_cast<unsigned>(byte));
+      out += buf.data();
     }
   }
   if (cut) out += "...";
@@ -31,9 +32,9 @@ std::string printable(std::string_view text) {
 }
 
 std::string number_text(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
+  std::array<char, 32> buf{};
+  (void)std::snprintf(buf.data(), buf.size(), "%.6g", x);
+  return buf.data();
 }
 
 std::string_view trim(std::string_view s) {
@@ -59,13 +60,17 @@ struct Key {
   const char* unit;  // appended to the range in messages ("" for probabilities)
 };
 
-constexpr Key kKeys[] = {
-    {"delay", 0.0, kMaxLinkDelayS, " s"},       {"jitter", 0.0, kMaxLinkDelayS, " s"},
-    {"loss", 0.0, 1.0, ""},                     {"burst", 1.0, kMaxBurstLength, " datagrams"},
-    {"dup", 0.0, 1.0, ""},                      {"reorder", 0.0, 1.0, ""},
-    {"corrupt", 0.0, 1.0, ""},                  {"blackout", 0.0, kMaxBlackoutTimeS, " s"},
-};
-constexpr std::size_t kKeyCount = sizeof kKeys / sizeof kKeys[0];
+constexpr std::size_t kKeyCount = 8;
+constexpr std::array<Key, kKeyCount> kKeys = {{
+    {"delay", 0.0, kMaxLinkDelayS, " s"},
+    {"jitter", 0.0, kMaxLinkDelayS, " s"},
+    {"loss", 0.0, 1.0, ""},
+    {"burst", 1.0, kMaxBurstLength, " datagrams"},
+    {"dup", 0.0, 1.0, ""},
+    {"reorder", 0.0, 1.0, ""},
+    {"corrupt", 0.0, 1.0, ""},
+    {"blackout", 0.0, kMaxBlackoutTimeS, " s"},
+}};
 constexpr std::size_t kBlackoutKey = kKeyCount - 1;
 
 std::string item_text(std::string_view key, std::string_view value) {
@@ -120,8 +125,8 @@ std::optional<LinkImpairment> parse_link_spec(const std::string& spec, std::stri
   if (whole == "ideal") return LinkImpairment{};
 
   LinkImpairment result;
-  bool seen[kKeyCount] = {};
-  double values[kKeyCount] = {};
+  std::array<bool, kKeyCount> seen{};
+  std::array<double, kKeyCount> values{};
   std::string_view rest = whole;
   for (std::size_t n = 0; n <= kMaxItems; ++n) {
     if (n == kMaxItems) {

@@ -154,9 +154,9 @@ LinkStatus MemoryLinkNetwork::receive_at(std::size_t index, ReceivedDatagram& ou
   release_due(clock_.now_ns());
   Delivery delivery;
   if (!states_[index].queue.pop(delivery)) return LinkStatus::kEmpty;
-  const StoredDatagram& stored = store_[delivery.slot];
-  std::memcpy(out.data.data(), stored.data.data(), stored.length);
-  out.length = stored.length;
+  const StoredDatagram& payload = store_[delivery.slot];
+  std::memcpy(out.data.data(), payload.data.data(), payload.length);
+  out.length = payload.length;
   if (delivery.flipped_bit >= 0) {
     const auto bit = static_cast<std::size_t>(delivery.flipped_bit);
     out.data[bit / 8] = static_cast<std::uint8_t>(out.data[bit / 8] ^ (1U << (bit % 8)));
@@ -170,11 +170,11 @@ bool MemoryLinkNetwork::roll(std::size_t from, std::size_t to, std::size_t lengt
                              std::int64_t now_ns, Delivery& delivery) {
   Pair& pair = pairs_[from][to];
   const LinkImpairment& s = pair.settings;
-  LinkNetworkCounters& counters = states_[to].counters;
+  LinkNetworkCounters& to_counters = states_[to].counters;
   // The radio is off: nothing is drawn and the chain does not move.
   for (std::size_t w = 0; w < s.blackout_count; ++w) {
     if (now_ns >= pair.blackout_start_ns[w] && now_ns < pair.blackout_end_ns[w]) {
-      ++counters.lost_blackout;
+      ++to_counters.lost_blackout;
       return false;
     }
   }
@@ -186,18 +186,18 @@ bool MemoryLinkNetwork::roll(std::size_t from, std::size_t to, std::size_t lengt
     pair.bad = true;
   }
   if (chance(random_, pair.bad ? ge.loss_bad : ge.loss_good)) {
-    ++counters.lost_burst;
+    ++to_counters.lost_burst;
     return false;
   }
   if (chance(random_, s.loss_probability)) {
-    ++counters.lost_independent;
+    ++to_counters.lost_independent;
     return false;
   }
   delivery.destination = static_cast<std::uint8_t>(to);
   if (chance(random_, s.corrupt_probability) && length > 0) {
     delivery.flipped_bit =
         static_cast<std::int16_t>(random_.below(static_cast<std::uint32_t>(length * 8)));
-    ++counters.corrupted;
+    ++to_counters.corrupted;
   }
   delivery.duplicate = chance(random_, s.duplicate_probability);
   delivery.reorder = chance(random_, s.reorder_probability);
@@ -216,18 +216,18 @@ bool MemoryLinkNetwork::roll(std::size_t from, std::size_t to, std::size_t lengt
 std::uint16_t MemoryLinkNetwork::take_slot(const std::uint8_t* data, std::size_t length) {
   std::uint16_t slot = kNoSlot;
   if (endpoint_count_ < 2 || !free_slots_.pop(slot)) return kNoSlot;
-  StoredDatagram& stored = store_[slot];
-  if (length > 0) std::memcpy(stored.data.data(), data, length);
-  stored.length = static_cast<std::uint16_t>(length);
-  stored.references = 0;
+  StoredDatagram& payload = store_[slot];
+  if (length > 0) std::memcpy(payload.data.data(), data, length);
+  payload.length = static_cast<std::uint16_t>(length);
+  payload.references = 0;
   return slot;
 }
 
 void MemoryLinkNetwork::release(std::uint16_t slot) {
-  StoredDatagram& stored = store_[slot];
-  if (stored.references == 0) return;  // never happens: every holder took a reference
-  --stored.references;
-  if (stored.references == 0) free_slots_.push(slot);
+  StoredDatagram& payload = store_[slot];
+  if (payload.references == 0) return;  // never happens: every holder took a reference
+  --payload.references;
+  if (payload.references == 0) free_slots_.push(slot);
 }
 
 void MemoryLinkNetwork::push_pending(const Delivery& delivery) {
