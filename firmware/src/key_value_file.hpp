@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/input_bounds.hpp"
+#include "hal/text.hpp"
 
 namespace usv::cfg {
 
@@ -73,16 +74,16 @@ class KeyValueFile {
   std::string error_;
 };
 
-/// One finite number, the whole text ("1e-3", "+2", "-0.5"; not " 1", "0x10", "nan", "1e999").
-bool parse_number(std::string_view text, double& out);
-/// One whole number in decimal, the whole text, that fits a long.
-bool parse_integer(std::string_view text, long& out);
+/// One finite number, one whole number: hal/text.hpp (the link spec reads numbers the same way).
+using hal::parse_integer;
+using hal::parse_number;
 /// Comma-separated finite numbers (blanks around each allowed); false on any other text.
 bool parse_numbers(const std::string& text, std::vector<double>& out);
 
-/// `text` fit for one line of a terminal: bytes outside printable ASCII as \xNN, and cut after
-/// `max_bytes` bytes with "..." (0: never cut).
-std::string printable(std::string_view text, std::size_t max_bytes = kMaxShownBytes);
+/// `text` fit for one line of a terminal (hal::printable), cut after kMaxShownBytes by default.
+inline std::string printable(std::string_view text, std::size_t max_bytes = kMaxShownBytes) {
+  return hal::printable(text, max_bytes);
+}
 /// printable(text) in single quotes.
 std::string quoted(std::string_view text);
 /// x as the messages write it (10 significant digits).

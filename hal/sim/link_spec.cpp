@@ -1,5 +1,7 @@
 #include "hal/link_spec.hpp"
 
+#include "hal/text.hpp"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -12,24 +14,7 @@ namespace {
 constexpr std::size_t kMaxShownBytes = 40;
 constexpr std::size_t kMaxItems = 64;  // bounds the loop; more items than keys is an error anyway
 
-// `text` fit for one line: bytes outside printable ASCII as \xNN, cut after kMaxShownBytes.
-std::string printable(std::string_view text) {
-  const bool cut = text.size() > kMaxShownBytes;
-  if (cut) text = text.substr(0, kMaxShownBytes);
-  std::string out;
-  for (const char ch : text) {
-    const auto byte = static_cast<unsigned char>(ch);
-    if (byte >= 0x20 && byte < 0x7F) {
-      out += ch;
-    } else {
-      std::array<char, 8> buf{};
-      (void)std::snprintf(buf.data(), buf.size(), "\\x%02X", static_cast<unsigned>(byte));
-      out += buf.data();
-    }
-  }
-  if (cut) out += "...";
-  return out;
-}
+std::string printable(std::string_view text) { return hal::printable(text, kMaxShownBytes); }
 
 std::string number_text(double x) {
   std::array<char, 32> buf{};
@@ -41,17 +26,6 @@ std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
   return s;
-}
-
-// A finite decimal number, the whole text (std::from_chars: no locale, no leading '+').
-bool parse_number(std::string_view text, double& out) {
-  if (text.size() >= 2 && text[0] == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
-  double x = 0.0;
-  const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, x, std::chars_format::general);
-  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(x)) return false;
-  out = x;
-  return true;
 }
 
 struct Key {
