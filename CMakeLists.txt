@@ -16,6 +16,7 @@ option(USV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(USV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 include(cmake/Warnings.cmake)
+include(cmake/Sodium.cmake)
 
 option(USV_SANITIZE_THREAD "Build with ThreadSanitizer (the tsan preset)" OFF)
 if(USV_SANITIZE_THREAD)

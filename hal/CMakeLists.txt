@@ -1,5 +1,6 @@
-# Hardware abstraction layer (clock, CAN bus, real-time setup) and the CAN codec: issue 5.
-foreach(part core can linux sim)
+# Hardware abstraction layer (clock, CAN bus, real-time setup), the CAN codec (issue 5) and the
+# fleet link's datagrams (issue 18).
+foreach(part core can linux sim link)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
