@@ -31,7 +31,7 @@ function(usv_add_gtest target)
 endfunction()
 
 # Google Benchmark is not built for the target: usv-bench is host-only (docs/cross.md).
-set(USV_TEST_PARTS support model formation pid sim qp mpc observer controller hal can firmware bench cross hil)
+set(USV_TEST_PARTS support model formation pid sim qp mpc observer controller hal can link firmware bench cross hil)
 # The sanitizer preset skips them too: timings under ASan mean nothing, and they are heavy to compile.
 option(USV_BUILD_BENCH "Build usv-bench and its drivers" ON)
 if(CMAKE_CROSSCOMPILING OR NOT USV_BUILD_BENCH)
@@ -50,6 +50,7 @@ endif()
 # compare test's usv-trace-case3 included). One make goal, so that its targets build in parallel:
 # the Makefile generator builds the goals of `--target a b c` one after another.
 set(USV_UNIT_TEST_TARGETS usv-fw test_vessel_model test_formation test_observer test_controller usv_qp_tests
-    usv_qp_alloc_tests test_mpc test_can test_hal_sim test_hal_sim_alloc test_firmware usv-trace-case3)
+    usv_qp_alloc_tests test_mpc test_can test_link test_link_linux test_hal_sim test_hal_sim_alloc test_firmware
+    usv-trace-case3)
 add_custom_target(usv-unit-tests)
 add_dependencies(usv-unit-tests ${USV_UNIT_TEST_TARGETS})
