@@ -60,7 +60,8 @@ target_link_libraries(usv_fuzz_can PRIVATE usv_warnings usv_embedded_flags)
 set(fw_dir ${PROJECT_SOURCE_DIR}/firmware/src)
 usv_fuzz_library(usv_fuzz_config ${fw_dir}/key_value_file.cpp ${fw_dir}/shared_keys.cpp ${fw_dir}/firmware_config.cpp)
 target_include_directories(usv_fuzz_config PUBLIC ${fw_dir})
-target_link_libraries(usv_fuzz_config PUBLIC usv_fuzz_control PRIVATE usv_warnings usv_embedded_flags)
+# firmware_config.cpp reads the thruster timeout into can::ThrusterControl (can/command_messages.hpp).
+target_link_libraries(usv_fuzz_config PUBLIC usv_fuzz_control usv_fuzz_can PRIVATE usv_warnings usv_embedded_flags)
 
 # QP file readers (usv_qp_io).
 usv_fuzz_library(usv_fuzz_qp_io ${PROJECT_SOURCE_DIR}/sim_host/qp_tool/qp_io.cpp)
