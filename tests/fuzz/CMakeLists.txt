@@ -55,6 +55,13 @@ target_include_directories(usv_fuzz_can PUBLIC ${PROJECT_SOURCE_DIR}/hal/can/inc
                                                ${PROJECT_SOURCE_DIR}/hal/core/include)
 target_link_libraries(usv_fuzz_can PRIVATE usv_warnings usv_embedded_flags)
 
+# The fleet link (usv_link: datagrams, tag, receiver; libsodium itself is the system's, not
+# instrumented).
+usv_fuzz_sources_of(usv_link link_sources)
+usv_fuzz_library(usv_fuzz_link ${link_sources})
+target_include_directories(usv_fuzz_link PUBLIC ${PROJECT_SOURCE_DIR}/hal/link/include)
+target_link_libraries(usv_fuzz_link PUBLIC usv::sodium PRIVATE usv_warnings usv_embedded_flags)
+
 # The key = value reader, the path keys and the firmware configuration (from usv_firmware, whose
 # other sources are not needed).
 set(fw_dir ${PROJECT_SOURCE_DIR}/firmware/src)
@@ -107,9 +114,10 @@ usv_add_fuzz_target(fuzz_qp_reader LIBS usv_fuzz_qp_io)
 usv_add_fuzz_target(fuzz_qp_solver LIBS usv_fuzz_control usv_fuzz_alloc_counter)
 # Eigen's own guard: any heap allocation by Eigen inside the guarded solve asserts.
 target_compile_definitions(fuzz_qp_solver PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+usv_add_fuzz_target(fuzz_link_receiver LIBS usv_fuzz_link)
 
 # The seed generator (not a fuzzer): writes the binary seeds of corpus/ from the real encoders.
 add_executable(fuzz_make_seeds EXCLUDE_FROM_ALL make_seeds.cpp)
 target_compile_options(fuzz_make_seeds PRIVATE ${USV_FUZZ_LIB_FLAGS})
 target_link_options(fuzz_make_seeds PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-target_link_libraries(fuzz_make_seeds PRIVATE usv_fuzz_can usv_warnings)
+target_link_libraries(fuzz_make_seeds PRIVATE usv_fuzz_can usv_fuzz_link usv_warnings)

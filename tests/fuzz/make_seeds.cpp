@@ -6,7 +6,8 @@
 // attitude example, a short frame); fuzz_reassembler: frame sequences of encoded fast-packet
 // messages (two messages, interleaved sources, a lost frame, a duplicate, an injected message);
 // fuzz_qp_solver: a few small convex problems in the target's number encoding; fuzz_qp_reader: a
-// two-record QPSEQv1 file. The text seeds (configurations, scenarios, text QPs) are copies of the
+// two-record QPSEQv1 file; fuzz_link_receiver: signed fleet-link datagrams of both messages
+// (accepted, replayed, reordered, own id, wrong role, stale, a re-signed bad field). The text seeds (configurations, scenarios, text QPs) are copies of the
 // shipped files and are not written here.
 #include <cstdint>
 #include <cstdio>
@@ -19,6 +20,9 @@
 #include "can/fast_packet.hpp"
 #include "can/identifier.hpp"
 #include "can/pgn.hpp"
+#include "fuzz_link_support.hpp"
+#include "link/fleet_key.hpp"
+#include "link/link_sender.hpp"
 
 namespace {
 
@@ -274,6 +278,90 @@ void qpseq_seed() {
   write("fuzz_qp_reader", "tiny.qpseq", b);
 }
 
+// fuzz_link_receiver: datagrams of the fuzz key (fuzz_link_support.hpp), fleet 7.
+usv::link::LeaderTrajectory link_trajectory(int count) {
+  usv::link::LeaderTrajectory t;
+  t.time_s = 321.5;
+  t.stride_steps = 4;
+  t.count = count;
+  for (int i = 0; i < count; ++i) {
+    usv::link::TrajectoryPoint& p = t.points[static_cast<std::size_t>(i)];
+    p = {100.0 + 0.5 * i, -40.0 + 0.1 * i, 1.2, 0.25, 0.01 * i, -0.02, 0.2 + 0.03 * i, 0.015, -0.001};
+  }
+  return t;
+}
+usv::link::StateBeacon link_beacon(int count, usv::link::VesselMode mode) {
+  usv::link::StateBeacon b;
+  b.x_m = 95.25;
+  b.y_m = -35.5;
+  b.vx_mps = 1.1;
+  b.vy_mps = 0.2;
+  b.heading_rad = 0.18;
+  b.mode = mode;
+  b.stride_s = 0.1;
+  b.count = count;
+  for (int i = 0; i < count; ++i) b.points[static_cast<std::size_t>(i)] = {95.25 + 0.11 * (i + 1), -35.5 + 0.02 * (i + 1)};
+  return b;
+}
+template <typename Msg>
+Bytes link_datagram(std::uint8_t sender, std::uint64_t sequence, std::int64_t send_ns, const Msg& msg) {
+  const auto key_bytes = usv::fuzz::link_fuzz_key();
+  const usv::link::FleetKey key(key_bytes.data());
+  usv::link::LinkSender s(key, usv::link::SenderConfig{7, sender}, sequence);
+  Bytes out(usv::link::kMaxDatagramBytes);
+  std::size_t n = 0;
+  if (s.build(msg, send_ns, out.data(), out.size(), n) != usv::link::EncodeStatus::kOk) {
+    std::fprintf(stderr, "fuzz_make_seeds: building a link datagram failed\n");
+    std::exit(1);
+  }
+  out.resize(n);
+  return out;
+}
+
+void link_seeds() {
+  using usv::fuzz::append_link_record;
+  using usv::link::VesselMode;
+  const std::string t = "fuzz_link_receiver";
+  const std::int64_t now = usv::fuzz::kLinkFuzzStartNs;
+  const std::int64_t tick = usv::fuzz::kLinkFuzzTickNs;
+  Bytes b = {0};
+  append_link_record(b, 0, 0, link_datagram(0, 1, now - 20'000'000, link_trajectory(11)));
+  write(t, "trajectory_11", b);
+  b = {0};
+  append_link_record(b, 0, 0, link_datagram(0, 1, now, link_trajectory(0)));
+  append_link_record(b, 0, 1, link_datagram(2, 1, now, link_beacon(0, VesselMode::kTracking)));
+  write(t, "empty_messages", b);
+  b = {0};
+  append_link_record(b, 0, 0, link_datagram(2, 7, now - 5'000'000, link_beacon(21, VesselMode::kDegraded)));
+  write(t, "beacon_21", b);
+  // Vessel 1 of 3 hears: leader trajectory, a beacon, a replay, reordered beacons, its own id, a
+  // trajectory from a follower, a stale beacon and one from the future.
+  b = {0};
+  const Bytes first = link_datagram(0, 100, now, link_trajectory(5));
+  append_link_record(b, 0, 0, first);
+  append_link_record(b, 0, 10, link_datagram(2, 50, now + 10 * tick, link_beacon(3, VesselMode::kTracking)));
+  append_link_record(b, 0, 0, first);
+  append_link_record(b, 0, 1, link_datagram(2, 53, now + 11 * tick, link_beacon(3, VesselMode::kTracking)));
+  append_link_record(b, 0, 0, link_datagram(2, 52, now + 11 * tick, link_beacon(3, VesselMode::kTracking)));
+  append_link_record(b, usv::fuzz::kLinkTwice, 0, link_datagram(2, 51, now + 11 * tick, link_beacon(3, VesselMode::kFailsafe)));
+  append_link_record(b, 0, 0, link_datagram(1, 9, now + 11 * tick, link_beacon(2, VesselMode::kTracking)));
+  append_link_record(b, 0, 0, link_datagram(2, 54, now + 11 * tick, link_trajectory(2)));
+  append_link_record(b, 0, 200, link_datagram(0, 101, now + 11 * tick, link_beacon(1, VesselMode::kTracking)));
+  append_link_record(b, 0, 0, link_datagram(0, 102, now + 250 * tick, link_beacon(1, VesselMode::kTracking)));
+  write(t, "mixed_fleet", b);
+  // A beacon with mode 3 re-signed by the target: malformed after the MAC.
+  Bytes bad = link_datagram(2, 60, now, link_beacon(4, VesselMode::kTracking));
+  bad[usv::link::kHeaderBytes + 14] = 3;
+  b = {0};
+  append_link_record(b, usv::fuzz::kLinkResign, 0, bad);
+  write(t, "resigned_bad_mode", b);
+  // A nine-vessel fleet (config byte 6): vessel 8 heard from, the receiver is vessel 1.
+  b = {6};
+  append_link_record(b, 0, 0, link_datagram(8, 1, now, link_beacon(21, VesselMode::kTracking)));
+  append_link_record(b, 0, 0, link_datagram(0, 2, now, link_trajectory(11)));
+  write(t, "nine_vessels", b);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -286,5 +374,10 @@ int main(int argc, char** argv) {
   reassembler_seeds();
   qp_solver_seeds();
   qpseq_seed();
+  if (usv::link::init_crypto() != usv::link::CryptoStatus::kOk) {
+    std::fprintf(stderr, "fuzz_make_seeds: sodium_init failed\n");
+    return 1;
+  }
+  link_seeds();
   return 0;
 }

@@ -2,7 +2,8 @@
 # Runs a libFuzzer target of tests/fuzz for a bounded time (docs/quality.md, "Fuzzing").
 set -euo pipefail
 
-TARGETS=(fuzz_can_decoders fuzz_reassembler fuzz_config_parser fuzz_scenario_parser fuzz_qp_reader fuzz_qp_solver)
+TARGETS=(fuzz_can_decoders fuzz_reassembler fuzz_config_parser fuzz_scenario_parser fuzz_qp_reader fuzz_qp_solver
+         fuzz_link_receiver)
 
 usage() {
   cat <<EOF
