@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -24,9 +25,11 @@ std::string printable(const std::string& path) {
     if (c >= 0x20 && c < 0x7F) {
       out += static_cast<char>(c);
     } else {
-      char buf[5];
-      std::snprintf(buf, sizeof buf, "\\x%02X", c);
-      out += buf;
+      constexpr std::array<char, 16> kHex = {'0', '1', '2', '3', '4', '5', '6', '7',
+                                             '8', '9', 'A', 'B', 'C', 'D', 'E', 'F'};
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0x0Fu];
     }
   }
   if (path.size() > 200) out += "...";
@@ -40,17 +43,22 @@ KeyFileStatus fail(KeyFileStatus status, const std::string& path, const std::str
 
 // Closes the descriptor on every path out.
 struct Fd {
-  int fd;
+  explicit Fd(int descriptor) : fd(descriptor) {}
   ~Fd() {
     if (fd >= 0) ::close(fd);
   }
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  Fd(Fd&&) = delete;
+  Fd& operator=(Fd&&) = delete;
+  int fd;
 };
 
 }  // namespace
 
 KeyFileStatus load_key_file(const std::string& path, FleetKey& key, std::string& error) {
   // O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused as not regular below).
-  Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK)};
+  const Fd file(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK));
   if (file.fd < 0) {
     return fail(KeyFileStatus::kUnreadable, path, std::string("cannot open the key file: ") + std::strerror(errno),
                 error);
@@ -62,10 +70,11 @@ KeyFileStatus load_key_file(const std::string& path, FleetKey& key, std::string&
   }
   if (!S_ISREG(st.st_mode)) return fail(KeyFileStatus::kNotRegular, path, "the key file is not a regular file", error);
   if ((st.st_mode & 077) != 0) {
-    char mode[8];
-    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+    std::array<char, 8> mode{};
+    (void)std::snprintf(mode.data(), mode.size(), "%04o", static_cast<unsigned>(st.st_mode & 07777));
     return fail(KeyFileStatus::kBadPermissions, path,
-                std::string("the key file is accessible by group or others (mode ") + mode + "); chmod 600 it", error);
+                std::string("the key file is accessible by group or others (mode ") + mode.data() + "); chmod 600 it",
+                error);
   }
   const auto size = static_cast<long long>(st.st_size);
   if (size != static_cast<long long>(kKeyBytes) && size != static_cast<long long>(kHexDigits) &&
@@ -74,14 +83,14 @@ KeyFileStatus load_key_file(const std::string& path, FleetKey& key, std::string&
                 "the key file has " + std::to_string(size) + " bytes: expected 32 raw bytes or 64 hex digits", error);
   }
 
-  unsigned char buffer[kMaxFileBytes + 1];  // one more, to see a file that grew since fstat
+  std::array<char, kMaxFileBytes + 1> buffer{};  // one more, to see a file that grew since fstat
   std::size_t got = 0;
-  while (got < sizeof buffer) {
-    const ssize_t n = ::read(file.fd, buffer + got, sizeof buffer - got);
+  while (got < buffer.size()) {
+    const ssize_t n = ::read(file.fd, buffer.data() + got, buffer.size() - got);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
       const int e = errno;
-      sodium_memzero(buffer, sizeof buffer);
+      sodium_memzero(buffer.data(), buffer.size());
       return fail(KeyFileStatus::kUnreadable, path, std::string("cannot read the key file: ") + std::strerror(e),
                   error);
     }
@@ -89,32 +98,31 @@ KeyFileStatus load_key_file(const std::string& path, FleetKey& key, std::string&
     got += static_cast<std::size_t>(n);
   }
   if (got != static_cast<std::size_t>(size)) {
-    sodium_memzero(buffer, sizeof buffer);
+    sodium_memzero(buffer.data(), buffer.size());
     return fail(KeyFileStatus::kWrongSize, path, "the key file changed size while it was read", error);
   }
 
-  unsigned char bytes[kKeyBytes];
+  std::array<std::uint8_t, kKeyBytes> bytes{};
   KeyFileStatus status = KeyFileStatus::kOk;
   if (got == kKeyBytes) {
-    std::memcpy(bytes, buffer, kKeyBytes);
+    std::memcpy(bytes.data(), buffer.data(), kKeyBytes);
   } else if (got == kMaxFileBytes && buffer[kHexDigits] != '\n') {
     status = KeyFileStatus::kBadContent;
   } else {
     std::size_t decoded = 0;
     const char* end = nullptr;
-    if (sodium_hex2bin(bytes, sizeof bytes, reinterpret_cast<const char*>(buffer), kHexDigits, nullptr, &decoded,
-                       &end) != 0 ||
-        decoded != kKeyBytes || end != reinterpret_cast<const char*>(buffer) + kHexDigits) {
+    if (sodium_hex2bin(bytes.data(), bytes.size(), buffer.data(), kHexDigits, nullptr, &decoded, &end) != 0 ||
+        decoded != kKeyBytes || end != buffer.data() + kHexDigits) {
       status = KeyFileStatus::kBadContent;
     }
   }
-  sodium_memzero(buffer, sizeof buffer);
+  sodium_memzero(buffer.data(), buffer.size());
   if (status != KeyFileStatus::kOk) {
-    sodium_memzero(bytes, sizeof bytes);
+    sodium_memzero(bytes.data(), bytes.size());
     return fail(status, path, "the key file is not 64 hex digits (or 32 raw bytes)", error);
   }
-  key.set(bytes);
-  sodium_memzero(bytes, sizeof bytes);
+  key.set(bytes.data());
+  sodium_memzero(bytes.data(), bytes.size());
   return KeyFileStatus::kOk;
 }
 

@@ -1,6 +1,7 @@
 // The datagram header and the two payloads (layouts in docs/link.md, "Datagrams").
 #include "link/datagram.hpp"
 
+#include <array>
 #include <bit>
 #include <cmath>
 
@@ -122,7 +123,8 @@ EncodeStatus encode_payload(const LeaderTrajectory& msg, std::uint8_t* out, std:
   if (!std::isfinite(msg.time_s)) return EncodeStatus::kNotFinite;
   const std::size_t bytes = trajectory_payload_bytes(msg.count);
   if (out == nullptr || capacity < bytes) return EncodeStatus::kBufferTooSmall;
-  std::uint8_t data[trajectory_payload_bytes(kTrajectoryMaxPoints)] = {};
+  std::array<std::uint8_t, trajectory_payload_bytes(kTrajectoryMaxPoints)> buffer{};
+  std::uint8_t* data = buffer.data();
   Encoder e;
   put_u64(data + kTrajTime, std::bit_cast<std::uint64_t>(msg.time_s));
   data[kTrajStride] = static_cast<std::uint8_t>(msg.stride_steps);
@@ -151,7 +153,8 @@ EncodeStatus encode_payload(const StateBeacon& msg, std::uint8_t* out, std::size
   if (static_cast<std::uint8_t>(msg.mode) >= kVesselModeCount) return EncodeStatus::kOutOfRange;
   const std::size_t bytes = beacon_payload_bytes(msg.count);
   if (out == nullptr || capacity < bytes) return EncodeStatus::kBufferTooSmall;
-  std::uint8_t data[beacon_payload_bytes(kBeaconMaxPoints)] = {};
+  std::array<std::uint8_t, beacon_payload_bytes(kBeaconMaxPoints)> buffer{};
+  std::uint8_t* data = buffer.data();
   Encoder e;
   put_s32(data + kBeaconX, e.scaled(msg.x_m, kS32Milli));
   put_s32(data + kBeaconY, e.scaled(msg.y_m, kS32Milli));

@@ -3,6 +3,8 @@
 
 #include <sodium.h>
 
+#include <array>
+
 namespace usv::link {
 
 static_assert(kKeyBytes == crypto_auth_hmacsha512256_KEYBYTES, "the fleet key is an HMAC-SHA-512-256 key");
@@ -25,17 +27,17 @@ void FleetKey::wipe() {
 }
 
 void compute_tag(const FleetKey& key, const std::uint8_t* data, std::size_t length, std::uint8_t* tag) {
-  unsigned char full[crypto_auth_hmacsha512256_BYTES];
-  crypto_auth_hmacsha512256(full, data, length, key.bytes());
+  std::array<unsigned char, crypto_auth_hmacsha512256_BYTES> full{};
+  crypto_auth_hmacsha512256(full.data(), data, length, key.bytes());
   for (std::size_t i = 0; i < kTagBytes; ++i) tag[i] = full[i];
-  sodium_memzero(full, sizeof full);
+  sodium_memzero(full.data(), full.size());
 }
 
 bool tag_matches(const FleetKey& key, const std::uint8_t* data, std::size_t length, const std::uint8_t* tag) {
-  unsigned char full[crypto_auth_hmacsha512256_BYTES];
-  crypto_auth_hmacsha512256(full, data, length, key.bytes());
-  const bool same = sodium_memcmp(full, tag, kTagBytes) == 0;
-  sodium_memzero(full, sizeof full);
+  std::array<unsigned char, crypto_auth_hmacsha512256_BYTES> full{};
+  crypto_auth_hmacsha512256(full.data(), data, length, key.bytes());
+  const bool same = sodium_memcmp(full.data(), tag, kTagBytes) == 0;
+  sodium_memzero(full.data(), full.size());
   return same;
 }
 

@@ -109,12 +109,12 @@ ReceiveStatus LinkReceiver::judge(const std::uint8_t* data, std::size_t length, 
                              : decode_payload(payload, header.payload_bytes, beacon);
   if (d != DecodeStatus::kOk) return ReceiveStatus::kMalformed;
   // 5. Replay window (read only), then freshness.
-  ReplayWindow& window = windows_[header.sender_id];
-  if (window.check(header.sequence) != ReplayWindow::Verdict::kFresh) return ReceiveStatus::kReplayed;
+  ReplayWindow& sender_window = windows_[header.sender_id];
+  if (sender_window.check(header.sequence) != ReplayWindow::Verdict::kFresh) return ReceiveStatus::kReplayed;
   if (older_than(header.send_time_ns, now_gnss_ns, max_age_ns_)) return ReceiveStatus::kTooOld;
   if (later_than(header.send_time_ns, now_gnss_ns, max_future_ns_)) return ReceiveStatus::kFromTheFuture;
   // 6. Accepted: only now does the window move.
-  window.accept(header.sequence);
+  sender_window.accept(header.sequence);
   out.header = header;
   if (header.type == MessageType::kLeaderTrajectory) {
     out.trajectory = trajectory;

@@ -1,6 +1,7 @@
 // LinkSender: header + payload + truncated HMAC-SHA-512-256, one sequence number per datagram.
 #include "link/link_sender.hpp"
 
+#include <array>
 #include <cstdint>
 
 namespace usv::link {
@@ -27,7 +28,8 @@ EncodeStatus LinkSender::build_message(MessageType type, const Msg& msg, std::in
                                        std::uint8_t* out, std::size_t capacity, std::size_t& length) {
   if (config_.own_id >= kMaxVessels) return EncodeStatus::kBadConfig;
   if (exhausted_) return EncodeStatus::kSequenceExhausted;
-  std::uint8_t datagram[kMaxDatagramBytes];
+  std::array<std::uint8_t, kMaxDatagramBytes> buffer{};
+  std::uint8_t* datagram = buffer.data();
   std::size_t payload_bytes = 0;
   const EncodeStatus s =
       encode_payload(msg, datagram + kHeaderBytes, kMaxDatagramBytes - kHeaderBytes - kTagBytes, payload_bytes);
