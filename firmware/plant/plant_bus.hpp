@@ -69,6 +69,10 @@ class PlantBus {
   /// counters. Nothing is sent for an unregistered index.
   PublishedSensors publish(int index, const State& chi, const SensorSelection& select = {});
 
+  /// Sends vessel `index`'s GNSS time (PGN 126992 from its sensors' address): what its receiver
+  /// says the time is, gnss_unix_ns. kOutOfRange-like failures count as encode failures.
+  hal::CanStatus publish_time(int index, std::int64_t gnss_unix_ns);
+
   /// Receives one frame: false when nothing is pending.
   bool receive(ReceivedFromVessel& out);
 
