@@ -15,11 +15,13 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-BUILD_PACKAGES=(cmake make g++ libeigen3-dev libgtest-dev libbenchmark-dev)
+BUILD_PACKAGES=(cmake make g++ libeigen3-dev libgtest-dev libbenchmark-dev libsodium-dev)
 DEMO_PACKAGES=(python3-matplotlib)
 # The asan preset and the fuzz targets are built by Clang (libFuzzer, and half GCC's compile time).
 SANITIZER_PACKAGES=(clang libclang-rt-14-dev)
-# aarch64 (in `test`) and armhf (in `test-cross` only).
+# aarch64 (in `test`) and armhf (in `test-cross` only). libsodium for the targets comes from Debian
+# multiarch (ensure_cross_sodium); its static archive is linked, so the cross sysroot stays the
+# only C library of the tests (docs/cross.md, "libsodium: one C library per target").
 AARCH64_PACKAGES=(g++-aarch64-linux-gnu qemu-user googletest)
 CROSS_PACKAGES=("${AARCH64_PACKAGES[@]}" g++-arm-linux-gnueabihf)
 HIL_PACKAGES=(qemu-system-x86 busybox-static cpio can-utils iproute2 xz-utils)
@@ -48,6 +50,26 @@ ensure_packages() {
   fi
   "${sudo[@]}" apt-get update
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
+}
+
+# ensure_cross_sodium DEBIAN_ARCH...: libsodium-dev:<arch> (arm64, armhf) through Debian multiarch;
+# adds the architecture to dpkg first (ensure_packages then runs apt-get update, as the package is
+# missing). It also brings the multiarch libc6:<arch> into /lib/<triple>: the toolchain files make
+# qemu use the cross sysroot's libc all the same (toolchain/linux-gnu-cross.cmake).
+ensure_cross_sodium() {
+  local arch sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    sudo=(sudo)
+  fi
+  local packages=()
+  for arch in "$@"; do
+    if [ "$(dpkg --print-architecture)" != "$arch" ] && ! dpkg --print-foreign-architectures | grep -qx "$arch"; then
+      echo "run.sh: adding the dpkg architecture $arch (multiarch libsodium-dev:$arch)"
+      "${sudo[@]}" dpkg --add-architecture "$arch"
+    fi
+    packages+=("libsodium-dev:$arch")
+  done
+  ensure_packages "${packages[@]}"
 }
 
 # build_preset CONFIGURE_PRESET [BUILD_PRESET]: the build preset defaults to the configure preset.
@@ -126,6 +148,7 @@ case "$cmd" in
     # whose build failed is not run); the summary at the end shows each, and the exit is non-zero
     # when any failed.
     ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}" "${AARCH64_PACKAGES[@]}"
+    ensure_cross_sodium arm64
     ensure_hil_packages
     release_built=0
     build_preset release && release_built=1
@@ -161,6 +184,7 @@ case "$cmd" in
     # 100 s case and lock-step simulations, minutes each under qemu, only natively), and armhf's
     # control, QP, MPC, CAN and HAL tests.
     ensure_packages "${BUILD_PACKAGES[@]}" "${CROSS_PACKAGES[@]}"
+    ensure_cross_sodium arm64 armhf
     [ -x build/release/bin/usv-trace-case3 ] || build_preset release
     build_preset aarch64
     ctest --preset aarch64-quick -j"$JOBS"
@@ -205,13 +229,15 @@ case "$cmd" in
     [ $# -ge 2 ] || { echo "run.sh: build needs a preset (debug, release, asan, aarch64, armhf)" >&2; usage >&2; exit 2; }
     ensure_packages "${BUILD_PACKAGES[@]}"
     case "$2" in
-      aarch64|armhf) ensure_packages "${CROSS_PACKAGES[@]}" ;;
+      aarch64) ensure_packages "${CROSS_PACKAGES[@]}"; ensure_cross_sodium arm64 ;;
+      armhf) ensure_packages "${CROSS_PACKAGES[@]}"; ensure_cross_sodium armhf ;;
       asan|fuzz) ensure_packages "${SANITIZER_PACKAGES[@]}" ;;
     esac
     build_preset "$2"
     ;;
   build-aarch64)
     ensure_packages "${BUILD_PACKAGES[@]}" "${CROSS_PACKAGES[@]}"
+    ensure_cross_sodium arm64
     build_preset aarch64 aarch64-fw
     aarch64-linux-gnu-strip build/aarch64/bin/usv-fw
     file build/aarch64/bin/usv-fw

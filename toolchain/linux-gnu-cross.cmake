@@ -6,7 +6,9 @@
 # libstdc++-12-dev-<arch>-cross, pulled in by the compiler package).
 # Eigen: header-only, the host's /usr/include/eigen3 (libeigen3-dev) is reused.
 # GoogleTest: built from Debian's sources /usr/src/googletest (package googletest) with the
-# cross compiler, see tests/CMakeLists.txt. Google Benchmark: not built when cross-compiling.
+# cross compiler, see tests/CMakeLists.txt. libsodium: Debian multiarch's static archive
+# /usr/lib/<triple>/libsodium.a (libsodium-dev:<arch>), see cmake/Sodium.cmake.
+# Google Benchmark: not built when cross-compiling.
 # Tests: run under qemu user emulation (Debian qemu-user) through CMAKE_CROSSCOMPILING_EMULATOR.
 
 set(CMAKE_SYSTEM_NAME Linux)
@@ -35,8 +37,13 @@ endif()
 set(CMAKE_C_FLAGS_INIT "-ffp-contract=off ${USV_CROSS_EXTRA_FLAGS}")
 set(CMAKE_CXX_FLAGS_INIT "-ffp-contract=off ${USV_CROSS_EXTRA_FLAGS}")
 
-# Cross-built executables (tests, gtest_discover_tests at build time) run under qemu.
+# Cross-built executables (tests, gtest_discover_tests at build time) run under qemu, with the
+# cross sysroot's C library forced (docs/cross.md, "One C library per target"). qemu's -L
+# falls back to the host's path when a prefixed one is missing, so the cross loader, which
+# searches /lib/<triple> before its own directory, picks up Debian multiarch's libc6:<arch> once
+# a multiarch package (libsodium-dev:<arch>) is installed: two C libraries in one process,
+# threaded programs hang (aarch64) or crash (armhf). LD_LIBRARY_PATH is searched first.
 find_program(USV_QEMU_PROGRAM ${USV_CROSS_QEMU})
 if(USV_QEMU_PROGRAM)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${USV_QEMU_PROGRAM};-L;${USV_CROSS_SYSROOT})
+  set(CMAKE_CROSSCOMPILING_EMULATOR ${USV_QEMU_PROGRAM};-L;${USV_CROSS_SYSROOT};-E;LD_LIBRARY_PATH=${USV_CROSS_SYSROOT}/lib)
 endif()
