@@ -58,9 +58,15 @@ std::string firmware_config_text(const Scenario& s, int vessel, bool article_var
   if (vessel > 0) t += "can.leader_address = " + std::to_string(controller_address(0)) + "\n";
   t += "\n# sensor freshness and failsafe\ntimeout.position_s = 0.35\ntimeout.attitude_s = 0.35\n"
        "timeout.rate_of_turn_s = 0.35\ntimeout.speed_s = 0.35\ntimeout.roll_rate_s = 0.35\n";
-  if (vessel > 0) t += "timeout.leader_s = 1.0\n";
   t += "failsafe.hold_s = 1.0\n\n# local north/east origin\norigin.latitude_deg = " + number(kOriginLatitudeDeg) +
        "\norigin.longitude_deg = " + number(kOriginLongitudeDeg) + "\n";
+  t += "\n# the fleet link: UDP between the vessels (docs/link.md), here all on one host\nlink.transport = udp\n"
+       "link.bind = 127.0.0.1:" + std::to_string(link_port(vessel)) + "\nlink.peers = ";
+  for (int i = 0, n = 0; i < s.vessel_count(); ++i) {
+    if (i != vessel) t += std::string(n++ ? ", " : "") + "127.0.0.1:" + std::to_string(link_port(i));
+  }
+  t += "\nlink.key_file = fleet.key\nlink.fleet_id = 1\nlink.vessels = " + std::to_string(s.vessel_count()) +
+       "\nlink.degraded_after_s = 1\nlink.failsafe_after_s = 5\n";
   t += "\n# actuators: generalized forces only (rudder_thruster adds 127245 and 128006)\nallocation = none\n";
   // One shared bus: every vessel sends about 19 frames a period and the leader 31 more; the
   // default drain bound (128) holds three vessels, a larger fleet needs room for all of them.

@@ -1,6 +1,7 @@
 // usv-sim hil (docs/hil.md).
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,17 +16,19 @@ namespace usv::sim {
 namespace {
 
 constexpr const char* kHilUsage =
-    "usage: usv-sim hil --can IFACE {--case {1|2|3} | --scenario FILE} [--duration S] [--out DIR]\n"
+    "usage: usv-sim hil --can IFACE[,IFACE...] {--case {1|2|3} | --scenario FILE} [--duration S] [--out DIR]\n"
     "                   [--band M] [--command-timeout S] [--wait-leader S] [--quiet]\n"
     "\n"
-    "  Hardware-in-the-loop on a SocketCAN interface (docs/hil.md): integrates the three plants in\n"
-    "  real time (RK4 substeps as offline), publishes each vessel's sensor frames at 10 Hz and applies\n"
-    "  the latest force command of each vessel's usv-fw (controller address 0x10 + i). Start it\n"
+    "  Hardware-in-the-loop on SocketCAN (docs/hil.md): integrates the plants in real time (RK4\n"
+    "  substeps as offline), publishes each vessel's sensor frames at 10 Hz and its GNSS time at 1 Hz\n"
+    "  on its bus and applies the latest force command of each vessel's usv-fw (controller address\n"
+    "  0x10 + i); the leader's trajectory goes between the usv-fw over their fleet link. Start it\n"
     "  first, then the followers' usv-fw, then the leader's: simulation time 0 is the leader's\n"
     "  first cycle. Writes timeseries.csv, metrics.json (with the frame counts), status.csv (every\n"
     "  status frame) and hil_truth.csv (every published sensor field with its wall-clock time) to\n"
     "  DIR (default results/hil).\n"
-    "  --can IFACE          CAN interface (e.g. vcan0, can0)\n"
+    "  --can IFACE[,...]    CAN interfaces: one per vessel in order (vcan0,vcan1,vcan2: every vessel\n"
+    "                       on its own bus, as at sea), or one for all\n"
     "  --duration S         run length (default: the case's)\n"
     "  --command-timeout S  a command older than this is replaced by zero (default 0.5)\n"
     "  --wait-leader S      give up when the leader has sent no status frame after S (default 60)\n"
@@ -65,10 +68,17 @@ int command_hil(int argc, char** argv) {
       return value_error(*err);
     }
   }
-  // The interface is an input too: the output folder is created only once it is open.
+  // The interfaces are inputs too: the output folder is created only once they are open.
   std::string error;
-  hal::SocketCanBus bus;
-  if (!open_hil_bus(options.interface_name, bus, error)) return value_error(error);
+  std::vector<std::string> names;
+  if (!split_hil_interfaces(options.interface_name, scenario.vessel_count(), names, error)) return value_error(error);
+  std::vector<std::unique_ptr<hal::SocketCanBus>> buses;
+  std::vector<hal::SocketCanBus*> sockets;
+  for (const std::string& name : names) {
+    buses.push_back(std::make_unique<hal::SocketCanBus>());
+    if (!open_hil_bus(name, *buses.back(), error)) return value_error(error);
+    sockets.push_back(buses.back().get());
+  }
   const std::filesystem::path out_dir = opts.has("--out") ? opts.values.at("--out") : "results/hil";
   if (!prepare_output_dir(out_dir, error)) return value_error(error);
 
@@ -76,7 +86,7 @@ int command_hil(int argc, char** argv) {
   HilCounters counters;
   std::vector<HilTruthRow> truth;
   std::vector<StatusRecord> status;
-  if (!run_hil_on_socketcan(scenario, options, bus, run, counters, truth, status, error)) {
+  if (!run_hil_on_socketcan(scenario, options, sockets, run, counters, truth, status, error)) {
     std::fprintf(stderr, "usv-sim: %s\n", error.c_str());
     return 2;
   }

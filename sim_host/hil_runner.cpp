@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ctime>
 #include <limits>
+#include <optional>
 
 #include "can/codec.hpp"
 #include "can/geodetic.hpp"
@@ -18,6 +19,7 @@
 #include "hal/socketcan_bus.hpp"
 #include "model/vessel_model.hpp"
 #include "plant_bus.hpp"
+#include "separate_buses.hpp"
 
 namespace usv::sim {
 
@@ -47,12 +49,24 @@ struct LatestCommand {
 /// The loop's state, shared by the waiting phase and the real-time phase.
 class HilLoop {
  public:
-  HilLoop(const Scenario& scenario, const HilOptions& options, HilBus& bus, hal::Clock& clock,
+  /// Every buses[i] of the scenario's vessels is non-null (run_hil checks).
+  HilLoop(const Scenario& scenario, const HilOptions& options, const HilBuses& buses, hal::Clock& clock,
           HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status)
-      : scenario_(scenario), bus_(bus), plant_(bus.frames(), kOriginLatitudeDeg, kOriginLongitudeDeg), clock_(clock),
-        c_(counters), truth_(truth), status_(status) {
+      : scenario_(scenario), clock_(clock), c_(counters), truth_(truth), status_(status) {
     n_ = scenario.vessel_count();
-    for (int i = 0; i < n_; ++i) plant_.add_vessel(i, sensor_address(i), controller_address(i));
+    // One plant adapter per distinct bus, serving the vessels on it.
+    for (int i = 0; i < n_; ++i) {
+      int b = 0;
+      while (b < bus_count_ && buses_[static_cast<std::size_t>(b)] != buses[static_cast<std::size_t>(i)]) ++b;
+      if (b == bus_count_) {
+        buses_[static_cast<std::size_t>(b)] = buses[static_cast<std::size_t>(i)];
+        plants_[static_cast<std::size_t>(b)].emplace(buses[static_cast<std::size_t>(i)]->frames(), kOriginLatitudeDeg,
+                                                     kOriginLongitudeDeg);
+        ++bus_count_;
+      }
+      plant_of_[static_cast<std::size_t>(i)] = b;
+      plants_[static_cast<std::size_t>(b)]->add_vessel(i, sensor_address(i), controller_address(i));
+    }
     const double h = scenario.period_s;
     substeps_ = static_cast<int>(std::ceil(h / scenario.max_substep_s - 1e-9));
     dt_s_ = h / substeps_;
@@ -76,7 +90,7 @@ class HilLoop {
   /// gets what the adapter gave the codec.
   void publish(int i, double t_s) {
     const double wall = realtime_s();
-    const plant::PublishedSensors p = plant_.publish(i, states_[static_cast<std::size_t>(i)]);
+    const plant::PublishedSensors p = plant(i).publish(i, states_[static_cast<std::size_t>(i)]);
     ++c_.vessels[static_cast<std::size_t>(i)].sensor_messages;
     if (p.encode_failures != 0) return;
     const std::uint8_t source = sensor_address(i);
@@ -96,29 +110,52 @@ class HilLoop {
     row(can::kPgnSpeedComponents, p.fast_sequence, "ground_transverse_mps", v.sway_mps);
   }
 
-  /// Drains the receive queue (bounded); t_s < 0 while waiting for the leader.
-  void drain(double t_s) {
-    if (!bus_.is_open()) {
-      ++c_.bus_down_ticks;
-      if (down_ticks_++ % kReopenEveryTicks != 0 || !bus_.try_reopen()) return;
-      ++c_.reopens;
-      down_ticks_ = 0;
-    }
-    plant::ReceivedFromVessel rx;
-    for (int n = 0; n < kMaxFramesPerTick && plant_.receive(rx); ++n) handle(rx, t_s);
+  /// Each vessel's GNSS time on its bus, once a second of the clock (the first call included).
+  void publish_time_if_due() {
+    const std::int64_t now = clock_.now_ns();
+    if (time_published_ && now < next_time_ns_) return;
+    time_published_ = true;
+    next_time_ns_ = now + 1'000'000'000;
+    for (int i = 0; i < n_; ++i) plant(i).publish_time(i, plant::kGnssEpochNs + now);
   }
 
-  /// The adapter's frame counts, into the run's counters.
+  /// Drains every bus's receive queue (bounded); t_s < 0 while waiting for the leader. A bus that
+  /// is down counts once per tick, however many buses are down.
+  void drain(double t_s) {
+    bool down = false;
+    for (int b = 0; b < bus_count_; ++b) {
+      HilBus& bus = *buses_[static_cast<std::size_t>(b)];
+      if (!bus.is_open()) {
+        down = true;
+        if (down_ticks_ % kReopenEveryTicks != 0 || !bus.try_reopen()) continue;
+        ++c_.reopens;
+      }
+      plant::ReceivedFromVessel rx;
+      for (int n = 0; n < kMaxFramesPerTick && plants_[static_cast<std::size_t>(b)]->receive(rx); ++n) handle(rx, t_s);
+    }
+    if (down) {
+      ++c_.bus_down_ticks;
+      ++down_ticks_;
+    } else {
+      down_ticks_ = 0;
+    }
+  }
+
+  /// The adapters' frame counts, into the run's counters.
   void collect_counters() const {
-    const plant::PlantBusCounters& p = plant_.counters();
-    c_.frames_sent = p.frames_sent;
-    c_.send_busy = p.send_busy;
-    c_.send_down = p.send_down;
-    c_.send_errors = p.send_errors;
-    c_.frames_received = p.frames_received;
-    c_.frames_ignored = p.frames_ignored;
-    c_.frames_rejected = p.commands_rejected + p.status_rejected;
-    c_.sensor_encode_failures = p.sensor_encode_failures;
+    c_.frames_sent = c_.send_busy = c_.send_down = c_.send_errors = 0;
+    c_.frames_received = c_.frames_ignored = c_.frames_rejected = c_.sensor_encode_failures = 0;
+    for (int b = 0; b < bus_count_; ++b) {
+      const plant::PlantBusCounters& p = plants_[static_cast<std::size_t>(b)]->counters();
+      c_.frames_sent += p.frames_sent;
+      c_.send_busy += p.send_busy;
+      c_.send_down += p.send_down;
+      c_.send_errors += p.send_errors;
+      c_.frames_received += p.frames_received;
+      c_.frames_ignored += p.frames_ignored;
+      c_.frames_rejected += p.commands_rejected + p.status_rejected;
+      c_.sensor_encode_failures += p.sensor_encode_failures;
+    }
   }
 
   /// The force command each vessel's plant applies now (zero after the timeout).
@@ -168,6 +205,10 @@ class HilLoop {
   const std::array<Input, kMaxVessels>& applied() const { return applied_; }
 
  private:
+  plant::PlantBus& plant(int vessel) {
+    return *plants_[static_cast<std::size_t>(plant_of_[static_cast<std::size_t>(vessel)])];
+  }
+
   void handle(const plant::ReceivedFromVessel& rx, double t_s) {
     if (rx.vessel < 0 || rx.vessel >= n_) return;
     HilVesselCounters& vc = c_.vessels[static_cast<std::size_t>(rx.vessel)];
@@ -222,8 +263,12 @@ class HilLoop {
   }
 
   const Scenario& scenario_;
-  HilBus& bus_;
-  plant::PlantBus plant_;
+  std::array<HilBus*, kMaxVessels> buses_{};              ///< the distinct buses, bus_count_ of them
+  std::array<std::optional<plant::PlantBus>, kMaxVessels> plants_;  ///< one adapter per distinct bus
+  std::array<int, kMaxVessels> plant_of_{};               ///< vessel -> its bus's adapter
+  int bus_count_ = 0;
+  bool time_published_ = false;
+  std::int64_t next_time_ns_ = 0;
   hal::Clock& clock_;
   HilCounters& c_;
   std::vector<HilTruthRow>& truth_;
@@ -267,19 +312,54 @@ bool open_hil_bus(const std::string& interface_name, hal::SocketCanBus& bus, std
   return bus.open(interface_name, can_options, error);
 }
 
-bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options, hal::SocketCanBus& socket,
-                          RunResult& result, HilCounters& c, std::vector<HilTruthRow>& truth,
-                          std::vector<StatusRecord>& status, std::string& error) {
-  SocketCanHilBus bus(socket);
+bool split_hil_interfaces(const std::string& spec, int vessels, std::vector<std::string>& names, std::string& error) {
+  names.clear();
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = spec.find(',', start);
+    const std::string name = spec.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (name.empty()) {
+      error = "--can " + spec + ": an empty interface name";
+      return false;
+    }
+    names.push_back(name);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (names.size() != 1 && names.size() != static_cast<std::size_t>(vessels)) {
+    error = "--can " + spec + ": " + std::to_string(names.size()) + " interfaces for " + std::to_string(vessels) +
+            " vessels (give one for all, or one per vessel)";
+    return false;
+  }
+  return true;
+}
+
+bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options,
+                          const std::vector<hal::SocketCanBus*>& sockets, RunResult& result, HilCounters& c,
+                          std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error) {
+  std::vector<SocketCanHilBus> wrapped;
+  wrapped.reserve(sockets.size());
+  for (hal::SocketCanBus* s : sockets) wrapped.emplace_back(*s);
+  HilBuses buses{};
+  for (int i = 0; i < scenario.vessel_count() && !wrapped.empty(); ++i) {
+    buses[static_cast<std::size_t>(i)] = &wrapped[wrapped.size() == 1 ? 0 : static_cast<std::size_t>(i)];
+  }
   hal::MonotonicClock clock;
   g_hil_stop = 0;
   std::signal(SIGINT, on_hil_signal);
   std::signal(SIGTERM, on_hil_signal);
-  return run_hil(scenario, options, bus, clock, result, c, truth, status, error);
+  return run_hil(scenario, options, buses, clock, result, c, truth, status, error);
 }
 
-bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, hal::Clock& clock, RunResult& result,
-             HilCounters& c, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error) {
+bool run_hil(const Scenario& scenario, const HilOptions& options, const HilBuses& buses, hal::Clock& clock,
+             RunResult& result, HilCounters& c, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status,
+             std::string& error) {
+  for (int i = 0; i < scenario.vessel_count(); ++i) {
+    if (buses[static_cast<std::size_t>(i)] == nullptr) {
+      error = std::string("no bus for ") + kVesselNames[static_cast<std::size_t>(i)];
+      return false;
+    }
+  }
   const long steps = std::lround(scenario.duration_s / scenario.period_s);
   truth.clear();
   status.clear();
@@ -289,7 +369,7 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, h
   truth.reserve(publications * 10);
   status.reserve(publications);
   c.vessel_count = scenario.vessel_count();
-  HilLoop loop(scenario, options, bus, clock, c, truth, status);
+  HilLoop loop(scenario, options, buses, clock, c, truth, status);
   RunRecorder recorder(scenario, "hil", false, loop.substeps());
 
   // Waiting phase: the plants rest at their initial states, published every period, until the
@@ -310,6 +390,7 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, h
       error = buf;
       return false;
     }
+    loop.publish_time_if_due();
     if (now >= next_pub_ns) {
       for (int i = 0; i < scenario.vessel_count(); ++i) loop.publish(i, 0.0);
       next_pub_ns += loop.h_ns();
@@ -347,6 +428,7 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, h
           break;
         }
       }
+      loop.publish_time_if_due();
       loop.publish_due(tick);
       loop.integrate(tick, disturbance);
       for (const State& st : loop.states()) {

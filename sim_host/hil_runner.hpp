@@ -1,7 +1,8 @@
 #pragma once
-/// Hardware-in-the-loop (docs/hil.md): the three plants integrated in real time on
-/// CLOCK_MONOTONIC, their sensor frames published on a SocketCAN interface, the force commands of
-/// the three usv-fw processes read from it. The result is a RunResult like an offline run's.
+/// Hardware-in-the-loop (docs/hil.md): the plants integrated in real time on CLOCK_MONOTONIC,
+/// each vessel's sensor frames and GNSS time published on its own SocketCAN interface (or all on
+/// one), the force commands of every vessel's usv-fw read from it. The result is a RunResult like
+/// an offline run's.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -19,7 +20,7 @@ class SocketCanBus;
 namespace usv::sim {
 
 struct HilOptions {
-  std::string interface_name;
+  std::string interface_name;       ///< as given: one interface, or one per vessel, comma-separated
   double command_timeout_s = 0.5;   ///< a vessel's command older than this is replaced by zero
   double wait_leader_s = 60.0;      ///< how long to wait for the leader's first status frame
   double publish_lead_s = 0.01;     ///< sensors go out this long before a vessel's expected wake-up
@@ -67,6 +68,10 @@ struct HilCounters {
 /// with a one-line error when it is missing or down. Before anything is written to disk.
 bool open_hil_bus(const std::string& interface_name, hal::SocketCanBus& bus, std::string& error);
 
+/// The interfaces of `--can IFACE[,IFACE...]`: one for every vessel, or one per vessel in order.
+/// False with a one-line error on an empty name or a count that is neither.
+bool split_hil_interfaces(const std::string& spec, int vessels, std::vector<std::string>& names, std::string& error);
+
 /// The bus HIL runs on: non-blocking frames, and the interface's state (SocketCAN has one; the
 /// in-memory bus of the native test is always up).
 class HilBus {
@@ -83,19 +88,24 @@ class HilBus {
   HilBus& operator=(const HilBus&) = default;
 };
 
-/// Runs the HIL loop on any bus and clock: the plants in real time on `clock` (its
-/// sleep_until_ns paces the loop), the vessel controllers wherever they are (other processes
-/// over SocketCAN; in the native test, on the same in-memory bus, run by the clock). False with a
-/// one-line error (no leader, interrupted).
-bool run_hil(const Scenario& scenario, const HilOptions& options, HilBus& bus, hal::Clock& clock, RunResult& result,
-             HilCounters& counters, std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status,
-             std::string& error);
+/// Vessel i's bus: buses[i] (the same bus may serve several vessels).
+using HilBuses = std::array<HilBus*, kMaxVessels>;
 
-/// usv-sim hil: run_hil on a bus open_hil_bus opened, on CLOCK_MONOTONIC; SIGINT and SIGTERM
-/// stop the run. False with a one-line error (no leader, interrupted).
-bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options, hal::SocketCanBus& bus,
-                          RunResult& result, HilCounters& counters, std::vector<HilTruthRow>& truth,
-                          std::vector<StatusRecord>& status, std::string& error);
+/// Runs the HIL loop on any buses and clock: the plants in real time on `clock` (its
+/// sleep_until_ns paces the loop), the vessel controllers wherever they are (other processes
+/// over SocketCAN; in the native test, on in-memory buses, run by the clock). Each vessel's GNSS
+/// receiver says the time on its bus (126992, 1 Hz): plant::kGnssEpochNs + the clock's time.
+/// False with a one-line error (a bus missing, no leader, interrupted).
+bool run_hil(const Scenario& scenario, const HilOptions& options, const HilBuses& buses, hal::Clock& clock,
+             RunResult& result, HilCounters& counters, std::vector<HilTruthRow>& truth,
+             std::vector<StatusRecord>& status, std::string& error);
+
+/// usv-sim hil: run_hil on the buses open_hil_bus opened (vessel i on sockets[i], or all on
+/// sockets[0] when there is one), on CLOCK_MONOTONIC; SIGINT and SIGTERM stop the run. False
+/// with a one-line error (no leader, interrupted).
+bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options,
+                          const std::vector<hal::SocketCanBus*>& sockets, RunResult& result, HilCounters& counters,
+                          std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error);
 
 /// The counters as the ", \"hil\": {...}" tail of metrics.json.
 std::string hil_metrics_json(const HilOptions& options, const HilCounters& counters);

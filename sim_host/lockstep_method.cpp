@@ -12,14 +12,14 @@ namespace usv::sim {
 
 namespace {
 
-constexpr std::size_t kPlantEndpoint = 0;
-/// An address nobody on the simulated bus listens to (unknown-source fault).
+/// An address nobody on a vessel's bus listens to (unknown-source fault).
 constexpr std::uint8_t kUnknownSource = 0x7E;
 /// The plant bus's slot for that stranger.
 constexpr int kStrangerIndex = kMaxVessels;
 static_assert(kStrangerIndex < plant::kMaxPlantVessels, "the stranger needs a slot of its own");
-/// Endpoints 1..n: the vessels (the plant's own endpoint 0 is excluded from input faults).
-constexpr std::uint32_t vessel_endpoints(int n) { return ((1u << static_cast<unsigned>(n + 1)) - 1u) & ~1u; }
+static_assert(kMaxVessels <= plant::kMaxSeparateVessels, "every vessel has a bus");
+/// The vessel's endpoint of its bus (the plant's own endpoint 0 is excluded from input faults).
+constexpr std::uint32_t kVesselEndpointMask = 1u << plant::SeparateBuses::kVesselEndpoint;
 
 std::int64_t to_ns(double t_s) { return static_cast<std::int64_t>(std::llround(t_s * 1e9)); }
 
@@ -30,38 +30,51 @@ LockstepMethod::LockstepMethod(const LockstepOptions& options) : options_(option
 LockstepMethod::~LockstepMethod() = default;
 
 void LockstepMethod::add_network_faults() {
+  hal::LinkImpairment leader_out = options_.link;
   for (const LockstepFault& f : options_.faults) {
     hal::FaultRule rule;
     rule.filter.start_ns = to_ns(f.start_s);
     rule.filter.end_ns = f.duration_s >= 1e8 ? rule.filter.end_ns : to_ns(f.end_s());
-    switch (f.kind) {
-      case FaultKind::kDrop:
-        rule.settings.drop_probability = f.percent / 100.0;
-        network_->add_fault_rule(rule);
-        break;
-      case FaultKind::kCorrupt:
-        // The CAN CRC stops corrupted frames on a real bus; what passes it reaches the firmware's
-        // input checks, which this fault exercises (the plant's actuators are not under test).
-        rule.settings.corrupt_probability = f.percent / 100.0;
-        rule.filter.destination_mask = vessel_endpoints(scenario_.vessel_count());
-        network_->add_fault_rule(rule);
-        break;
-      case FaultKind::kDuplicateFast:
-        rule.settings.duplicate_probability = f.percent / 100.0;
-        rule.filter.pgn = can::kPgnLeaderTrajectory;
-        network_->add_fault_rule(rule);
-        rule.filter.pgn = can::kPgnSpeedComponents;
-        network_->add_fault_rule(rule);
-        break;
-      case FaultKind::kLeaderOutage:
-        rule.settings.drop_probability = 1.0;
-        rule.filter.pgn = can::kPgnLeaderTrajectory;
-        network_->add_fault_rule(rule);
-        break;
-      default:
-        break;  // sensor faults act where the frames are made
+    for (int i = 0; i < scenario_.vessel_count(); ++i) {
+      hal::MemoryCanNetwork& bus = buses_->bus_network(i);
+      switch (f.kind) {
+        case FaultKind::kDrop:
+          rule.settings.drop_probability = f.percent / 100.0;
+          bus.add_fault_rule(rule);
+          break;
+        case FaultKind::kCorrupt:
+          // The CAN CRC stops corrupted frames on a real bus; what passes it reaches the firmware's
+          // input checks, which this fault exercises (the plant's actuators are not under test).
+          rule.settings.corrupt_probability = f.percent / 100.0;
+          rule.filter.destination_mask = kVesselEndpointMask;
+          bus.add_fault_rule(rule);
+          break;
+        case FaultKind::kDuplicateFast:
+          rule.settings.duplicate_probability = f.percent / 100.0;
+          rule.filter.pgn = can::kPgnSpeedComponents;
+          bus.add_fault_rule(rule);
+          break;
+        default:
+          break;  // sensor faults act where the frames are made, link faults on the link
+      }
+    }
+    // The leader's datagrams do not reach the followers: a blackout of its sending pairs.
+    if (f.kind == FaultKind::kLeaderOutage && leader_out.blackout_count < hal::kMaxBlackouts) {
+      leader_out.blackouts[leader_out.blackout_count++] =
+          hal::BlackoutWindow{f.start_s, std::min(f.end_s(), hal::kMaxBlackoutTimeS)};
     }
   }
+  buses_->link_network().set_impairment_all(options_.link);
+  for (int j = 1; j < scenario_.vessel_count(); ++j) {
+    buses_->link_network().set_impairment(0, static_cast<std::size_t>(j), leader_out);
+  }
+}
+
+long LockstepMethod::sensor_encode_failures() const {
+  long n = 0;
+  if (!buses_) return 0;
+  for (int i = 0; i < buses_->vessels(); ++i) n += buses_->plant(i).counters().sensor_encode_failures;
+  return n;
 }
 
 void LockstepMethod::reset(const Scenario& scenario) {
@@ -71,12 +84,23 @@ void LockstepMethod::reset(const Scenario& scenario) {
   const int n = scenario.vessel_count();
   history_.reserve(static_cast<std::size_t>(std::lround(scenario.duration_s / scenario.period_s) + 2) *
                    static_cast<std::size_t>(n));
-  network_ = std::make_unique<hal::MemoryCanNetwork>(clock_, static_cast<std::size_t>(n + 1), options_.seed);
-  add_network_faults();
-  plant_ = std::make_unique<plant::PlantBus>(network_->endpoint(kPlantEndpoint), kOriginLatitudeDeg, kOriginLongitudeDeg);
-  for (int i = 0; i < n; ++i) plant_->add_vessel(i, sensor_address(i), controller_address(i));
-  plant_->add_vessel(kStrangerIndex, kUnknownSource, 0xFF);
   for (auto& app : apps_) app.reset();
+  buses_.reset();
+  plant::SeparateBusesOptions bus_options;
+  bus_options.vessels = n;
+  bus_options.seed = options_.seed;
+  bus_options.origin_latitude_deg = kOriginLatitudeDeg;
+  bus_options.origin_longitude_deg = kOriginLongitudeDeg;
+  for (int i = 0; i < n; ++i) {
+    bus_options.clock_offset_ns[static_cast<std::size_t>(i)] = options_.clock_offset_ns[static_cast<std::size_t>(i)];
+    bus_options.clock_drift_ppm[static_cast<std::size_t>(i)] = options_.clock_drift_ppm[static_cast<std::size_t>(i)];
+  }
+  buses_ = std::make_unique<plant::SeparateBuses>(clock_, bus_options);
+  add_network_faults();
+  for (int i = 0; i < n; ++i) {
+    buses_->add_vessel(i, sensor_address(i), controller_address(i));
+    buses_->plant(i).add_vessel(kStrangerIndex, kUnknownSource, 0xFF);
+  }
   for (int i = 0; i < n; ++i) {
     std::string error;
     const std::optional<fw::FirmwareConfig> config =
@@ -85,8 +109,8 @@ void LockstepMethod::reset(const Scenario& scenario) {
       std::fprintf(stderr, "usv-sim: internal error: %s\n", error.c_str());
       std::abort();
     }
-    apps_[static_cast<std::size_t>(i)] =
-        fw::VesselApp::create(*config, network_->endpoint(static_cast<std::size_t>(i + 1)), clock_);
+    apps_[static_cast<std::size_t>(i)] = fw::VesselApp::create(*config, buses_->vessel_bus(i), buses_->vessel_clock(i),
+                                                               &buses_->vessel_link(i), &buses_->key());
     held_tau_[static_cast<std::size_t>(i)] = Input::Zero();
     last_mode_[static_cast<std::size_t>(i)] = can::ControllerMode::kStartup;
     stats_[static_cast<std::size_t>(i)] = LockstepVesselStats{};
@@ -98,6 +122,7 @@ bool LockstepMethod::active(const LockstepFault& f, double t_s, int vessel) cons
 }
 
 void LockstepMethod::publish_sensors(double t_s, const std::array<State, kMaxVessels>& states) {
+  buses_->publish_time_if_due();
   for (int i = 0; i < scenario_.vessel_count(); ++i) {
     plant::SensorSelection select;
     for (const LockstepFault& f : options_.faults) {
@@ -106,7 +131,7 @@ void LockstepMethod::publish_sensors(double t_s, const std::array<State, kMaxVes
       if (f.kind == FaultKind::kAttitudeOutage) select.attitude = false;
       if (f.kind == FaultKind::kNan) select.not_available = true;
     }
-    plant_->publish(i, states[static_cast<std::size_t>(i)], select);
+    buses_->plant(i).publish(i, states[static_cast<std::size_t>(i)], select);
   }
   for (const LockstepFault& f : options_.faults) {
     if (f.kind != FaultKind::kUnknownSource || !active(f, t_s, 0)) continue;
@@ -116,49 +141,54 @@ void LockstepMethod::publish_sensors(double t_s, const std::array<State, kMaxVes
     wild[kY] = -5000.0;
     wild[kPsi] = 2.0;
     wild[kR] = 1.0;
-    plant_->publish(kStrangerIndex, wild);
+    for (int i = 0; i < scenario_.vessel_count(); ++i) buses_->plant(i).publish(kStrangerIndex, wild);
   }
 }
 
 void LockstepMethod::collect_plant_frames(double t_s) {
   got_command_.fill(false);
   plant::ReceivedFromVessel rx;
-  // Bounded: the queue holds at most MemoryCanNetwork::kQueueFrames frames.
-  for (std::size_t n = 0; n < hal::MemoryCanNetwork::kQueueFrames && plant_->receive(rx); ++n) {
-    if (rx.vessel < 0 || rx.vessel >= scenario_.vessel_count()) continue;
-    LockstepVesselStats& st = stats_[static_cast<std::size_t>(rx.vessel)];
-    switch (rx.kind) {
-      case plant::FrameKind::kCommand:
-        ++st.commands_received;
-        held_tau_[static_cast<std::size_t>(rx.vessel)] = rx.tau;
-        got_command_[static_cast<std::size_t>(rx.vessel)] = true;
-        break;
-      case plant::FrameKind::kCommandRejected:
-        ++st.commands_rejected;
-        break;
-      case plant::FrameKind::kStatus: {
-        StatusRecord rec;
-        rec.t_s = t_s;
-        rec.vessel = rx.vessel;
-        rec.status = rx.status;
-        history_.push_back(rec);
-        ++st.cycles;
-        const can::ControllerMode previous = last_mode_[static_cast<std::size_t>(rx.vessel)];
-        if (rec.status.mode == can::ControllerMode::kFailsafe) {
-          ++st.failsafe_cycles;
-          if (previous != can::ControllerMode::kFailsafe) ++st.failsafe_entries;
-        }
-        const auto reason = static_cast<std::size_t>(rec.status.reason);
-        if (reason < st.reason_cycles.size()) ++st.reason_cycles[reason];
-        last_mode_[static_cast<std::size_t>(rx.vessel)] = rec.status.mode;
-        break;
-      }
-      default:
-        break;
+  for (int bus = 0; bus < scenario_.vessel_count(); ++bus) {
+    // Bounded: each queue holds at most MemoryCanNetwork::kQueueFrames frames.
+    for (std::size_t n = 0; n < hal::MemoryCanNetwork::kQueueFrames && buses_->plant(bus).receive(rx); ++n) {
+      if (rx.vessel == bus) take_plant_frame(rx, t_s);
     }
   }
   for (int i = 0; i < scenario_.vessel_count(); ++i) {
     if (!got_command_[static_cast<std::size_t>(i)]) ++stats_[static_cast<std::size_t>(i)].commands_missing;
+  }
+}
+
+void LockstepMethod::take_plant_frame(const plant::ReceivedFromVessel& rx, double t_s) {
+  LockstepVesselStats& st = stats_[static_cast<std::size_t>(rx.vessel)];
+  switch (rx.kind) {
+    case plant::FrameKind::kCommand:
+      ++st.commands_received;
+      held_tau_[static_cast<std::size_t>(rx.vessel)] = rx.tau;
+      got_command_[static_cast<std::size_t>(rx.vessel)] = true;
+      break;
+    case plant::FrameKind::kCommandRejected:
+      ++st.commands_rejected;
+      break;
+    case plant::FrameKind::kStatus: {
+      StatusRecord rec;
+      rec.t_s = t_s;
+      rec.vessel = rx.vessel;
+      rec.status = rx.status;
+      history_.push_back(rec);
+      ++st.cycles;
+      const can::ControllerMode previous = last_mode_[static_cast<std::size_t>(rx.vessel)];
+      if (rec.status.mode == can::ControllerMode::kFailsafe) {
+        ++st.failsafe_cycles;
+        if (previous != can::ControllerMode::kFailsafe) ++st.failsafe_entries;
+      }
+      const auto reason = static_cast<std::size_t>(rec.status.reason);
+      if (reason < st.reason_cycles.size()) ++st.reason_cycles[reason];
+      last_mode_[static_cast<std::size_t>(rx.vessel)] = rec.status.mode;
+      break;
+    }
+    default:
+      break;
   }
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 /// The lock-step harness (docs/firmware.md): the firmware's loop cycle of every vessel against the
-/// simulator's plants through the in-memory CAN network on a simulated clock, so the whole chain
-/// plant -> sensor frames -> bus -> decode -> control -> command frames -> bus -> plant runs
+/// simulator's plants, every vessel on its own in-memory CAN bus and the fleet link between them
+/// (plant::SeparateBuses), on a simulated clock, so the whole chain plant -> sensor frames -> bus
+/// -> decode -> control -> command frames -> bus -> plant, and leader -> link -> followers, runs
 /// deterministically. Driven by run_simulation like any method.
 #include <array>
 #include <memory>
@@ -9,10 +10,11 @@
 #include <vector>
 
 #include "formation_method.hpp"
-#include "hal/memory_can_network.hpp"
+#include "hal/link_impairment.hpp"
 #include "hal/simulated_clock.hpp"
 #include "lockstep_faults.hpp"
 #include "plant_bus.hpp"
+#include "separate_buses.hpp"
 #include "status_records.hpp"
 #include "vessel_app.hpp"
 
@@ -20,7 +22,11 @@ namespace usv::sim {
 
 struct LockstepOptions {
   std::vector<LockstepFault> faults;
-  std::uint64_t seed = 1;  ///< the network's fault random sequence
+  std::uint64_t seed = 1;  ///< the buses' fault and the link's random sequences
+  hal::LinkImpairment link;  ///< every directed pair of the fleet link (`--link SPEC`); ideal by default
+  /// Vessel computers' clocks against the truth (offset at time 0, drift): the link must not care.
+  std::array<std::int64_t, kMaxVessels> clock_offset_ns{};
+  std::array<double, kMaxVessels> clock_drift_ppm{};
   /// The process's heap allocation count (e.g. the counting allocator of tests/support), read
   /// around every loop cycle after the first; nullptr: not counted.
   std::uint64_t (*allocation_count)() = nullptr;
@@ -55,19 +61,22 @@ class LockstepMethod final : public FormationMethod {
   const std::vector<StatusRecord>& status_history() const { return history_; }
   const LockstepVesselStats& stats(int vessel) const { return stats_[static_cast<std::size_t>(vessel)]; }
   /// Frames the harness could not encode (a plant value beyond a field's range).
-  long sensor_encode_failures() const { return plant_ ? plant_->counters().sensor_encode_failures : 0; }
+  long sensor_encode_failures() const;
+  /// The buses and the link of the current run (after reset).
+  const plant::SeparateBuses& buses() const { return *buses_; }
+  const fw::VesselApp& app(int vessel) const { return *apps_[static_cast<std::size_t>(vessel)]; }
 
  private:
   bool active(const LockstepFault& f, double t_s, int vessel) const;
   void publish_sensors(double t_s, const std::array<State, kMaxVessels>& states);
   void collect_plant_frames(double t_s);
+  void take_plant_frame(const plant::ReceivedFromVessel& rx, double t_s);
   void add_network_faults();
 
   LockstepOptions options_;
   Scenario scenario_;
   hal::SimulatedClock clock_;
-  std::unique_ptr<hal::MemoryCanNetwork> network_;
-  std::unique_ptr<plant::PlantBus> plant_;
+  std::unique_ptr<plant::SeparateBuses> buses_;
   std::array<std::unique_ptr<fw::VesselApp>, kMaxVessels> apps_;
   std::array<Input, kMaxVessels> held_tau_{};
   std::array<bool, kMaxVessels> got_command_{};

@@ -152,6 +152,15 @@ inline constexpr IntRange kFifoPriority{0, 99};
 inline constexpr IntRange kCpu{-1, 1023};
 /// Receive drain bound per cycle (three vessels send about 55 frames a cycle).
 inline constexpr IntRange kFramesPerCycle{1, 1024};
+/// The fleet link (docs/link.md): ids, ports and ages.
+inline constexpr IntRange kFleetId{0, 65535};
+inline constexpr IntRange kFleetVessels{1, 9};
+inline constexpr IntRange kUdpPort{1, 65535};
+/// Datagrams older than this are refused; an hour at most (a sender's clock an hour off is broken).
+inline constexpr Range kLinkMaxAgeS{0.0, 3600.0, true, false};
+/// The held trajectory's ages for the degraded behaviour and for the failsafe.
+inline constexpr Range kLinkDegradedAfterS{0.0, 60.0, true, false};
+inline constexpr Range kLinkFailsafeAfterS{0.0, 600.0, true, false};
 /// usv-fw --cycles.
 inline constexpr IntRange kCycles{1, 1000000000};
 

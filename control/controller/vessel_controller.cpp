@@ -20,7 +20,8 @@ void emplace_controller(const VesselControllerSettings& s, auto& controller) {
 VesselController::VesselController(const VesselControllerSettings& settings)
     : settings_(settings),
       horizon_(horizon_for(settings.control.variant, settings.control.period_s)),
-      observer_(settings.control.vessel, settings.observer_gains) {
+      observer_(settings.control.vessel, settings.observer_gains),
+      hold_course_(settings.control.vessel) {
   if (horizon_.prediction_steps == kArticleHorizon) {
     emplace_controller<kArticleHorizon, kArticleHorizon>(settings_, controller_);
   } else if (horizon_.prediction_steps == kFineHorizon) {
@@ -34,6 +35,8 @@ void VesselController::restart(const State& chi) {
   observer_.reset(chi);
   tau_prev_ = Input::Zero();
   restarted_ = true;
+  holding_ = false;
+  path_.count = 0;
   std::visit(
       [&chi](auto& c) {
         using C = std::decay_t<decltype(c)>;
@@ -67,13 +70,51 @@ const VesselStep& VesselController::step(double t_s, const State& chi, double dt
       },
       controller_);
   r.tau = r.mpc.tau;
+  r.held_course = false;
+  holding_ = false;
+  finish(r);
+  record_path();
+  return r;
+}
+
+const VesselStep& VesselController::hold(const State& chi, double dt_s) {
+  if (!restarted_) observer_.update(chi, tau_prev_, dt_s);
+  restarted_ = false;
+  VesselStep& r = last_;
+  r.estimate = settings_.use_observer ? observer_.estimate() : Disturbance::Zero();
+  r.mpc = mpc::MpcStepReport{};
+  if (!holding_) hold_course_.start(chi);
+  holding_ = true;
+  r.tau = hold_course_.step(chi, tau_prev_);
+  r.desired = chi;
+  r.desired[kPsi] = hold_course_.heading_rad();
+  r.held_course = true;
+  path_.count = 0;
+  finish(r);
+  return r;
+}
+
+void VesselController::finish(VesselStep& r) {
   r.non_finite_replaced = !r.tau.allFinite();
   if (r.non_finite_replaced) {
     ++non_finite_commands_;
     r.tau = Input::Zero();
   }
   tau_prev_ = r.tau;
-  return r;
+}
+
+void VesselController::record_path() {
+  visit_mpc([this](const auto& mpc) {
+    const auto& x = mpc.predicted_states();
+    const int steps = static_cast<int>(x.size()) - 2;  // x(k) .. x(k + Np + 1): Np steps ahead
+    const int stride = (steps + kPredictedPathPoints - 1) / kPredictedPathPoints;
+    path_.stride_s = stride * settings_.control.period_s;
+    path_.count = 0;
+    for (int s = stride; s <= steps && path_.count < kPredictedPathPoints; s += stride) {
+      path_.points_m[static_cast<std::size_t>(path_.count++)] =
+          Eigen::Vector2d(x[static_cast<std::size_t>(s)][kX], x[static_cast<std::size_t>(s)][kY]);
+    }
+  });
 }
 
 const LeaderBroadcast& VesselController::broadcast() const {

@@ -11,6 +11,7 @@
 
 #include "controller/controller_settings.hpp"
 #include "controller/follower_controller.hpp"
+#include "controller/hold_course.hpp"
 #include "controller/leader_broadcast.hpp"
 #include "controller/leader_controller.hpp"
 #include "observer/disturbance_observer.hpp"
@@ -54,6 +55,14 @@ struct VesselControllerSettings {
   ObserverGains observer_gains = observer_gains_scaled(kOursObserverGainScale);
 };
 
+/// Positions a vessel predicts for itself over its horizon, at a fixed stride (the state beacon).
+inline constexpr int kPredictedPathPoints = 21;
+struct PredictedPath {
+  double stride_s = 0.1;  ///< time between points; point i is (i + 1) * stride_s after the step
+  int count = 0;          ///< valid points, 0 .. kPredictedPathPoints
+  std::array<Eigen::Vector2d, kPredictedPathPoints> points_m{};
+};
+
 /// What one step did.
 struct VesselStep {
   Input tau = Input::Zero();                  ///< the command (zero when the controller's was not finite)
@@ -61,6 +70,7 @@ struct VesselStep {
   Disturbance estimate = Disturbance::Zero(); ///< d_hat the MPC used
   mpc::MpcStepReport mpc;
   bool non_finite_replaced = false;           ///< the controller's command was not finite: zero sent
+  bool held_course = false;                   ///< the degraded behaviour (hold()) made the command
 };
 
 class VesselController {
@@ -76,6 +86,15 @@ class VesselController {
   /// step (not used by the first step after restart()). Followers pass the leader's broadcast
   /// (broadcast_valid()); the leader passes nullptr. No heap.
   const VesselStep& step(double t_s, const State& chi, double dt_s, const LeaderBroadcast* leader);
+
+  /// The degraded behaviour instead of a step (a follower whose leader's trajectory is too old,
+  /// leader_link.hpp): HoldCourse from the heading at the first hold() since the last step() or
+  /// restart(); the observer, the previous input and the finite guard as in step(). No heap.
+  const VesselStep& hold(const State& chi, double dt_s);
+
+  /// The positions the last step() predicted (empty after hold() or restart()): every
+  /// horizon step, or every second one of a horizon longer than kPredictedPathPoints - 1.
+  const PredictedPath& predicted_path() const { return path_; }
 
   bool is_leader() const { return settings_.leader; }
   const Horizon& horizon() const { return horizon_; }
@@ -105,10 +124,16 @@ class VesselController {
                FollowerController<kFineHorizon, kFineControlHorizon>>
       controller_;
   DisturbanceObserver observer_;
+  HoldCourse hold_course_;
+  bool holding_ = false;
+  PredictedPath path_{};
   Input tau_prev_ = Input::Zero();
   bool restarted_ = true;
   VesselStep last_{};
   std::uint32_t non_finite_commands_ = 0;
+
+  void finish(VesselStep& r);
+  void record_path();
 };
 
 }  // namespace usv::ctl

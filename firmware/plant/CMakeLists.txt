@@ -1,10 +1,11 @@
 # The plant's side of a vessel bus (docs/firmware.md, "Stand-ins for the vessels"): the sensor
 # frames of a plant state and the adapter that publishes them and validates what the controllers
-# send back. Used by lock-step, HIL and the loop benchmark's rig; not part of the vessel
+# send back, and every vessel on its own in-memory bus with the fleet link between them
+# (separate_buses). Used by lock-step, HIL and the loop benchmark's rig; not part of the vessel
 # application (usv_firmware), which never links it.
-add_library(usv_plant STATIC plant_frames.cpp plant_bus.cpp)
+add_library(usv_plant STATIC plant_frames.cpp plant_bus.cpp separate_buses.cpp)
 target_include_directories(usv_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(usv_plant PUBLIC usv_control usv_can usv_hal_core PRIVATE usv_warnings usv_embedded_flags)
+target_link_libraries(usv_plant PUBLIC usv_control usv_can usv_hal_core usv_hal_sim usv_link PRIVATE usv_warnings usv_embedded_flags)
 
 # usv_fw_rig: three vessel applications and simulated plants on the in-memory bus (usv-fw
 # --bench-loop, usv-bench), with the case 3 configurations compiled in.

@@ -5,12 +5,9 @@
 
 namespace usv::fw {
 
-FormationRig::FormationRig(Token /*token*/, const hal::Clock& clock)
-    : network_(std::make_unique<hal::MemoryCanNetwork>(clock, kVessels + 1)) {}
-
 std::unique_ptr<FormationRig> FormationRig::create(const hal::Clock& clock, std::string& error) {
   // The clock must outlive the rig (the network and the applications read it).
-  auto rig = std::make_unique<FormationRig>(Token{}, clock);
+  auto rig = std::make_unique<FormationRig>(Token{});
   for (int i = 0; i < kVessels; ++i) {
     const std::optional<FirmwareConfig> config =
         parse_firmware_config(kRigConfigs[i], std::string("firmware/config/case3/vessel") + std::to_string(i) + ".conf",
@@ -19,16 +16,17 @@ std::unique_ptr<FormationRig> FormationRig::create(const hal::Clock& clock, std:
     rig->configs_[static_cast<std::size_t>(i)] = *config;
   }
   rig->period_s_ = rig->configs_[0].control.period_s;
-  const FirmwareConfig& c0 = rig->configs_[0];
-  rig->plant_ = std::make_unique<plant::PlantBus>(rig->network_->endpoint(0), c0.origin_latitude_deg,
-                                                  c0.origin_longitude_deg);
+  plant::SeparateBusesOptions options;
+  options.vessels = kVessels;
+  options.origin_latitude_deg = rig->configs_[0].origin_latitude_deg;
+  options.origin_longitude_deg = rig->configs_[0].origin_longitude_deg;
+  rig->buses_ = std::make_unique<plant::SeparateBuses>(clock, options);
+  plant::SeparateBuses& buses = *rig->buses_;
   for (int i = 0; i < kVessels; ++i) {
     const FirmwareConfig& c = rig->configs_[static_cast<std::size_t>(i)];
-    rig->plant_->add_vessel(i, c.can.sensors, c.can.controller);
-  }
-  for (int i = 0; i < kVessels; ++i) {
-    rig->apps_[static_cast<std::size_t>(i)] = VesselApp::create(
-        rig->configs_[static_cast<std::size_t>(i)], rig->network_->endpoint(static_cast<std::size_t>(i) + 1), clock);
+    buses.add_vessel(i, c.can.sensors, c.can.controller);
+    rig->apps_[static_cast<std::size_t>(i)] =
+        VesselApp::create(c, buses.vessel_bus(i), buses.vessel_clock(i), &buses.vessel_link(i), &buses.key());
   }
   // Case 3 (docs/scenarios.md): at rest at (3, 10), (4, 14), (6, 3).
   rig->states_ = {state_at_rest(3.0, 10.0), state_at_rest(4.0, 14.0), state_at_rest(6.0, 3.0)};
@@ -37,17 +35,20 @@ std::unique_ptr<FormationRig> FormationRig::create(const hal::Clock& clock, std:
 }
 
 void FormationRig::publish_sensors() {
-  for (int i = 0; i < kVessels; ++i) plant_->publish(i, states_[static_cast<std::size_t>(i)]);
+  buses_->publish_time_if_due();
+  for (int i = 0; i < kVessels; ++i) buses_->plant(i).publish(i, states_[static_cast<std::size_t>(i)]);
 }
 
 int FormationRig::collect_commands() {
   plant::ReceivedFromVessel rx;
   int received = 0;
-  // Bounded: the network queue holds at most kQueueFrames frames.
-  for (std::size_t n = 0; n < hal::MemoryCanNetwork::kQueueFrames && plant_->receive(rx); ++n) {
-    if (rx.kind != plant::FrameKind::kCommand) continue;
-    tau_[static_cast<std::size_t>(rx.vessel)] = rx.tau;
-    ++received;
+  // Bounded: each network queue holds at most kQueueFrames frames.
+  for (int i = 0; i < kVessels; ++i) {
+    for (std::size_t n = 0; n < hal::MemoryCanNetwork::kQueueFrames && buses_->plant(i).receive(rx); ++n) {
+      if (rx.kind != plant::FrameKind::kCommand || rx.vessel != i) continue;
+      tau_[static_cast<std::size_t>(i)] = rx.tau;
+      ++received;
+    }
   }
   return received;
 }

@@ -1,7 +1,9 @@
 #include "firmware_config.hpp"
 
+#include <algorithm>
 #include <array>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "can/command_messages.hpp"
@@ -32,7 +34,17 @@ std::set<std::string> known_keys() {
                                 "timeout.rate_of_turn_s",
                                 "timeout.speed_s",
                                 "timeout.roll_rate_s",
-                                "timeout.leader_s",
+                                "link.transport",
+                                "link.bind",
+                                "link.peers",
+                                "link.multicast",
+                                "link.key_file",
+                                "link.fleet_id",
+                                "link.vessels",
+                                "link.leader_id",
+                                "link.max_age_s",
+                                "link.degraded_after_s",
+                                "link.failsafe_after_s",
                                 "failsafe.hold_s",
                                 "origin.latitude_deg",
                                 "origin.longitude_deg",
@@ -85,6 +97,76 @@ void read_thruster_timeout(cfg::KeyValueFile& f, double period_s, std::optional<
     return;
   }
   out = t;
+}
+
+/// "ADDRESS:PORT" (a numeric IPv4 address: the link does no name lookup).
+bool parse_endpoint(std::string_view text, std::string& address, std::uint16_t& port) {
+  while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
+  while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
+  const std::size_t colon = text.rfind(':');
+  long p = 0;
+  if (colon == std::string_view::npos || colon == 0 || !cfg::parse_integer(text.substr(colon + 1), p) ||
+      !bounds::contains(bounds::kUdpPort, p)) {
+    return false;
+  }
+  address = std::string(text.substr(0, colon));
+  port = static_cast<std::uint16_t>(p);
+  return true;
+}
+
+void read_link(cfg::KeyValueFile& f, FirmwareConfig& c) {
+  std::string transport = "none";
+  f.choice("link.transport", false, {"none", "udp"}, transport);
+  if (f.failed()) return;
+  c.link.transport = transport == "udp" ? LinkConfig::Transport::kUdp : LinkConfig::Transport::kNone;
+  long v = 0;
+  if (f.integer_in("link.fleet_id", false, bounds::kFleetId, v)) c.link.fleet_id = static_cast<std::uint16_t>(v);
+  if (!f.failed() && f.integer_in("link.vessels", false, bounds::kFleetVessels, v)) c.link.vessel_count = static_cast<int>(v);
+  if (!f.failed() && f.integer_in("link.leader_id", false, bounds::kVessel, v)) c.link.leader_id = static_cast<int>(v);
+  if (!f.failed()) f.number_in("link.max_age_s", false, bounds::kLinkMaxAgeS, c.link.max_age_s);
+  if (!f.failed()) f.number_in("link.degraded_after_s", false, bounds::kLinkDegradedAfterS, c.link.leader.degraded_after_s);
+  if (!f.failed()) f.number_in("link.failsafe_after_s", false, bounds::kLinkFailsafeAfterS, c.link.leader.failsafe_after_s);
+  if (f.failed()) return;
+  if (c.link.leader.failsafe_after_s <= c.link.leader.degraded_after_s) {
+    f.fail("link.failsafe_after_s", "must be longer than link.degraded_after_s");
+    return;
+  }
+  if (c.vessel >= c.link.vessel_count || c.link.leader_id >= c.link.vessel_count) {
+    f.fail("link.vessels", "must count this vessel and the leader (ids 0 .. link.vessels - 1)");
+    return;
+  }
+  if (c.link.transport != LinkConfig::Transport::kUdp) return;
+  if (!f.has("link.bind") || !parse_endpoint(f.text("link.bind"), c.link.bind_address, c.link.port)) {
+    f.fail("link.bind", f.has("link.bind") ? "expected ADDRESS:PORT, got " + cfg::quoted(f.text("link.bind")) : "");
+    return;
+  }
+  if (f.has("link.multicast")) {
+    if (!parse_endpoint(f.text("link.multicast"), c.link.multicast_group, c.link.multicast_port)) {
+      f.fail("link.multicast", "expected GROUP:PORT, got " + cfg::quoted(f.text("link.multicast")));
+      return;
+    }
+  } else if (f.has("link.peers")) {
+    const std::string peers = f.text("link.peers");
+    std::size_t at = 0;
+    while (at <= peers.size()) {
+      const std::size_t comma = std::min(peers.find(',', at), peers.size());
+      std::pair<std::string, std::uint16_t> peer;
+      if (!parse_endpoint(std::string_view(peers).substr(at, comma - at), peer.first, peer.second)) {
+        f.fail("link.peers", "expected ADDRESS:PORT, ADDRESS:PORT, ..., got " + cfg::quoted(peers));
+        return;
+      }
+      c.link.peers.push_back(peer);
+      at = comma + 1;
+    }
+  } else {
+    f.fail("link.peers", "link.transport = udp needs link.peers or link.multicast");
+    return;
+  }
+  if (!f.has("link.key_file")) {
+    f.fail("link.key_file", "");
+    return;
+  }
+  c.link.key_file = f.text("link.key_file");
 }
 
 }  // namespace
@@ -144,12 +226,11 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
     double* value;
     bounds::Range range;
   };
-  const std::array<KeyedValue, 7> timeouts = {{{"timeout.position_s", &c.timeouts.position_s, bounds::kTimeoutS},
+  const std::array<KeyedValue, 6> timeouts = {{{"timeout.position_s", &c.timeouts.position_s, bounds::kTimeoutS},
                                                {"timeout.attitude_s", &c.timeouts.attitude_s, bounds::kTimeoutS},
                                                {"timeout.rate_of_turn_s", &c.timeouts.rate_of_turn_s, bounds::kTimeoutS},
                                                {"timeout.speed_s", &c.timeouts.speed_s, bounds::kTimeoutS},
                                                {"timeout.roll_rate_s", &c.timeouts.roll_rate_s, bounds::kTimeoutS},
-                                               {"timeout.leader_s", &c.timeouts.leader_s, bounds::kTimeoutS},
                                                {"failsafe.hold_s", &c.failsafe_hold_s, bounds::kFailsafeHoldS}}};
   for (const KeyedValue& t : timeouts) {
     if (!f.failed()) f.number_in(t.key, false, t.range, *t.value);
@@ -181,6 +262,7 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   if (!f.failed() && f.integer_in("can.max_frames_per_cycle", false, bounds::kFramesPerCycle, small)) {
     c.max_frames_per_cycle = static_cast<int>(small);
   }
+  if (!f.failed()) read_link(f, c);
   return f.finish(std::move(c), error);
 }
 

@@ -3,12 +3,16 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include "common/input_bounds.hpp"
 #include "controller/controller_settings.hpp"
+#include "controller/leader_link.hpp"
 #include "controller/vessel_controller.hpp"
+#include "fleet_link_client.hpp"
 #include "observer/disturbance_observer.hpp"
 
 namespace usv::fw {
@@ -22,7 +26,6 @@ struct SensorTimeouts {
   double rate_of_turn_s = 0.35;
   double speed_s = 0.35;
   double roll_rate_s = 0.35;
-  double leader_s = 1.0;  ///< followers: the leader's broadcast trajectory
 };
 
 /// NMEA 2000 source addresses this vessel talks to (static on our bus, docs/can.md).
@@ -48,6 +51,23 @@ struct AllocationSettings {
   std::optional<double> thruster_timeout_s;
 };
 
+/// The fleet link (docs/link.md, "The vessel's end"; docs/firmware.md, `link.*`).
+struct LinkConfig {
+  enum class Transport : std::uint8_t { kNone = 0, kUdp = 1 };
+  Transport transport = Transport::kNone;
+  std::string bind_address = "0.0.0.0";
+  std::uint16_t port = 0;                                    ///< the local UDP port
+  std::vector<std::pair<std::string, std::uint16_t>> peers;  ///< unicast: every other vessel
+  std::string multicast_group;                               ///< instead of peers
+  std::uint16_t multicast_port = 0;
+  std::string key_file;                                      ///< the fleet key (mode 0600)
+  std::uint16_t fleet_id = 1;
+  int vessel_count = 3;                                      ///< vessels of the fleet, ids 0 .. count - 1
+  int leader_id = 0;
+  double max_age_s = 5.0;                                    ///< datagrams older than this are refused
+  ctl::LeaderLinkSettings leader;                            ///< degraded / failsafe ages of the trajectory
+};
+
 struct RealtimeSettings {
   bool lock_memory = true;
   int fifo_priority = 0;  ///< 0: keep the default scheduler
@@ -69,6 +89,7 @@ struct FirmwareConfig {
   double origin_longitude_deg = 0.0;
   AllocationSettings allocation;
   RealtimeSettings realtime;
+  LinkConfig link;
   int max_frames_per_cycle = 128;     ///< receive drain bound (three vessels send ~55 frames a cycle)
 };
 
@@ -81,6 +102,19 @@ inline ctl::VesselControllerSettings vessel_controller_settings(const FirmwareCo
   s.offset_change = c.offset_change;
   s.use_observer = c.use_observer;
   s.observer_gains = c.observer_gains;
+  return s;
+}
+
+/// The fleet link's end this configuration describes.
+inline fleet::FleetLinkSettings fleet_link_settings(const FirmwareConfig& c) {
+  fleet::FleetLinkSettings s;
+  s.fleet_id = c.link.fleet_id;
+  s.own_id = static_cast<std::uint8_t>(c.vessel);
+  s.leader_id = static_cast<std::uint8_t>(c.link.leader_id);
+  s.vessel_count = static_cast<std::uint8_t>(c.link.vessel_count);
+  s.max_age_s = c.link.max_age_s;
+  s.period_s = c.control.period_s;
+  s.leader = c.link.leader;
   return s;
 }
 

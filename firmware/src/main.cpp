@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include "bench_loop.hpp"
@@ -16,7 +17,9 @@
 #include "hal/monotonic_clock.hpp"
 #include "hal/realtime.hpp"
 #include "hal/socketcan_bus.hpp"
+#include "hal/udp_fleet_link.hpp"
 #include "key_value_file.hpp"
+#include "link/key_file.hpp"
 #include "vessel_app.hpp"
 
 namespace {
@@ -163,13 +166,38 @@ int main(int argc, char** argv) {
   usv::hal::SocketCanOptions can_options;
   const std::array<std::uint32_t, 6> wanted = {usv::can::kPgnPositionRapid, usv::can::kPgnAttitude, usv::can::kPgnRateOfTurn,
                                   usv::can::kPgnSpeedComponents, usv::can::kPgnRollRate,
-                                  usv::can::kPgnLeaderTrajectory};
+                                  usv::can::kPgnSystemTime};
   for (std::uint32_t pgn : wanted) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
   usv::hal::SocketCanBus bus;
   if (!bus.open(iface, can_options, error)) return value_error(error);
 
+  // The fleet link: its key first (refused when group- or world-readable, never printed), then
+  // the socket. A key file named relatively is beside the configuration.
+  usv::link::FleetKey key;
+  usv::hal::UdpFleetLink udp;
+  const bool use_link = config->link.transport == usv::fw::LinkConfig::Transport::kUdp;
+  if (use_link) {
+    if (usv::link::init_crypto() != usv::link::CryptoStatus::kOk) return value_error("cannot initialise libsodium");
+    std::filesystem::path key_path = config->link.key_file;
+    if (key_path.is_relative()) key_path = std::filesystem::path(config_path).parent_path() / key_path;
+    if (usv::link::load_key_file(key_path.string(), key, error) != usv::link::KeyFileStatus::kOk) {
+      return value_error(error);
+    }
+    usv::hal::UdpLinkOptions link_options;
+    link_options.bind_address = config->link.bind_address;
+    link_options.port = config->link.port;
+    link_options.peers = config->link.peers;
+    link_options.multicast_group = config->link.multicast_group;
+    link_options.multicast_port = config->link.multicast_port;
+    if (!udp.open(link_options, error)) return value_error("fleet link: " + error);
+  } else if (!quiet) {
+    std::fprintf(stderr, "usv-fw: no fleet link (link.transport = none): %s\n",
+                 config->is_leader() ? "the trajectory is not sent" : "no trajectory, the vessel stays in failsafe");
+  }
+
   usv::hal::MonotonicClock clock;
-  std::unique_ptr<usv::fw::VesselApp> app = usv::fw::VesselApp::create(*config, bus, clock);
+  std::unique_ptr<usv::fw::VesselApp> app =
+      usv::fw::VesselApp::create(*config, bus, clock, use_link ? &udp : nullptr, use_link ? &key : nullptr);
 
   usv::hal::RealtimeOptions rt;
   rt.lock_memory = config->realtime.lock_memory;
@@ -214,6 +242,20 @@ int main(int argc, char** argv) {
                  c.cycles, c.frames_received, c.frames_ignored, c.decode_errors, c.send_busy, c.send_errors,
                  c.failsafe_entries, b.sent, b.received, b.tx_busy, b.tx_errors, b.rx_errors, b.reopen_attempts,
                  static_cast<long long>(timer.stats().max_latency_ns));
+    // The fleet link's counters (docs/link.md): what it sent, and each verdict on what it received.
+    if (const auto& link = app->loop().link()) {
+      const usv::link::ReceiverCounters& r = link->receiver_counters();
+      std::fprintf(stderr,
+                   "usv-fw: link sent=%llu send_busy=%llu accepted=%llu malformed=%llu bad_mac=%llu unknown_sender=%llu "
+                   "own_id=%llu wrong_role=%llu replayed=%llu too_old=%llu from_the_future=%llu degraded_cycles=%u\n",
+                   static_cast<unsigned long long>(link->counters().sent),
+                   static_cast<unsigned long long>(link->counters().send_busy),
+                   static_cast<unsigned long long>(r.accepted), static_cast<unsigned long long>(r.malformed),
+                   static_cast<unsigned long long>(r.bad_mac), static_cast<unsigned long long>(r.unknown_sender),
+                   static_cast<unsigned long long>(r.own_id), static_cast<unsigned long long>(r.wrong_role),
+                   static_cast<unsigned long long>(r.replayed), static_cast<unsigned long long>(r.too_old),
+                   static_cast<unsigned long long>(r.from_the_future), c.degraded_cycles);
+    }
   }
   return 0;
 }

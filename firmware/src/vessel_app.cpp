@@ -2,10 +2,10 @@
 
 namespace usv::fw {
 
-std::unique_ptr<VesselApp> VesselApp::create(const FirmwareConfig& config, hal::CanBus& bus,
-                                             const hal::Clock& clock) {
+std::unique_ptr<VesselApp> VesselApp::create(const FirmwareConfig& config, hal::CanBus& bus, const hal::Clock& clock,
+                                             hal::FleetLink* link, const link::FleetKey* key) {
   auto app = std::make_unique<VesselApp>(Token{});
-  app->loop_.emplace(config, bus, clock);
+  app->loop_.emplace(config, bus, clock, link, key);
   return app;
 }
 

@@ -14,7 +14,9 @@ namespace usv::fw {
 class VesselApp {
  public:
   /// Start-up only: builds the controller (sizes fixed at compile time).
-  static std::unique_ptr<VesselApp> create(const FirmwareConfig& config, hal::CanBus& bus, const hal::Clock& clock);
+  /// `link` and `key` (both or neither, outliving the application): the fleet link.
+  static std::unique_ptr<VesselApp> create(const FirmwareConfig& config, hal::CanBus& bus, const hal::Clock& clock,
+                                           hal::FleetLink* link = nullptr, const link::FleetKey* key = nullptr);
 
   /// Only create() can make the token: an application always has its controller.
   class Token {
@@ -29,6 +31,7 @@ class VesselApp {
   const LoopCounters& counters() const;
   const CycleReport& last() const;
   const SensorInputs& sensors() const;
+  const VesselLoop& loop() const { return *loop_; }
   /// The horizon the controller plans (ctl::horizon_for the configured variant and period).
   const ctl::Horizon& horizon() const { return loop_->controller().horizon(); }
 

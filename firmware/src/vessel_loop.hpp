@@ -1,7 +1,8 @@
 #pragma once
 /// One cycle of the vessel's fixed-rate loop, everything after the sleep (architecture.md, "The
-/// loop"): drain and decode the bus, assemble the state, failsafe, observer, desired trajectory,
-/// one MPC step, commands, leader broadcast, status. No heap, no exceptions, bounded.
+/// loop"): drain and decode the vessel's own bus, the fleet link, assemble the state, failsafe,
+/// observer, desired trajectory, one MPC step (or the degraded hold), commands, the leader's
+/// trajectory and every vessel's beacon on the link, status. No heap, no exceptions, bounded.
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -13,6 +14,8 @@
 #include "controller/vessel_controller.hpp"
 #include "failsafe_monitor.hpp"
 #include "firmware_config.hpp"
+#include "fleet_link_client.hpp"
+#include "gnss_clock.hpp"
 #include "hal/can_bus.hpp"
 #include "hal/clock.hpp"
 #include "sensor_inputs.hpp"
@@ -31,6 +34,8 @@ struct CycleReport {
   Disturbance estimate = Disturbance::Zero();
   mpc::MpcStepReport mpc;
   bool solved = false;               ///< an MPC step ran this cycle
+  bool degraded = false;             ///< a follower holding its course: the leader's trajectory is too old
+  ctl::LeaderLinkState leader_link = ctl::LeaderLinkState::kLost;  ///< followers: the trajectory's state
 };
 
 /// Counters since start-up.
@@ -46,14 +51,18 @@ struct LoopCounters {
   std::uint32_t non_finite_commands = 0; ///< never sent: replaced by zero
   std::uint32_t allocation_saturations = 0;
   std::uint32_t failsafe_entries = 0;
-  std::uint32_t leader_discontinuities = 0;  ///< broadcasts held back: they did not continue the last one
+  std::uint32_t leader_discontinuities = 0;  ///< trajectories held back: they did not continue the last one
+  std::uint32_t degraded_cycles = 0;         ///< cycles holding course (the leader's trajectory too old)
 };
 
 class VesselLoop {
  public:
-  VesselLoop(const FirmwareConfig& config, hal::CanBus& bus, const hal::Clock& clock)
-      : config_(config), bus_(bus), clock_(clock), sensors_(config), monitor_(config.failsafe_hold_s),
-        controller_(vessel_controller_settings(config)) {}
+  /// `link` and `key` (both or neither) carry the fleet link: without them a leader sends no
+  /// trajectory and a follower has none (failsafe, kLeaderStale).
+  VesselLoop(const FirmwareConfig& config, hal::CanBus& bus, const hal::Clock& clock, hal::FleetLink* link,
+             const link::FleetKey* key)
+      : config_(config), bus_(bus), clock_(clock), link_(link), key_(key), sensors_(config),
+        monitor_(config.failsafe_hold_s), controller_(vessel_controller_settings(config)) {}
 
   /// Runs one cycle at the clock's current time; bus_down: the driver reports the interface gone.
   const CycleReport& step(std::uint32_t overrun_count = 0, bool bus_down = false) {
@@ -64,13 +73,24 @@ class VesselLoop {
     }
     ++counters_.cycles;
     drain(start_ns);
+    // The link starts with the first GNSS time: datagrams carry it, and the first sequence number
+    // is taken from it (link::sequence_start_from_gnss).
+    const std::int64_t now_gnss_ns = gnss_.valid() ? gnss_.gnss_ns(start_ns) : 0;
+    if (!client_ && link_ != nullptr && key_ != nullptr && gnss_.valid()) {
+      client_.emplace(*link_, *key_, fleet_link_settings(config_), link::sequence_start_from_gnss(now_gnss_ns));
+    }
+    if (client_) client_->receive(now_gnss_ns);
 
     CycleReport& r = report_;
     r.solved = false;
+    r.degraded = false;
     r.mpc = mpc::MpcStepReport{};
+    r.leader_link = client_ ? client_->leader_state(now_gnss_ns) : ctl::LeaderLinkState::kLost;
     can::FailsafeReason problem = sensors_.assemble(start_ns, r.chi);
     if (bus_down) problem = can::FailsafeReason::kBusDown;
-    if (problem == can::FailsafeReason::kNone && !config_.is_leader()) problem = leader_problem(start_ns);
+    if (problem == can::FailsafeReason::kNone && !config_.is_leader() && r.leader_link == ctl::LeaderLinkState::kLost) {
+      problem = can::FailsafeReason::kLeaderStale;
+    }
     r.restarted = monitor_.update(problem, start_ns);
     r.mode = monitor_.mode();
     r.reason = monitor_.reason();
@@ -81,11 +101,14 @@ class VesselLoop {
       if (r.restarted) controller_.restart(r.chi);
       const double dt_s = 1e-9 * static_cast<double>(start_ns - last_tracking_ns_);
       last_tracking_ns_ = start_ns;
-      r.mission_time_s = controller_.is_leader()
-                             ? 1e-9 * static_cast<double>(start_ns - epoch_ns_)
-                             : broadcast_.time_s + 1e-9 * static_cast<double>(start_ns - broadcast_rx_ns_);
+      r.degraded = !controller_.is_leader() && r.leader_link == ctl::LeaderLinkState::kDegraded;
+      r.mission_time_s = controller_.is_leader() ? 1e-9 * static_cast<double>(start_ns - epoch_ns_)
+                                                 : client_->mission_time_s(now_gnss_ns);
       const ctl::VesselStep& out =
-          controller_.step(r.mission_time_s, r.chi, dt_s, controller_.is_leader() ? nullptr : &broadcast_);
+          r.degraded ? controller_.hold(r.chi, dt_s)
+                     : controller_.step(r.mission_time_s, r.chi, dt_s,
+                                        controller_.is_leader() ? nullptr : &client_->trajectory());
+      counters_.degraded_cycles += r.degraded ? 1 : 0;
       r.estimate = out.estimate;
       r.mpc = out.mpc;
       r.desired = out.desired;
@@ -95,7 +118,11 @@ class VesselLoop {
     }
     r.tau = tau;
     send_commands(tau);
-    if (controller_.is_leader() && r.solved) send_broadcast();
+    if (client_) {
+      if (controller_.is_leader() && r.solved) client_->send_trajectory(controller_.broadcast(), now_gnss_ns);
+      if (r.chi.allFinite()) client_->send_beacon(beacon(r), now_gnss_ns);
+      counters_.leader_discontinuities = static_cast<std::uint32_t>(client_->counters().leader_discontinuities);
+    }
     send_status(overrun_count, clock_.now_ns() - start_ns);
     return r;
   }
@@ -108,15 +135,31 @@ class VesselLoop {
   const SensorInputs& sensors() const { return sensors_; }
   const can::FastPacketReassembler& reassembler() const { return reassembler_; }
   const ctl::VesselController& controller() const { return controller_; }
+  /// The fleet link's end (empty until the first GNSS time, or without a link).
+  const std::optional<fleet::FleetLinkClient>& link() const { return client_; }
+  const GnssClock& gnss() const { return gnss_; }
 
  private:
-  can::FailsafeReason leader_problem(std::int64_t now_ns) const {
-    if (!broadcast_seen_) return can::FailsafeReason::kLeaderStale;
-    if (broadcast_bad_) return can::FailsafeReason::kLeaderInvalid;
-    if (now_ns - broadcast_rx_ns_ > static_cast<std::int64_t>(std::llround(config_.timeouts.leader_s * 1e9))) {
-      return can::FailsafeReason::kLeaderStale;
+  /// This vessel's state beacon: where it is, how it moves, where it expects to be.
+  link::StateBeacon beacon(const CycleReport& r) const {
+    link::StateBeacon b;
+    b.x_m = r.chi[kX];
+    b.y_m = r.chi[kY];
+    const Eigen::Vector2d v = earth_velocity_mps(r.chi);
+    b.vx_mps = v.x();
+    b.vy_mps = v.y();
+    b.heading_rad = r.chi[kPsi];
+    b.mode = r.mode != can::ControllerMode::kTracking ? link::VesselMode::kFailsafe
+             : r.degraded                              ? link::VesselMode::kDegraded
+                                                       : link::VesselMode::kTracking;
+    const ctl::PredictedPath& path = controller_.predicted_path();
+    b.stride_s = path.stride_s;
+    b.count = r.solved && !r.degraded ? path.count : 0;
+    for (int i = 0; i < b.count; ++i) {
+      const Eigen::Vector2d& p = path.points_m[static_cast<std::size_t>(i)];
+      b.points[static_cast<std::size_t>(i)] = link::PredictedPosition{p.x(), p.y()};
     }
-    return can::FailsafeReason::kNone;
+    return b;
   }
 
   void drain(std::int64_t now_ns) {
@@ -133,9 +176,9 @@ class VesselLoop {
 
   void handle_frame(const hal::ReceivedFrame& rx) {
     const can::Identifier id = can::unpack_identifier(rx.frame.id);
+    // The vessel's own bus carries its sensors and actuators only; the leader is on the link.
     const bool from_sensors = id.source == config_.can.sensors;
-    const bool from_leader = !config_.is_leader() && id.source == config_.can.leader;
-    if (!from_sensors && !from_leader) {
+    if (!from_sensors) {
       ++counters_.frames_ignored;
       return;
     }
@@ -143,13 +186,13 @@ class VesselLoop {
       can::FastPacketReassembler::Completed done{};
       const can::CodecStatus st = reassembler_.push(rx.frame, rx.receive_time_ns, done);
       if (st == can::CodecStatus::kOk) {
-        handle_message(done.pgn, from_sensors, from_leader, done.payload, done.length, rx.receive_time_ns);
+        handle_message(done.pgn, done.payload, done.length, rx.receive_time_ns);
       } else if (st != can::CodecStatus::kIncomplete) {
         ++counters_.decode_errors;
       }
       return;
     }
-    handle_message(id.pgn, from_sensors, from_leader, rx.frame.data.data(), rx.frame.length, rx.receive_time_ns);
+    handle_message(id.pgn, rx.frame.data.data(), rx.frame.length, rx.receive_time_ns);
   }
 
   template <class Msg>
@@ -159,9 +202,8 @@ class VesselLoop {
     return false;
   }
 
-  void handle_message(std::uint32_t pgn, bool from_sensors, bool from_leader, const std::uint8_t* payload,
-                      std::size_t length, std::int64_t rx_ns) {
-    if (from_sensors) {
+  void handle_message(std::uint32_t pgn, const std::uint8_t* payload, std::size_t length, std::int64_t rx_ns) {
+    {
       switch (pgn) {
         case can::kPgnPositionRapid: {
           can::PositionRapid m;
@@ -188,57 +230,16 @@ class VesselLoop {
           if (decoded(payload, length, m)) sensors_.on_roll_rate(m, rx_ns);
           return;
         }
+        case can::kPgnSystemTime: {
+          can::SystemTime m;
+          if (decoded(payload, length, m)) gnss_.on_system_time(m, rx_ns);
+          return;
+        }
         default:
           ++counters_.frames_ignored;
           return;
       }
     }
-    if (from_leader && pgn == can::kPgnLeaderTrajectory) {
-      can::LeaderTrajectory m;
-      if (!decoded(payload, length, m)) {
-        broadcast_seen_ = true;
-        broadcast_bad_ = true;
-        return;
-      }
-      ctl::LeaderBroadcast b;
-      b.time_s = 1e-3 * static_cast<double>(m.time_ms);
-      b.stride_steps = m.stride_steps;
-      b.count = m.count;
-      for (int i = 0; i < m.count && i < ctl::kBroadcastMaxPoints; ++i) {
-        const can::TrajectoryPoint& p = m.points[static_cast<std::size_t>(i)];
-        b.points[static_cast<std::size_t>(i)] = ctl::BroadcastPoint{p.x_m,     p.y_m,         p.vx_mps,
-                                                                    p.vy_mps,  p.ax_mps2,     p.ay_mps2,
-                                                                    p.heading_rad, p.heading_rate_radps,
-                                                                    p.heading_accel_radps2};
-      }
-      broadcast_seen_ = true;
-      broadcast_bad_ = !ctl::broadcast_valid(b);
-      if (!broadcast_bad_) accept_broadcast(b, rx_ns);
-      return;
-    }
-    ++counters_.frames_ignored;
-  }
-
-  /// Takes a broadcast that continues the current one (ctl::broadcasts_consistent). One that
-  /// does not is held as a candidate and counted; the next broadcast that continues the
-  /// candidate is taken (the leader really jumped, or the current one was the bad one).
-  void accept_broadcast(const ctl::LeaderBroadcast& b, std::int64_t rx_ns) {
-    const double h = config_.control.period_s;
-    const auto elapsed_s = [rx_ns](std::int64_t since_ns) { return 1e-9 * static_cast<double>(rx_ns - since_ns); };
-    const bool continues = !broadcast_taken_ || ctl::broadcasts_consistent(broadcast_, b, h, elapsed_s(broadcast_rx_ns_));
-    const bool continues_candidate =
-        candidate_held_ && ctl::broadcasts_consistent(candidate_, b, h, elapsed_s(candidate_rx_ns_));
-    if (continues || continues_candidate) {
-      broadcast_ = b;
-      broadcast_rx_ns_ = rx_ns;
-      broadcast_taken_ = true;
-      candidate_held_ = false;
-      return;
-    }
-    ++counters_.leader_discontinuities;
-    candidate_ = b;
-    candidate_rx_ns_ = rx_ns;
-    candidate_held_ = true;
   }
 
   void send(const hal::CanFrame& frame) {
@@ -282,32 +283,11 @@ class VesselLoop {
     }
   }
 
-  void send_broadcast() {
-    const ctl::LeaderBroadcast& b = controller_.broadcast();
-    can::LeaderTrajectory m;
-    m.time_ms = static_cast<std::uint32_t>(std::llround(b.time_s * 1e3));
-    m.stride_steps = static_cast<std::uint8_t>(b.stride_steps);
-    m.count = static_cast<std::uint8_t>(b.count);
-    for (int i = 0; i < b.count; ++i) {
-      const ctl::BroadcastPoint& p = b.points[static_cast<std::size_t>(i)];
-      m.points[static_cast<std::size_t>(i)] = can::TrajectoryPoint{p.x_m,     p.y_m,         p.vx_mps,
-                                                                   p.vy_mps,  p.ax_mps2,     p.ay_mps2,
-                                                                   p.heading_rad, p.heading_rate_radps,
-                                                                   p.heading_accel_radps2};
-    }
-    const can::CodecStatus st =
-        can::encode(m, id_of(can::kPgnLeaderTrajectory), static_cast<std::uint8_t>(trajectory_sequence_++ & 7u), frames_);
-    if (st != can::CodecStatus::kOk) {
-      ++counters_.encode_errors;
-      return;
-    }
-    for (std::uint8_t i = 0; i < frames_.count; ++i) send(frames_.frames[i]);
-  }
-
   void send_status(std::uint32_t overruns, std::int64_t step_ns) {
     can::ControllerStatus s;
     s.mode = report_.mode;
-    s.reason = report_.reason;
+    // Tracking with a reason: degraded, holding course because the leader's trajectory is too old.
+    s.reason = report_.degraded ? can::FailsafeReason::kLeaderStale : report_.reason;
     s.solver_status = static_cast<std::uint8_t>(report_.mpc.qp_status);
     s.solver_iterations = static_cast<std::uint8_t>(report_.mpc.qp_iterations > 255 ? 255 : report_.mpc.qp_iterations);
     s.fallback = report_.mpc.fallback;
@@ -325,24 +305,18 @@ class VesselLoop {
   FirmwareConfig config_;
   hal::CanBus& bus_;
   const hal::Clock& clock_;
+  hal::FleetLink* link_;
+  const link::FleetKey* key_;
+  std::optional<fleet::FleetLinkClient> client_;
+  GnssClock gnss_;
   SensorInputs sensors_;
   FailsafeMonitor monitor_;
   ctl::VesselController controller_;
   can::FastPacketReassembler reassembler_;
-  ctl::LeaderBroadcast broadcast_{};
-  bool broadcast_seen_ = false;
-  bool broadcast_bad_ = false;
-  bool broadcast_taken_ = false;   ///< broadcast_ holds a broadcast
-  std::int64_t broadcast_rx_ns_ = 0;
-  ctl::LeaderBroadcast candidate_{};  ///< a broadcast that did not continue broadcast_
-  bool candidate_held_ = false;
-  std::int64_t candidate_rx_ns_ = 0;
   bool started_ = false;
   std::int64_t epoch_ns_ = 0;
   std::int64_t last_tracking_ns_ = 0;
   std::uint8_t command_sequence_ = 0;
-  std::uint8_t trajectory_sequence_ = 0;
-  can::FastPacketFrames frames_{};
   CycleReport report_{};
   LoopCounters counters_{};
 };

@@ -115,7 +115,7 @@ TEST(FirmwareConfig, EveryNumberOutsideItsBoundsIsRefused) {
       {"period_s", "period_s = 1e-9", "key 'period_s': expected a number in [0.01, 1], got '1e-9'"},
       {"timeout.position_s", "timeout.position_s = 1e300", "key 'timeout.position_s': expected a number in (0, 60]"},
       {"timeout.position_s", "timeout.position_s = 0", "key 'timeout.position_s': expected a number in (0, 60]"},
-      {"timeout.leader_s", "timeout.leader_s = -1", "key 'timeout.leader_s': expected a number in (0, 60]"},
+      {"link.degraded_after_s", "link.degraded_after_s = -1", "key 'link.degraded_after_s': expected a number in (0, 60]"},
       {"failsafe.hold_s", "failsafe.hold_s = 61", "key 'failsafe.hold_s': expected a number in [0, 60]"},
       {"offset_m", "offset_m = 1e300, 0", "key 'offset_m': expected 2 comma-separated numbers each in [-1000, 1000]"},
       {"path.origin_m", "path.origin_m = 0, 25000", "key 'path.origin_m': expected 2 comma-separated numbers each in"},

@@ -1,16 +1,17 @@
 // The HIL run (sim_host/hil_runner.cpp) natively: the same run_hil that usv-sim hil drives on
-// SocketCAN, here on the in-memory bus with three real vessel applications, all on one
-// simulated clock. The VM test (tests/hil) keeps real SocketCAN; this one checks the logic.
+// SocketCAN, here with three real vessel applications, each on its own in-memory bus and the
+// in-memory fleet link between them, all on one simulated clock. The VM test (tests/hil) keeps
+// real SocketCAN and UDP; this one checks the logic.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <memory>
 
 #include "firmware_configs.hpp"
-#include "hal/memory_can_network.hpp"
 #include "hil_runner.hpp"
 #include "lockstep_method.hpp"
 #include "nmpc_method.hpp"
+#include "separate_buses.hpp"
 #include "simulation.hpp"
 #include "vessel_app.hpp"
 
@@ -78,20 +79,26 @@ TEST(HilNative, ThreeVesselApplicationsHoldTheFormationThroughTheHilLoopAsOfflin
   Scenario scenario = *paper_case(3);
   scenario.duration_s = 40.0;  // as the VM's run
   FleetClock clock;
-  auto network = std::make_unique<hal::MemoryCanNetwork>(clock, kMaxVessels + 1);
+  plant::SeparateBusesOptions bus_options;
+  bus_options.vessels = kPaperCaseVessels;
+  auto buses = std::make_unique<plant::SeparateBuses>(clock, bus_options);
   std::array<std::unique_ptr<fw::VesselApp>, kMaxVessels> apps;
+  std::array<std::unique_ptr<MemoryHilBus>, kMaxVessels> hil_buses;
+  HilBuses hil_bus_of{};
   constexpr std::int64_t kSecondNs = 1'000'000'000;
   for (int i = 0; i < kPaperCaseVessels; ++i) {
     std::string error;
     const auto config = fw::parse_firmware_config(firmware_config_text(scenario, i), "hil-native", error);
     ASSERT_TRUE(config) << error;
-    apps[static_cast<std::size_t>(i)] =
-        fw::VesselApp::create(*config, network->endpoint(static_cast<std::size_t>(i) + 1), clock);
+    apps[static_cast<std::size_t>(i)] = fw::VesselApp::create(*config, buses->vessel_bus(i), buses->vessel_clock(i),
+                                                              &buses->vessel_link(i), &buses->key());
+    hil_buses[static_cast<std::size_t>(i)] =
+        std::make_unique<MemoryHilBus>(buses->bus_network(i).endpoint(plant::SeparateBuses::kPlantEndpoint));
+    hil_bus_of[static_cast<std::size_t>(i)] = hil_buses[static_cast<std::size_t>(i)].get();
     // The VM's start order: the simulator, then the followers after 1 s, the leader after 2 s.
     clock.add(i, apps[static_cast<std::size_t>(i)].get(), i == 0 ? 2 * kSecondNs : kSecondNs + 3'000'000 * i,
               static_cast<std::int64_t>(config->control.period_s * 1e9));
   }
-  MemoryHilBus bus(network->endpoint(0));
   HilOptions options;
   options.interface_name = "memory";
   RunResult hil;
@@ -99,7 +106,7 @@ TEST(HilNative, ThreeVesselApplicationsHoldTheFormationThroughTheHilLoopAsOfflin
   std::vector<HilTruthRow> truth;
   std::vector<StatusRecord> status;
   std::string error;
-  ASSERT_TRUE(run_hil(scenario, options, bus, clock, hil, counters, truth, status, error)) << error;
+  ASSERT_TRUE(run_hil(scenario, options, hil_bus_of, clock, hil, counters, truth, status, error)) << error;
 
   NmpcOptions nmpc;
   nmpc.observer_gains = ctl::observer_gains_scaled(ctl::kOursObserverGainScale);
@@ -123,6 +130,11 @@ TEST(HilNative, ThreeVesselApplicationsHoldTheFormationThroughTheHilLoopAsOfflin
     EXPECT_EQ(v.timeout_instants, 0) << kVesselNames[i];
     EXPECT_TRUE(hil.metrics[static_cast<std::size_t>(i)].converged) << kVesselNames[i];
     EXPECT_EQ(apps[static_cast<std::size_t>(i)]->counters().decode_errors, 0u) << kVesselNames[i];
+    // The leader's trajectory came over the link, every datagram accepted.
+    ASSERT_TRUE(apps[static_cast<std::size_t>(i)]->loop().link().has_value()) << kVesselNames[i];
+    const link::ReceiverCounters& rc = apps[static_cast<std::size_t>(i)]->loop().link()->receiver_counters();
+    EXPECT_GT(rc.accepted, 0u) << kVesselNames[i];
+    EXPECT_EQ(rc.bad_mac + rc.replayed + rc.too_old + rc.unknown_sender + rc.malformed, 0u) << kVesselNames[i];
     // As the VM test (tests/hil/check_hil.py): the mean error over t >= 20 s against offline.
     const double diff = mean_error_from(hil, i, 20.0) - mean_error_from(offline, i, 20.0);
     EXPECT_LT(std::abs(diff), i == 0 ? 0.02 : 0.05) << kVesselNames[i];

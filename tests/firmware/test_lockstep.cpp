@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -100,7 +101,8 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"gnss-outage:30:2", {R::kPositionStale}, {0, 1, 2}},
         FaultCase{"gnss-outage:30:2:1", {R::kPositionStale}, {1}},
         FaultCase{"attitude-outage:30:2", {R::kAttitudeStale}, {0, 1, 2}},
-        FaultCase{"leader-outage:30:3", {R::kLeaderStale}, {1, 2}},
+        // Longer than link.failsafe_after_s (5 s): degraded after 1 s, failsafe after 5 s.
+        FaultCase{"leader-outage:30:8", {R::kLeaderStale}, {1, 2}},
         FaultCase{"nan:30:2", {R::kSensorNotFinite}, {0, 1, 2}},
         FaultCase{"corrupt:20:30:2",
                   {R::kSensorOutOfRange, R::kSensorNotFinite, R::kLeaderInvalid, R::kLeaderStale, R::kPositionStale,
@@ -111,6 +113,44 @@ INSTANTIATE_TEST_SUITE_P(
                    R::kRollRateStale},
                   {}},
         FaultCase{"unknown-source:30:5", {}, {}}, FaultCase{"duplicate-fast:50:30:5", {}, {}}));
+
+// A leader outage shorter than link.failsafe_after_s (5 s) and longer than
+// link.degraded_after_s (1 s): the followers hold their course (docs/link.md, "Degradation"),
+// report tracking with the reason leader_stale, never enter failsafe, and rejoin.
+TEST(LockstepFaults, AShortLeaderOutageDegradesTheFollowersWithoutFailsafe) {
+  std::string error;
+  Scenario scenario = *paper_case(1);
+  scenario.duration_s = 70.0;
+  LockstepOptions options;
+  options.faults = {*parse_fault("leader-outage:30:3", error)};
+  LockstepMethod lockstep(options);
+  const RunResult run = run_simulation(scenario, lockstep);
+  ASSERT_FALSE(run.diverged);
+  std::array<double, kMaxVessels> first_degraded_s = filled<double, kMaxVessels>(1e9);
+  std::array<double, kMaxVessels> last_degraded_s = filled<double, kMaxVessels>(-1.0);
+  for (const StatusRecord& r : lockstep.status_history()) {
+    EXPECT_EQ(r.status.mode, ControllerMode::kTracking) << kVesselNames[r.vessel] << " at " << r.t_s;
+    if (r.status.reason != FailsafeReason::kLeaderStale) continue;
+    const auto v = static_cast<std::size_t>(r.vessel);
+    first_degraded_s[v] = std::min(first_degraded_s[v], r.t_s);
+    last_degraded_s[v] = std::max(last_degraded_s[v], r.t_s);
+  }
+  EXPECT_EQ(last_degraded_s[0], -1.0) << "the leader is never degraded";
+  for (int i = 1; i < kPaperCaseVessels; ++i) {
+    const auto v = static_cast<std::size_t>(i);
+    EXPECT_EQ(lockstep.stats(i).failsafe_entries, 0) << kVesselNames[i];
+    // Degraded once the held trajectory is 1 s old, until the first datagram after the outage.
+    EXPECT_NEAR(first_degraded_s[v], 31.0, 0.15) << kVesselNames[i];
+    EXPECT_NEAR(last_degraded_s[v], 33.0, 0.15) << kVesselNames[i];
+    EXPECT_GT(lockstep.app(i).counters().degraded_cycles, 15u) << kVesselNames[i];
+  }
+  for (const StepRecord& rec : run.records) {
+    if (rec.t_s < 53.0) continue;
+    for (int i = 0; i < kPaperCaseVessels; ++i) {
+      ASSERT_LT(rec.error_m[static_cast<std::size_t>(i)], scenario.band_m) << kVesselNames[i] << " at " << rec.t_s;
+    }
+  }
+}
 
 TEST(LockstepFaults, SpecsParseAndBadOnesAreRefused) {
   std::string error;

@@ -7,21 +7,21 @@
 #include "can/codec.hpp"
 #include "can/pgn.hpp"
 #include "firmware_configs.hpp"
-#include "hal/memory_can_network.hpp"
 #include "hal/simulated_clock.hpp"
 #include "model/vessel_model.hpp"
 #include "plant_bus.hpp"
 #include "scenario.hpp"
+#include "separate_buses.hpp"
 #include "vessel_app.hpp"
 
 namespace usv::fw {
 namespace {
 
-/// Three vessel loops and the plant's bus adapter on the in-memory bus, stepped by hand.
+/// Three vessel loops, each on its own in-memory bus with the fleet link between them, and the
+/// plant's bus adapters, stepped by hand.
 struct Bench {
   hal::SimulatedClock clock;
-  std::unique_ptr<hal::MemoryCanNetwork> network = std::make_unique<hal::MemoryCanNetwork>(clock, 4);
-  plant::PlantBus plant{network->endpoint(0), sim::kOriginLatitudeDeg, sim::kOriginLongitudeDeg};
+  std::unique_ptr<plant::SeparateBuses> buses = make_buses(clock);
   std::array<std::unique_ptr<VesselApp>, 3> apps;
   sim::Scenario scenario = *sim::paper_case(1);
   std::array<State, sim::kMaxVessels> states = scenario.initial_states;
@@ -31,18 +31,29 @@ struct Bench {
     for (int i = 0; i < 3; ++i) {
       std::string error;
       const auto config = parse_firmware_config(sim::firmware_config_text(scenario, i), "bench", error);
-      apps[static_cast<std::size_t>(i)] = VesselApp::create(*config, network->endpoint(static_cast<std::size_t>(i + 1)), clock);
-      plant.add_vessel(i, sim::sensor_address(i), sim::controller_address(i));
+      apps[static_cast<std::size_t>(i)] =
+          VesselApp::create(*config, buses->vessel_bus(i), buses->vessel_clock(i), &buses->vessel_link(i), &buses->key());
+      buses->add_vessel(i, sim::sensor_address(i), sim::controller_address(i));
     }
   }
 
   /// One period: sensors out, three loop cycles, commands back, plant integrated.
+  static std::unique_ptr<plant::SeparateBuses> make_buses(const hal::Clock& clock) {
+    plant::SeparateBusesOptions options;
+    options.origin_latitude_deg = sim::kOriginLatitudeDeg;
+    options.origin_longitude_deg = sim::kOriginLongitudeDeg;
+    return std::make_unique<plant::SeparateBuses>(clock, options);
+  }
+
   void cycle() {
-    for (int i = 0; i < 3; ++i) plant.publish(i, states[static_cast<std::size_t>(i)]);
+    buses->publish_time_if_due();
+    for (int i = 0; i < 3; ++i) buses->plant(i).publish(i, states[static_cast<std::size_t>(i)]);
     for (auto& app : apps) app->step();
     plant::ReceivedFromVessel rx;
-    while (plant.receive(rx)) {
-      if (rx.kind == plant::FrameKind::kCommand) tau[static_cast<std::size_t>(rx.vessel)] = rx.tau;
+    for (int i = 0; i < 3; ++i) {
+      while (buses->plant(i).receive(rx)) {
+        if (rx.kind == plant::FrameKind::kCommand) tau[static_cast<std::size_t>(rx.vessel)] = rx.tau;
+      }
     }
     for (int i = 0; i < 3; ++i) {
       for (int q = 0; q < 10; ++q) {

@@ -58,9 +58,13 @@ void check_config(const usv::fw::FirmwareConfig& c) {
   FUZZ_CHECK(c.can.controller != c.can.sensors, "controller and sensor addresses differ");
   if (!c.is_leader()) FUZZ_CHECK(c.can.leader != c.can.controller, "leader and controller addresses differ");
   for (double t : {c.timeouts.position_s, c.timeouts.attitude_s, c.timeouts.rate_of_turn_s, c.timeouts.speed_s,
-                   c.timeouts.roll_rate_s, c.timeouts.leader_s, c.failsafe_hold_s}) {
+                   c.timeouts.roll_rate_s, c.link.leader.degraded_after_s, c.failsafe_hold_s}) {
     FUZZ_CHECK(in(t, 0.0, 60.0), "timeouts and hold 0..60 s");
   }
+  FUZZ_CHECK(c.link.leader.failsafe_after_s > c.link.leader.degraded_after_s &&
+                 in(c.link.leader.failsafe_after_s, 0.0, 600.0),
+             "link failsafe after the degraded age, at most 600 s");
+  FUZZ_CHECK(c.link.leader_id >= 0 && c.link.leader_id < c.link.vessel_count, "leader id within the fleet");
   FUZZ_CHECK(in(c.origin_latitude_deg, -89.0, 89.0), "origin latitude -89..89");
   FUZZ_CHECK(in(c.origin_longitude_deg, -180.0, 180.0), "origin longitude -180..180");
   FUZZ_CHECK(in(c.allocation.max_thrust_n, 1e-3, 1e6), "max_thrust_n");

@@ -219,7 +219,7 @@ TEST_F(InputRefusals, FirmwareTimeoutsOutsideTheirBounds) {
     const char* range;
   } cases[] = {{"timeout.position_s", "1e300", "(0, 60]"},
                {"timeout.attitude_s", "0", "(0, 60]"},
-               {"timeout.leader_s", "-1", "(0, 60]"},
+               {"link.degraded_after_s", "-1", "(0, 60]"},
                {"timeout.speed_s", "nan", "(0, 60]"},
                {"failsafe.hold_s", "1e9", "[0, 60]"}};
   for (const auto& c : cases) {
