@@ -131,13 +131,18 @@ def errors(a):
     # Not blocked: measured against the main run of the same VM minutes before (no faults), since
     # how many 10 ms ticks an emulated CPU misses depends on the host's load (4.4 % in a fault-free
     # run on a loaded 2-core host). A loop blocked by the 2 s of full queue or the 2 s of interface
-    # down would miss at least 3 % more of the 30 s, and wake up over a second late.
+    # down would miss at least 13 % more of the 30 s, and wake up over a second late. The load of
+    # the host changes between the two runs too: measured on a 2-core host with a build beside
+    # the VM, 8.8 % in the main run and 13.9 % in this one with nothing blocked (largest
+    # latency 174 ms). Allowed: the main run's fraction plus the larger of 3 points and that
+    # fraction again, and never a wake-up a second late.
     base = json.loads(read(os.path.join(a.results, "main", "metrics.json")))["hil"]
     base_fraction = base["missed_ticks"] / max(base["ticks"], 1)
     fraction = hil["missed_ticks"] / max(hil["ticks"], 1)
-    check(fraction <= base_fraction + 0.03 and hil["max_latency_s"] < 1.0,
+    allowed = base_fraction + max(0.03, base_fraction)
+    check(fraction <= allowed and hil["max_latency_s"] < 1.0,
           f"simulator loop not blocked: {hil['missed_ticks']} of {hil['ticks']} ticks missed ({100 * fraction:.1f} %; "
-          f"fault-free main run {100 * base_fraction:.1f} %, allowed + 3 points), largest wake-up latency "
+          f"fault-free main run {100 * base_fraction:.1f} %, allowed {100 * allowed:.1f} %), largest wake-up latency "
           f"{hil['max_latency_s'] * 1e3:.0f} ms (< 1000)")
     check(hil["reopens"] >= 1, f"simulator reopened its socket after the interface came back ({hil['reopens']})")
     alive = read(os.path.join(d, "alive.txt")).split("\n")
