@@ -137,6 +137,8 @@ case "$cmd" in
     ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}"
     build_preset release
     build/release/bin/usv-sim paper --out results
+    # The article's future work: case 1's formation against the fleet link's delay and loss.
+    build/release/bin/usv-sim link-sweep --case 1 --out results/link_sweep
     echo
     cat results/tables.md
     ;;

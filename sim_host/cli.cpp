@@ -18,6 +18,7 @@
 #include "formation_method.hpp"
 #include "hil_runner.hpp"
 #include "key_value_file.hpp"
+#include "link_sweep.hpp"
 #include "pid_tuning.hpp"
 #include "plotting.hpp"
 #include "result_files.hpp"
@@ -37,7 +38,9 @@ constexpr const char* kMainUsage =
     "  paper   simulate the article's three cases with every method: tables and plots\n"
     "  sweep   robustness campaign: many randomized runs of one case, in parallel\n"
     "  tune-pid  search the PID baseline's gains (docs/pid.md)\n"
-    "  lockstep  the firmware of every vessel against the plants over an in-memory CAN bus\n"
+    "  lockstep  the firmware of every vessel against the plants, each on its own in-memory CAN bus,\n"
+    "          the fleet link between them\n"
+    "  link-sweep  the link-quality curve: follower MSSE and convergence against delay and loss\n"
     "  firmware-config  print one vessel's usv-fw configuration for a case\n"
     "  hil     hardware-in-the-loop: the plants in real time on a SocketCAN interface (docs/hil.md)\n"
     "  help    show this text\n"
@@ -49,6 +52,7 @@ constexpr const char* kRunUsage =
     "usage: usv-sim run {--case {1|2|3} | --scenario FILE} --method {nmpc|pid} [--duration S] [--period S] [--band M]\n"
     "                   [--out DIR]\n"
     "                   [--variant {ours|article}] [--no-observer] [--observer-gain X] [--dump-qp FILE]\n"
+    "                   [--link SPEC [--link-seed S]]\n"
     "\n"
     "  --case N       1 straight line, 2 circle, 3 sine (paper.md section 6)\n"
     "  --scenario FILE  a scenario file instead (docs/scenarios.md; the cases ship in sim_host/scenarios/)\n"
@@ -64,6 +68,11 @@ constexpr const char* kRunUsage =
     "  --observer-gain X  nmpc only: observer gains lambda1, lambda2 = X times Table 2's, X in [0.001, 100]\n"
     "                 (default: 3 ours, 1 article)\n"
     "  --dump-qp FILE nmpc only: write every QP solved, in the text format of docs/qp.md\n"
+    "  --link SPEC    nmpc only: the leader's trajectory and every vessel's beacon go through the\n"
+    "                 authenticated fleet link, impaired as SPEC says (docs/link.md): 'ideal', or\n"
+    "                 delay=S,jitter=S,loss=P,burst=N,dup=P,reorder=P,corrupt=P,blackout=START:END\n"
+    "                 (default: the followers read the leader's broadcast directly, as the article)\n"
+    "  --link-seed S  the link's random sequence (default 1)\n"
     "  --sweep-seed S --sweep-index I  run variation I of the sweep campaign S (what 'sweep --emit-jobs' prints)\n";
 
 constexpr const char* kSweepUsage =
@@ -104,7 +113,8 @@ int command_run(int argc, char** argv) {
   Options opts;
   if (auto err = parse_options(argc, argv, 2,
                                {"--case", "--scenario", "--method", "--duration", "--period", "--band", "--out", "--variant",
-                                "--observer-gain", "--dump-qp", "--disturbance-scale", "--sweep-seed", "--sweep-index"},
+                                "--observer-gain", "--dump-qp", "--disturbance-scale", "--sweep-seed", "--sweep-index",
+                                "--link", "--link-seed"},
                                {"--help", "-h", "--quiet", "--no-observer"}, opts)) {
     return usage_error(*err, kRunUsage);
   }
@@ -118,9 +128,12 @@ int command_run(int argc, char** argv) {
   }
   const std::string method_name = opts.values.at("--method");
   if (method_name == "pid" &&
-      (opts.has("--variant") || opts.has("--no-observer") || opts.has("--observer-gain") || opts.has("--dump-qp"))) {
-    return usage_error("--variant, --no-observer, --observer-gain and --dump-qp apply to --method nmpc only", kRunUsage);
+      (opts.has("--variant") || opts.has("--no-observer") || opts.has("--observer-gain") || opts.has("--dump-qp") ||
+       opts.has("--link") || opts.has("--link-seed"))) {
+    return usage_error("--variant, --no-observer, --observer-gain, --dump-qp and --link apply to --method nmpc only",
+                       kRunUsage);
   }
+  if (opts.has("--link-seed") && !opts.has("--link")) return usage_error("--link-seed needs --link", kRunUsage);
   Scenario scenario;
   if (const int rc = scenario_from_options(opts, scenario, kRunUsage)) return rc;
   if (method_name != "nmpc" && method_name != "pid") {
@@ -139,6 +152,9 @@ int command_run(int argc, char** argv) {
       return value_error(*err);
     }
     method_options.observer_gain_scale = scale;
+  }
+  if (auto err = link_from_options(opts, method_options.link, method_options.link_spec, method_options.link_seed)) {
+    return value_error(*err);
   }
   if (auto err = apply_common(opts, scenario)) return value_error(*err);
   if (opts.has("--disturbance-scale")) {
@@ -363,6 +379,7 @@ int usv_sim_main(int argc, char** argv) {
   if (command == "lockstep") return command_lockstep(argc, argv);
   if (command == "firmware-config") return command_firmware_config(argc, argv);
   if (command == "hil") return command_hil(argc, argv);
+  if (command == "link-sweep") return command_link_sweep(argc, argv);
   return usage_error("unknown command " + cfg::quoted(command), kMainUsage);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "hal/link_spec.hpp"
 #include "key_value_file.hpp"
 #include "result_files.hpp"
 #include "scenario_file.hpp"
@@ -75,6 +76,22 @@ std::optional<std::string> parse_count(const std::string& key, const std::string
     return key + ": expected a whole number in " + cfg::range_text(range) + ", got " + cfg::quoted(text);
   }
   out = x;
+  return std::nullopt;
+}
+
+std::optional<std::string> link_from_options(const Options& opts, std::optional<hal::LinkImpairment>& link,
+                                             std::string& spec, std::uint64_t& seed) {
+  if (opts.has("--link")) {
+    std::string error;
+    spec = opts.values.at("--link");
+    link = hal::parse_link_spec(spec, error);
+    if (!link) return "--link: " + error;
+  }
+  if (opts.has("--link-seed")) {
+    long s = 0;
+    if (auto err = parse_count("--link-seed", opts.values.at("--link-seed"), bounds::kSeed, s)) return err;
+    seed = static_cast<std::uint64_t>(s);
+  }
   return std::nullopt;
 }
 

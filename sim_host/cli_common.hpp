@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/input_bounds.hpp"
+#include "hal/link_impairment.hpp"
 #include "scenario.hpp"
 #include "simulation.hpp"
 
@@ -42,6 +43,11 @@ std::optional<std::string> parse_count(const std::string& key, const std::string
 /// Applies --period, --band and --duration (those given) to a scenario and checks what they
 /// combine with (run length, the differentiator's step); returns an error message.
 std::optional<std::string> apply_common(const Options& opts, Scenario& s);
+
+/// --link SPEC (hal::parse_link_spec) and --link-seed S, when given: the impairment, the spec as
+/// given and the seed; an error message on a bad spec or seed.
+std::optional<std::string> link_from_options(const Options& opts, std::optional<hal::LinkImpairment>& link,
+                                             std::string& spec, std::uint64_t& seed);
 
 /// What the values of a scenario break together: the run length (bounds::check_run_length) or
 /// the differentiator's step (bounds::td_step_ok); nothing when they fit.

@@ -22,21 +22,29 @@ std::uint64_t (*g_allocation_count)() = nullptr;
 
 constexpr const char* kLockstepUsage =
     "usage: usv-sim lockstep {--case {1|2|3} | --scenario FILE} [--out DIR] [--fault SPEC]... [--seed S]\n"
-    "                        [--random-faults SEED [--fault-every S]] [--duration S] [--band M] [--quiet]\n"
+    "                        [--link SPEC] [--random-faults SEED [--fault-every S]] [--duration S] [--band M]\n"
+    "                        [--quiet]\n"
     "\n"
-    "  Runs the firmware's loop of every vessel against the simulated plants through an\n"
-    "  in-memory CAN bus on a simulated clock (deterministic). Writes timeseries.csv, metrics.json\n"
-    "  and status.csv (every status frame) to DIR (default results/lockstep).\n"
+    "  Runs the firmware's loop of every vessel against the simulated plants, every vessel on its\n"
+    "  own in-memory CAN bus and the authenticated fleet link between them, on a simulated clock\n"
+    "  (deterministic). Writes timeseries.csv, metrics.json (with the link's counters) and\n"
+    "  status.csv (every status frame) to DIR (default results/lockstep).\n"
+    "  --link SPEC    the fleet link's impairment (docs/link.md): 'ideal' (default), or\n"
+    "                 delay=S,jitter=S,loss=P,burst=N,dup=P,reorder=P,corrupt=P,blackout=START:END\n"
     "  --fault SPEC   inject a fault (repeatable); times in s, VESSEL 0..2 (default all):\n"
     "                   drop:PERCENT[:START:DURATION]       drop frames\n"
     "                   corrupt:PERCENT[:START:DURATION]    flip one bit in frames to the vessels\n"
     "                   duplicate-fast:PERCENT[:START:DURATION]  duplicate fast-packet frames\n"
     "                   gnss-outage:START:DURATION[:VESSEL]      no position frames\n"
     "                   attitude-outage:START:DURATION[:VESSEL]  no attitude frames\n"
-    "                   leader-outage:START:DURATION        the leader's broadcast is lost\n"
+    "                   leader-outage:START:DURATION        the leader's datagrams do not reach the followers\n"
+    "                   link-forge:START:DURATION           forged datagrams on the air (wrong key, bit\n"
+    "                                                       flipped, truncated, stranger, insider's wrong role)\n"
+    "                   link-replay:START:DURATION          the leader's datagrams recorded and sent again\n"
+    "                   link-blackout:START:DURATION        the whole fleet link is silent\n"
     "                   unknown-source:START:DURATION       wild sensor frames from address 126\n"
     "                   nan:START:DURATION[:VESSEL]         position and attitude not available\n"
-    "  --seed S       random seed of the bus faults (default 1)\n"
+    "  --seed S       random seed of the bus faults and the link (default 1)\n"
     "  --random-faults SEED  soak: one random fault (kind, 2-10 s, vessel, 1-10 %) every --fault-every\n"
     "                 seconds (default 60) from 30 s on; writes faults.csv and exits 1 unless every\n"
     "                 fault was followed by recovery (all vessels in the band and tracking within 20 s\n"
@@ -71,7 +79,7 @@ int command_lockstep(int argc, char** argv) {
   Options opts;
   if (auto err = parse_options(static_cast<int>(rest.size()), rest.data(), 2,
                                {"--case", "--scenario", "--out", "--seed", "--duration", "--band", "--random-faults",
-                                "--fault-every"},
+                                "--fault-every", "--link"},
                                {"--help", "-h", "--quiet"}, opts)) {
     return usage_error(*err, kLockstepUsage);
   }
@@ -96,6 +104,12 @@ int command_lockstep(int argc, char** argv) {
     long seed = 0;
     if (auto err = parse_count("--seed", opts.values.at("--seed"), bounds::kSeed, seed)) return value_error(*err);
     options.seed = static_cast<std::uint64_t>(seed);
+  }
+  {
+    std::optional<hal::LinkImpairment> link;
+    std::uint64_t unused_seed = 0;
+    if (auto err = link_from_options(opts, link, options.link_spec, unused_seed)) return value_error(*err);
+    if (link) options.link = *link;
   }
   const bool soak = opts.has("--random-faults");
   SoakSettings soak_settings;

@@ -15,6 +15,9 @@ std::unique_ptr<FormationMethod> make_method(const std::string& name, const Meth
     nmpc.observer_gains =
         ctl::observer_gains_scaled(options.observer_gain_scale.value_or(ctl::default_observer_gain_scale(nmpc.variant)));
     nmpc.qp_dump = options.qp_dump;
+    nmpc.link = options.link;
+    nmpc.link_spec = options.link_spec;
+    nmpc.link_seed = options.link_seed;
     return std::make_unique<NmpcMethod>(nmpc);
   }
   if (name == "pid") {

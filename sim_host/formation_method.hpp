@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "hal/link_impairment.hpp"
 #include "model/vessel_types.hpp"
 #include "scenario.hpp"
 
@@ -53,6 +54,10 @@ struct MethodOptions {
   /// Multiplies lambda1 and lambda2 of Table 2; unset: 3 for our variant, 1 for the article's.
   std::optional<double> observer_gain_scale;
   std::ostream* qp_dump = nullptr;   ///< every QP solved, in the text format of docs/qp.md
+  /// nmpc: the fleet link (`--link SPEC`, hal::parse_link_spec); nullopt: the direct broadcast.
+  std::optional<hal::LinkImpairment> link;
+  std::string link_spec;
+  std::uint64_t link_seed = 1;
 };
 
 /// The method called `name`, or nullptr when there is none.

@@ -27,6 +27,9 @@ constexpr KindInfo kKinds[] = {
     {"leader-outage", FaultKind::kLeaderOutage, false, false},
     {"unknown-source", FaultKind::kUnknownSource, false, false},
     {"nan", FaultKind::kNan, false, true},
+    {"link-forge", FaultKind::kLinkForge, false, false},
+    {"link-replay", FaultKind::kLinkReplay, false, false},
+    {"link-blackout", FaultKind::kLinkBlackout, false, false},
 };
 
 }  // namespace
@@ -50,7 +53,7 @@ std::optional<LockstepFault> parse_fault(const std::string& spec, std::string& e
   }
   if (info == nullptr) {
     error = "--fault " + shown + ": unknown kind (expected drop, corrupt, duplicate-fast, gnss-outage, "
-            "attitude-outage, leader-outage, unknown-source or nan)";
+            "attitude-outage, leader-outage, unknown-source, nan, link-forge, link-replay or link-blackout)";
     return std::nullopt;
   }
   LockstepFault f;

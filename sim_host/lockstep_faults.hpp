@@ -14,6 +14,9 @@ enum class FaultKind {
   kLeaderOutage,    ///< the leader's trajectory broadcast does not reach the followers
   kUnknownSource,   ///< sensor frames with wild values from an address nobody listens to
   kNan,             ///< position and attitude sent as not-available (what a sensor sends for NaN)
+  kLinkForge,       ///< someone in radio range sends forged datagrams (wrong key, spoofed leader, ...)
+  kLinkReplay,      ///< someone in radio range records the leader's datagrams and sends them again later
+  kLinkBlackout,    ///< the whole fleet link is silent
 };
 
 struct LockstepFault {
@@ -29,6 +32,7 @@ struct LockstepFault {
 ///   drop:PCT[:START:DUR]  corrupt:PCT[:START:DUR]  duplicate-fast:PCT[:START:DUR]
 ///   gnss-outage:START:DUR[:VESSEL]  attitude-outage:START:DUR[:VESSEL]  nan:START:DUR[:VESSEL]
 ///   leader-outage:START:DUR  unknown-source:START:DUR
+///   link-forge:START:DUR  link-replay:START:DUR  link-blackout:START:DUR
 std::optional<LockstepFault> parse_fault(const std::string& spec, std::string& error);
 
 const char* to_string(FaultKind kind);

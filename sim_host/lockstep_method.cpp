@@ -7,6 +7,7 @@
 #include "can/codec.hpp"
 #include "can/pgn.hpp"
 #include "firmware_configs.hpp"
+#include "link_metrics.hpp"
 
 namespace usv::sim {
 
@@ -30,7 +31,13 @@ LockstepMethod::LockstepMethod(const LockstepOptions& options) : options_(option
 LockstepMethod::~LockstepMethod() = default;
 
 void LockstepMethod::add_network_faults() {
-  hal::LinkImpairment leader_out = options_.link;
+  hal::LinkImpairment all = options_.link;
+  for (const LockstepFault& f : options_.faults) {
+    if (f.kind == FaultKind::kLinkBlackout && all.blackout_count < hal::kMaxBlackouts) {
+      all.blackouts[all.blackout_count++] = hal::BlackoutWindow{f.start_s, std::min(f.end_s(), hal::kMaxBlackoutTimeS)};
+    }
+  }
+  hal::LinkImpairment leader_out = all;
   for (const LockstepFault& f : options_.faults) {
     hal::FaultRule rule;
     rule.filter.start_ns = to_ns(f.start_s);
@@ -64,7 +71,7 @@ void LockstepMethod::add_network_faults() {
           hal::BlackoutWindow{f.start_s, std::min(f.end_s(), hal::kMaxBlackoutTimeS)};
     }
   }
-  buses_->link_network().set_impairment_all(options_.link);
+  buses_->link_network().set_impairment_all(all);
   for (int j = 1; j < scenario_.vessel_count(); ++j) {
     buses_->link_network().set_impairment(0, static_cast<std::size_t>(j), leader_out);
   }
@@ -91,12 +98,17 @@ void LockstepMethod::reset(const Scenario& scenario) {
   bus_options.seed = options_.seed;
   bus_options.origin_latitude_deg = kOriginLatitudeDeg;
   bus_options.origin_longitude_deg = kOriginLongitudeDeg;
+  for (const LockstepFault& f : options_.faults) {
+    bus_options.air = bus_options.air || f.kind == FaultKind::kLinkForge || f.kind == FaultKind::kLinkReplay;
+  }
   for (int i = 0; i < n; ++i) {
     bus_options.clock_offset_ns[static_cast<std::size_t>(i)] = options_.clock_offset_ns[static_cast<std::size_t>(i)];
     bus_options.clock_drift_ppm[static_cast<std::size_t>(i)] = options_.clock_drift_ppm[static_cast<std::size_t>(i)];
   }
   buses_ = std::make_unique<plant::SeparateBuses>(clock_, bus_options);
   add_network_faults();
+  attacker_.reset();
+  if (buses_->has_air()) attacker_ = std::make_unique<LinkAttacker>(buses_->air_link(), buses_->key(), 1, n);
   for (int i = 0; i < n; ++i) {
     buses_->add_vessel(i, sensor_address(i), controller_address(i));
     buses_->plant(i).add_vessel(kStrangerIndex, kUnknownSource, 0xFF);
@@ -218,7 +230,23 @@ void LockstepMethod::step(double t_s, const std::array<State, kMaxVessels>& stat
     }
   }
   collect_plant_frames(t_s);
+  attack(t_s);
   for (int i = 0; i < scenario_.vessel_count(); ++i) out[static_cast<std::size_t>(i)].tau = held_tau_[static_cast<std::size_t>(i)];
+}
+
+void LockstepMethod::attack(double t_s) {
+  if (!attacker_) return;
+  attacker_->listen();
+  for (const LockstepFault& f : options_.faults) {
+    if (!active(f, t_s, 0)) continue;
+    if (f.kind == FaultKind::kLinkForge) {
+      // Where the attacker wants the followers: the leader's trajectory 50 m to the east.
+      ctl::LeaderBroadcast displaced = apps_[0]->loop().controller().broadcast();
+      for (ctl::BroadcastPoint& p : displaced.points) p.y_m += 50.0;
+      attacker_->forge(displaced, plant::kGnssEpochNs + clock_.now_ns());
+    }
+    if (f.kind == FaultKind::kLinkReplay) attacker_->replay();
+  }
 }
 
 std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kMaxVessels>& names) const {
@@ -265,8 +293,21 @@ std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kMa
   }
   faults += "]";
   // The fault list grows with the run (a soak has dozens): appended, not formatted into buf.
-  std::snprintf(buf, sizeof buf, ", \"sensor_encode_failures\": %ld, \"faults\": ", sensor_encode_failures());
-  return qp + "}" + ls + buf + faults + "}";
+  char buf2[96];
+  std::snprintf(buf2, sizeof buf2, ", \"sensor_encode_failures\": %ld, \"faults\": ", sensor_encode_failures());
+  std::array<const fleet::FleetLinkClient*, kMaxVessels> clients{};
+  for (int i = 0; i < scenario_.vessel_count(); ++i) {
+    const auto& c = apps_[static_cast<std::size_t>(i)]->loop().link();
+    clients[static_cast<std::size_t>(i)] = c ? &*c : nullptr;
+  }
+  std::string link = link_metrics_json(clients, scenario_.vessel_count(), names, buses_->link_network(), options_.link_spec);
+  if (attacker_) {
+    const AttackerCounters& a = attacker_->counters();
+    std::snprintf(buf, sizeof buf, ", \"attacker\": {\"heard\": %ld, \"forged_sent\": %ld, \"replayed_sent\": %ld}",
+                  a.heard, a.forged_sent, a.replayed_sent);
+    link += buf;
+  }
+  return qp + "}" + ls + buf2 + faults + "}" + link;
 }
 
 std::vector<std::pair<std::string, std::string>> LockstepMethod::extra_files() const {

@@ -12,6 +12,7 @@
 #include "formation_method.hpp"
 #include "hal/link_impairment.hpp"
 #include "hal/simulated_clock.hpp"
+#include "link_attacker.hpp"
 #include "lockstep_faults.hpp"
 #include "plant_bus.hpp"
 #include "separate_buses.hpp"
@@ -24,6 +25,7 @@ struct LockstepOptions {
   std::vector<LockstepFault> faults;
   std::uint64_t seed = 1;  ///< the buses' fault and the link's random sequences
   hal::LinkImpairment link;  ///< every directed pair of the fleet link (`--link SPEC`); ideal by default
+  std::string link_spec = "ideal";  ///< as given, for metrics.json
   /// Vessel computers' clocks against the truth (offset at time 0, drift): the link must not care.
   std::array<std::int64_t, kMaxVessels> clock_offset_ns{};
   std::array<double, kMaxVessels> clock_drift_ppm{};
@@ -72,11 +74,13 @@ class LockstepMethod final : public FormationMethod {
   void collect_plant_frames(double t_s);
   void take_plant_frame(const plant::ReceivedFromVessel& rx, double t_s);
   void add_network_faults();
+  void attack(double t_s);
 
   LockstepOptions options_;
   Scenario scenario_;
   hal::SimulatedClock clock_;
   std::unique_ptr<plant::SeparateBuses> buses_;
+  std::unique_ptr<LinkAttacker> attacker_;  ///< with a link-forge or link-replay fault
   std::array<std::unique_ptr<fw::VesselApp>, kMaxVessels> apps_;
   std::array<Input, kMaxVessels> held_tau_{};
   std::array<bool, kMaxVessels> got_command_{};

@@ -1,9 +1,12 @@
 #include "nmpc_method.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
+#include "link_metrics.hpp"
 #include "qp_io.hpp"
+#include "separate_buses.hpp"
 
 namespace usv::sim {
 
@@ -41,6 +44,33 @@ void NmpcMethod::reset(const Scenario& scenario) {
     stats_[k] = NmpcStats{};
   }
   last_step_s_ = 0.0;
+  reset_link(scenario);
+}
+
+void NmpcMethod::reset_link(const Scenario& scenario) {
+  for (auto& c : clients_) c.reset();
+  network_.reset();
+  if (!options_.link) return;
+  link_clock_.set_ns(0);
+  network_ = std::make_unique<hal::MemoryLinkNetwork>(link_clock_, static_cast<std::size_t>(vessel_count_),
+                                                      options_.link_seed);
+  network_->set_impairment_all(*options_.link);
+  // The simulation's own key (the firmware reads its key from a file).
+  std::array<std::uint8_t, link::kKeyBytes> bytes{};
+  for (std::size_t b = 0; b < bytes.size(); ++b) bytes[b] = static_cast<std::uint8_t>(0xA5u ^ (b * 29u));
+  key_ = std::make_unique<link::FleetKey>(bytes.data());
+  for (int i = 0; i < vessel_count_; ++i) {
+    fleet::FleetLinkSettings s;
+    s.fleet_id = 1;
+    s.own_id = static_cast<std::uint8_t>(i);
+    s.leader_id = 0;
+    s.vessel_count = static_cast<std::uint8_t>(vessel_count_);
+    s.period_s = scenario.period_s;
+    s.leader = options_.leader_link;
+    clients_[static_cast<std::size_t>(i)].emplace(network_->endpoint(static_cast<std::size_t>(i)), *key_, s,
+                                                  link::sequence_start_from_gnss(plant::kGnssEpochNs));
+    last_action_[static_cast<std::size_t>(i)] = fleet::FollowerAction::kTrack;
+  }
 }
 
 ctl::Horizon NmpcMethod::horizon() const { return controllers_[0] ? controllers_[0]->horizon() : ctl::Horizon{}; }
@@ -69,14 +99,69 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
                       std::array<VesselCommand, kMaxVessels>& out) {
   const double dt_s = t_s - last_step_s_;
   last_step_s_ = t_s;
+  const std::int64_t t_ns = static_cast<std::int64_t>(std::llround(t_s * 1e9));
+  const std::int64_t now_ns = plant::kGnssEpochNs + t_ns;
+  if (network_) link_clock_.set_ns(t_ns);
   for (int i = 0; i < vessel_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     ctl::VesselController& c = *controllers_[k];
-    const ctl::VesselStep& r = c.step(t_s, states[k], dt_s, i == 0 ? nullptr : &controllers_[0]->broadcast());
+    const ctl::VesselStep& r =
+        !network_ ? c.step(t_s, states[k], dt_s, i == 0 ? nullptr : &controllers_[0]->broadcast())
+        : i == 0  ? leader_step_on_link(now_ns, states[k], dt_s)
+                  : follower_step_on_link(i, t_s, now_ns, states[k], dt_s);
+    if (network_) {
+      fleet::FleetLinkClient& client = *clients_[k];
+      if (i == 0) client.send_trajectory(c.broadcast(), now_ns);
+      const bool planned = i == 0 || last_action_[k] == fleet::FollowerAction::kTrack;
+      client.send_beacon(fleet::state_beacon(states[k], planned ? link::VesselMode::kTracking
+                                                        : last_action_[k] == fleet::FollowerAction::kHoldCourse
+                                                            ? link::VesselMode::kDegraded
+                                                            : link::VesselMode::kFailsafe,
+                                             planned ? &c.predicted_path() : nullptr),
+                         now_ns);
+    }
+    if (&r == &stopped_) {
+      out[k].tau = Input::Zero();
+      out[k].desired = states[k];
+      out[k].estimate = Disturbance::Zero();
+      continue;
+    }
     record(i, t_s, r);
     out[k].tau = r.tau;
     out[k].desired = r.desired;
     out[k].estimate = r.estimate;
+  }
+}
+
+const ctl::VesselStep& NmpcMethod::leader_step_on_link(std::int64_t now_ns, const State& chi, double dt_s) {
+  // The leader drains the link as every vessel does (the beacons of its followers).
+  clients_[0]->receive(now_ns);
+  return controllers_[0]->step(last_step_s_, chi, dt_s, nullptr);
+}
+
+const ctl::VesselStep& NmpcMethod::follower_step_on_link(int vessel, double /*t_s*/, std::int64_t now_ns,
+                                                          const State& chi, double dt_s) {
+  const auto k = static_cast<std::size_t>(vessel);
+  fleet::FleetLinkClient& client = *clients_[k];
+  ctl::VesselController& c = *controllers_[k];
+  client.receive(now_ns);
+  const fleet::FollowerAction action = fleet::follower_action(client.leader_state(now_ns));
+  // As the firmware: tracking restarts the controller after a failsafe (FailsafeMonitor).
+  const bool restart = action != fleet::FollowerAction::kStop && last_action_[k] == fleet::FollowerAction::kStop;
+  last_action_[k] = action;
+  NmpcStats& st = stats_[k];
+  switch (action) {
+    case fleet::FollowerAction::kStop:
+      ++st.stopped_steps;
+      return stopped_;
+    case fleet::FollowerAction::kHoldCourse:
+      if (restart) c.restart(chi);
+      ++st.held_course_steps;
+      return c.hold(chi, dt_s);
+    case fleet::FollowerAction::kTrack:
+    default:
+      if (restart) c.restart(chi);
+      return c.step(client.mission_time_s(now_ns), chi, dt_s, &client.trajectory());
   }
 }
 
@@ -104,7 +189,22 @@ std::string NmpcMethod::extra_metrics_json(const std::array<std::string, kMaxVes
   std::snprintf(buf, sizeof buf, ", \"variant\": \"%s\", \"observer\": %s, \"horizon\": %d, \"control_horizon\": %d",
                 options_.variant == NmpcVariant::kOurs ? "ours" : "article", options_.use_observer ? "true" : "false",
                 h.prediction_steps, h.control_moves);
-  return terminal + "}" + recomputed + "}" + qp + "}" + buf;
+  const std::string settings = buf;
+  std::string link;
+  if (network_) {
+    std::array<const fleet::FleetLinkClient*, kMaxVessels> clients{};
+    for (int i = 0; i < vessel_count_; ++i) clients[static_cast<std::size_t>(i)] = link_client(i);
+    link = link_metrics_json(clients, vessel_count_, names, *network_, options_.link_spec);
+    std::string follow = ", \"link_followers\": {";
+    for (int i = 1; i < vessel_count_; ++i) {
+      const NmpcStats& st = stats_[static_cast<std::size_t>(i)];
+      std::snprintf(buf, sizeof buf, "%s\"%s\": {\"held_course_steps\": %ld, \"stopped_steps\": %ld}", i == 1 ? "" : ", ",
+                    names[static_cast<std::size_t>(i)].c_str(), st.held_course_steps, st.stopped_steps);
+      follow += buf;
+    }
+    link += follow + "}";
+  }
+  return terminal + "}" + recomputed + "}" + qp + "}" + settings + link;
 }
 
 }  // namespace usv::sim

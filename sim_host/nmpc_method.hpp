@@ -1,11 +1,17 @@
 #pragma once
 #include <array>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
 
 #include "controller/vessel_controller.hpp"
+#include "fleet_link_client.hpp"
 #include "formation_method.hpp"
+#include "hal/link_impairment.hpp"
+#include "hal/memory_fleet_link.hpp"
+#include "hal/simulated_clock.hpp"
+#include "link/fleet_key.hpp"
 
 namespace usv::sim {
 
@@ -18,6 +24,14 @@ struct NmpcOptions {
   bool use_observer = true;
   ObserverGains observer_gains;
   std::ostream* qp_dump = nullptr;  ///< every QP solved is written here (text format, docs/qp.md)
+  /// The fleet link between the vessels (`--link SPEC`, docs/link.md): every vessel's datagrams
+  /// through the in-memory link with this impairment and the firmware's end of it
+  /// (fleet::FleetLinkClient: authenticated, aged, degraded, failsafe). nullopt: the followers
+  /// read the leader's broadcast of the same instant directly, unquantized (the article's tables).
+  std::optional<hal::LinkImpairment> link;
+  std::uint64_t link_seed = 1;
+  std::string link_spec = "ideal";  ///< as given, for metrics.json
+  ctl::LeaderLinkSettings leader_link;  ///< the firmware configurations' link.degraded/failsafe_after_s
 };
 
 using ctl::kOursObserverGainScale;
@@ -32,6 +46,8 @@ struct NmpcStats {
   long not_optimal = 0, fallbacks = 0, fallbacks_after_5s = 0;
   long iterations_total = 0;
   int iterations_max = 0;
+  long held_course_steps = 0;  ///< followers, with a link: degraded, holding course
+  long stopped_steps = 0;      ///< followers, with a link: failsafe (no usable trajectory), zero command
 };
 
 /// The controller settings of vessel i of a simulated case: what the firmware's configuration
@@ -54,15 +70,33 @@ class NmpcMethod final : public FormationMethod {
   const NmpcStats& stats(int vessel) const { return stats_[static_cast<std::size_t>(vessel)]; }
   /// The horizon chosen at reset() (ctl::horizon_for).
   ctl::Horizon horizon() const;
+  /// With a link: vessel i's end of it and the network (after reset()).
+  const fleet::FleetLinkClient* link_client(int vessel) const {
+    return clients_[static_cast<std::size_t>(vessel)] ? &*clients_[static_cast<std::size_t>(vessel)] : nullptr;
+  }
+  const hal::MemoryLinkNetwork* link_network() const { return network_.get(); }
 
  private:
   void record(int vessel, double t_s, const ctl::VesselStep& step);
+  void reset_link(const Scenario& scenario);
+  /// The leader's step at GNSS time now_ns (its mission time is the simulation's).
+  const ctl::VesselStep& leader_step_on_link(std::int64_t now_ns, const State& chi, double dt_s);
+  /// A follower's step through the link at GNSS time now_ns.
+  const ctl::VesselStep& follower_step_on_link(int vessel, double t_s, std::int64_t now_ns, const State& chi,
+                                               double dt_s);
 
   NmpcOptions options_;
   std::array<std::optional<ctl::VesselController>, kMaxVessels> controllers_;
   std::array<NmpcStats, kMaxVessels> stats_{};
   int vessel_count_ = 0;
   double last_step_s_ = 0.0;
+  // The link (options_.link): its clock, network, key, every vessel's end.
+  hal::SimulatedClock link_clock_;
+  std::unique_ptr<hal::MemoryLinkNetwork> network_;
+  std::unique_ptr<link::FleetKey> key_;
+  std::array<std::optional<fleet::FleetLinkClient>, kMaxVessels> clients_;
+  std::array<fleet::FollowerAction, kMaxVessels> last_action_{};
+  ctl::VesselStep stopped_{};
 };
 
 }  // namespace usv::sim

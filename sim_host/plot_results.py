@@ -4,7 +4,8 @@
 usage: plot_results.py DIR
 
 DIR holds either metrics.json as a list of runs and case<N>_<method>/timeseries.csv (paper), or
-metrics.json as one run and timeseries.csv (run, lockstep). Every vessel of the fleet is drawn
+metrics.json as one run and timeseries.csv (run, lockstep), or link_sweep.json (link-sweep:
+link_sweep.png). Every vessel of the fleet is drawn
 (leader, follower1 .. followerN, from the CSV's columns). Writes, per case (a run: prefix
 "run_"): <prefix>trajectories.png, errors.png, attitude.png, velocities.png, inputs.png,
 disturbances.png.
@@ -106,11 +107,46 @@ def plot_per_vessel(case, runs, out, channels, ylabels, title, log_scale=False, 
     plt.close(fig)
 
 
+def plot_link_sweep(out_dir):
+    """link_sweep.png of a `usv-sim link-sweep` folder: worst follower MSSE against delay, one
+    line per loss (solid independent, dashed bursts), unconverged points marked with a cross."""
+    with open(os.path.join(out_dir, "link_sweep.json")) as f:
+        sweep = json.load(f)
+    fig, ax = plt.subplots(figsize=(8, 5))
+    losses = sorted({p["loss"] for p in sweep["points"]})
+    for k, loss in enumerate(losses):
+        for burst in (False, True):
+            pts = sorted((p for p in sweep["points"] if p["loss"] == loss and p["burst"] == burst),
+                         key=lambda p: p["delay_s"])
+            if not pts:
+                continue
+            xs = [p["delay_s"] for p in pts]
+            ys = [max(p["followers_msse_m"]) for p in pts]
+            label = f"loss {100 * loss:.0f} %" + (" (bursts)" if burst else "")
+            ax.plot(xs, ys, "--" if burst else "-", marker="o", color=f"C{k}", label=label)
+            bad = [(x, y) for x, y, p in zip(xs, ys, pts) if not p["converged"]]
+            if bad:
+                ax.plot([b[0] for b in bad], [b[1] for b in bad], "x", color="k", markersize=10)
+    ax.set_xlabel("one-way delay (s)")
+    ax.set_ylabel("worst follower MSSE (m)")
+    ax.set_yscale("log")
+    ax.set_title(f"case {sweep['case']}: the formation against the link's quality (x: a follower did not converge)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "link_sweep.png"), dpi=100)
+    plt.close(fig)
+    print(f"plot_results.py: link sweep of case {sweep['case']}: link_sweep.png in {out_dir}")
+    return 0
+
+
 def main(argv):
     if len(argv) != 2 or argv[1] in ("-h", "--help"):
         print(__doc__.strip(), file=sys.stderr if len(argv) != 2 else sys.stdout)
         return 0 if len(argv) == 2 else 2
     out_dir = argv[1]
+    if os.path.exists(os.path.join(out_dir, "link_sweep.json")):
+        return plot_link_sweep(out_dir)
     with open(os.path.join(out_dir, "metrics.json")) as f:
         metrics = json.load(f)
     groups = []  # (title, prefix, band, [(method, timeseries)])

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <system_error>
 #include <vector>
@@ -25,6 +26,8 @@ std::filesystem::path find_plot_script() {
 
 /// Runs argv[0] with arguments, stdout/stderr inherited unless quiet; returns the exit status or -1.
 int run_process(const std::vector<std::string>& args, bool quiet) {
+  // The child inherits unflushed output, which its freopen would write a second time.
+  std::fflush(nullptr);
   const pid_t pid = fork();
   if (pid < 0) {
     return -1;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "model/vessel_model.hpp"
+
 namespace usv::fleet {
 
 namespace {
@@ -18,6 +20,27 @@ link::ReceiverConfig receiver_config(const FleetLinkSettings& s) {
 }
 
 }  // namespace
+
+link::StateBeacon state_beacon(const State& chi, link::VesselMode mode, const ctl::PredictedPath* path) {
+  link::StateBeacon b;
+  b.x_m = chi[kX];
+  b.y_m = chi[kY];
+  const Eigen::Vector2d v = earth_velocity_mps(chi);
+  b.vx_mps = v.x();
+  b.vy_mps = v.y();
+  b.heading_rad = chi[kPsi];
+  b.mode = mode;
+  b.count = 0;
+  if (path != nullptr) {
+    b.stride_s = path->stride_s;
+    b.count = path->count;
+    for (int i = 0; i < b.count; ++i) {
+      const Eigen::Vector2d& p = path->points_m[static_cast<std::size_t>(i)];
+      b.points[static_cast<std::size_t>(i)] = link::PredictedPosition{p.x(), p.y()};
+    }
+  }
+  return b;
+}
 
 link::LeaderTrajectory to_link(const ctl::LeaderBroadcast& b) {
   link::LeaderTrajectory t;

@@ -10,6 +10,7 @@
 
 #include "controller/leader_broadcast.hpp"
 #include "controller/leader_link.hpp"
+#include "controller/vessel_controller.hpp"
 #include "hal/fleet_link.hpp"
 #include "link/link_receiver.hpp"
 #include "link/link_sender.hpp"
@@ -96,6 +97,19 @@ class FleetLinkClient {
   std::array<std::uint8_t, link::kMaxDatagramBytes> tx_{};
   FleetLinkCounters counters_{};
 };
+
+/// A vessel's state beacon: where it is (chi), how it moves, and where it expects to be (the
+/// controller's predicted path; none when it did not plan this cycle, path == nullptr).
+link::StateBeacon state_beacon(const State& chi, link::VesselMode mode, const ctl::PredictedPath* path);
+
+/// What a follower does with the leader's trajectory in each state of the link (docs/link.md,
+/// "Degradation"): track it, hold its course (degraded), or stop (failsafe, zero commands).
+enum class FollowerAction : std::uint8_t { kTrack, kHoldCourse, kStop };
+constexpr FollowerAction follower_action(ctl::LeaderLinkState state) {
+  return state == ctl::LeaderLinkState::kFresh      ? FollowerAction::kTrack
+         : state == ctl::LeaderLinkState::kDegraded ? FollowerAction::kHoldCourse
+                                                    : FollowerAction::kStop;
+}
 
 /// ctl::LeaderBroadcast and the datagram's trajectory, both ways (the same fields).
 link::LeaderTrajectory to_link(const ctl::LeaderBroadcast& b);

@@ -163,16 +163,9 @@ int main(int argc, char** argv) {
                        std::to_string(vessel));
   }
 
-  usv::hal::SocketCanOptions can_options;
-  const std::array<std::uint32_t, 6> wanted = {usv::can::kPgnPositionRapid, usv::can::kPgnAttitude, usv::can::kPgnRateOfTurn,
-                                  usv::can::kPgnSpeedComponents, usv::can::kPgnRollRate,
-                                  usv::can::kPgnSystemTime};
-  for (std::uint32_t pgn : wanted) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
-  usv::hal::SocketCanBus bus;
-  if (!bus.open(iface, can_options, error)) return value_error(error);
-
-  // The fleet link: its key first (refused when group- or world-readable, never printed), then
-  // the socket. A key file named relatively is beside the configuration.
+  // The fleet link's key before any interface (refused when group- or world-readable, never
+  // printed), then the CAN bus, then the link's socket. A key file named relatively is beside the
+  // configuration.
   usv::link::FleetKey key;
   usv::hal::UdpFleetLink udp;
   const bool use_link = config->link.transport == usv::fw::LinkConfig::Transport::kUdp;
@@ -183,6 +176,15 @@ int main(int argc, char** argv) {
     if (usv::link::load_key_file(key_path.string(), key, error) != usv::link::KeyFileStatus::kOk) {
       return value_error(error);
     }
+  }
+  usv::hal::SocketCanOptions can_options;
+  const std::array<std::uint32_t, 6> wanted = {usv::can::kPgnPositionRapid, usv::can::kPgnAttitude, usv::can::kPgnRateOfTurn,
+                                  usv::can::kPgnSpeedComponents, usv::can::kPgnRollRate,
+                                  usv::can::kPgnSystemTime};
+  for (std::uint32_t pgn : wanted) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
+  usv::hal::SocketCanBus bus;
+  if (!bus.open(iface, can_options, error)) return value_error(error);
+  if (use_link) {
     usv::hal::UdpLinkOptions link_options;
     link_options.bind_address = config->link.bind_address;
     link_options.port = config->link.port;

@@ -88,7 +88,9 @@ class VesselLoop {
     r.leader_link = client_ ? client_->leader_state(now_gnss_ns) : ctl::LeaderLinkState::kLost;
     can::FailsafeReason problem = sensors_.assemble(start_ns, r.chi);
     if (bus_down) problem = can::FailsafeReason::kBusDown;
-    if (problem == can::FailsafeReason::kNone && !config_.is_leader() && r.leader_link == ctl::LeaderLinkState::kLost) {
+    const fleet::FollowerAction action =
+        config_.is_leader() ? fleet::FollowerAction::kTrack : fleet::follower_action(r.leader_link);
+    if (problem == can::FailsafeReason::kNone && action == fleet::FollowerAction::kStop) {
       problem = can::FailsafeReason::kLeaderStale;
     }
     r.restarted = monitor_.update(problem, start_ns);
@@ -101,7 +103,7 @@ class VesselLoop {
       if (r.restarted) controller_.restart(r.chi);
       const double dt_s = 1e-9 * static_cast<double>(start_ns - last_tracking_ns_);
       last_tracking_ns_ = start_ns;
-      r.degraded = !controller_.is_leader() && r.leader_link == ctl::LeaderLinkState::kDegraded;
+      r.degraded = action == fleet::FollowerAction::kHoldCourse;
       r.mission_time_s = controller_.is_leader() ? 1e-9 * static_cast<double>(start_ns - epoch_ns_)
                                                  : client_->mission_time_s(now_gnss_ns);
       const ctl::VesselStep& out =
@@ -142,24 +144,10 @@ class VesselLoop {
  private:
   /// This vessel's state beacon: where it is, how it moves, where it expects to be.
   link::StateBeacon beacon(const CycleReport& r) const {
-    link::StateBeacon b;
-    b.x_m = r.chi[kX];
-    b.y_m = r.chi[kY];
-    const Eigen::Vector2d v = earth_velocity_mps(r.chi);
-    b.vx_mps = v.x();
-    b.vy_mps = v.y();
-    b.heading_rad = r.chi[kPsi];
-    b.mode = r.mode != can::ControllerMode::kTracking ? link::VesselMode::kFailsafe
-             : r.degraded                              ? link::VesselMode::kDegraded
-                                                       : link::VesselMode::kTracking;
-    const ctl::PredictedPath& path = controller_.predicted_path();
-    b.stride_s = path.stride_s;
-    b.count = r.solved && !r.degraded ? path.count : 0;
-    for (int i = 0; i < b.count; ++i) {
-      const Eigen::Vector2d& p = path.points_m[static_cast<std::size_t>(i)];
-      b.points[static_cast<std::size_t>(i)] = link::PredictedPosition{p.x(), p.y()};
-    }
-    return b;
+    const link::VesselMode mode = r.mode != can::ControllerMode::kTracking ? link::VesselMode::kFailsafe
+                                  : r.degraded                              ? link::VesselMode::kDegraded
+                                                                            : link::VesselMode::kTracking;
+    return fleet::state_beacon(r.chi, mode, r.solved && !r.degraded ? &controller_.predicted_path() : nullptr);
   }
 
   void drain(std::int64_t now_ns) {

@@ -152,6 +152,62 @@ TEST(LockstepFaults, AShortLeaderOutageDegradesTheFollowersWithoutFailsafe) {
   }
 }
 
+// The fleet link under attack (docs/link.md, "Attacks"): forged and replayed datagrams on the air
+// are refused and counted, none accepted, and the formation is the clean run's.
+TEST(LockstepLink, ForgedAndReplayedDatagramsAreRefusedCountedAndChangeNothing) {
+  std::string error;
+  const Scenario scenario = *paper_case(1);
+  LockstepMethod clean;
+  const RunResult base = run_simulation(scenario, clean);
+  for (const char* spec : {"link-forge:10:80", "link-replay:10:80"}) {
+    LockstepOptions options;
+    options.faults = {*parse_fault(spec, error)};
+    LockstepMethod attacked(options);
+    const RunResult run = run_simulation(scenario, attacked);
+    ASSERT_FALSE(run.diverged) << spec;
+    for (int i = 0; i < kPaperCaseVessels; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      EXPECT_NEAR(run.metrics[k].msse_m, base.metrics[k].msse_m, 0.01) << spec << " " << kVesselNames[i];
+      const link::ReceiverCounters& r = attacked.app(i).loop().link()->receiver_counters();
+      const link::ReceiverCounters& c = clean.app(i).loop().link()->receiver_counters();
+      EXPECT_EQ(r.accepted, c.accepted) << spec << " " << kVesselNames[i] << ": nothing of the attacker's accepted";
+      EXPECT_GT(r.total() - r.accepted, 700u) << spec << " " << kVesselNames[i] << ": its datagrams counted";
+      if (std::string(spec).rfind("link-forge", 0) == 0) {
+        EXPECT_GE(r.bad_mac, 2400u) << kVesselNames[i];
+        EXPECT_GE(r.malformed, 800u) << kVesselNames[i];
+      } else if (i > 0) {
+        EXPECT_GE(r.replayed + r.too_old, 1600u) << kVesselNames[i];
+      }
+      EXPECT_EQ(attacked.stats(i).failsafe_entries, 0) << spec << " " << kVesselNames[i];
+    }
+  }
+}
+
+// Vessel computers whose clocks disagree (seconds apart, drifting 50 ppm) age datagrams by GNSS
+// time all the same: the formation is the one of agreeing clocks.
+TEST(LockstepLink, OffsetAndDriftingVesselClocksDoNotMatter) {
+  const Scenario scenario = *paper_case(3);
+  LockstepMethod same;
+  const RunResult base = run_simulation(scenario, same);
+  LockstepOptions options;
+  options.clock_offset_ns = filled<std::int64_t, kMaxVessels>(0);
+  options.clock_offset_ns[0] = 3'700'000'000;
+  options.clock_offset_ns[1] = -12'300'000'000;
+  options.clock_offset_ns[2] = 41'000'000;
+  options.clock_drift_ppm[1] = 50.0;
+  options.clock_drift_ppm[2] = -50.0;
+  LockstepMethod offset(options);
+  const RunResult run = run_simulation(scenario, offset);
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_TRUE(run.metrics[k].converged) << kVesselNames[i];
+    EXPECT_NEAR(run.metrics[k].msse_m, base.metrics[k].msse_m, 0.01) << kVesselNames[i];
+    const link::ReceiverCounters& r = offset.app(i).loop().link()->receiver_counters();
+    EXPECT_EQ(r.total(), r.accepted) << kVesselNames[i];
+    EXPECT_EQ(offset.stats(i).failsafe_entries, 0) << kVesselNames[i];
+  }
+}
+
 TEST(LockstepFaults, SpecsParseAndBadOnesAreRefused) {
   std::string error;
   const auto f = parse_fault("gnss-outage:30:2:1", error);

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "subprocess.hpp"
 
 namespace {
@@ -74,10 +76,55 @@ TEST(UsvFwCli, AConfigurationForAnotherVesselIsRefused) {
   EXPECT_NE(o.err.find("key 'vessel' is 1 but --vessel is 2"), std::string::npos) << o.err;
 }
 
+/// A folder with a copy of the shipped configuration kConfig and a fleet key of the given mode
+/// beside it (none for mode 0), removed at the end.
+class ConfigWithKey {
+ public:
+  explicit ConfigWithKey(std::filesystem::perms mode) {
+    dir_ = std::filesystem::temp_directory_path() / ("usv_fw_key_" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir_);
+    std::filesystem::copy_file(kConfig, config(), std::filesystem::copy_options::overwrite_existing);
+    if (mode != std::filesystem::perms::none) {
+      std::ofstream(key(), std::ios::binary) << std::string(64, 'a') << "\n";
+      std::filesystem::permissions(key(), mode);
+    }
+  }
+  ~ConfigWithKey() { std::filesystem::remove_all(dir_); }
+  ConfigWithKey(const ConfigWithKey&) = delete;
+  ConfigWithKey& operator=(const ConfigWithKey&) = delete;
+  std::string config() const { return (dir_ / "vessel1.conf").string(); }
+  std::string key() const { return (dir_ / "fleet.key").string(); }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+// The key is checked before any interface is opened: a key file others may read is refused at
+// start-up, in one line naming the file, and the key never appears in any output.
+TEST(UsvFwCli, AKeyFileReadableByGroupOrOthersIsRefusedInOneLineNamingIt) {
+  using std::filesystem::perms;
+  for (const perms mode : {perms::owner_read | perms::owner_write | perms::group_read,
+                           perms::owner_read | perms::owner_write | perms::others_read}) {
+    const ConfigWithKey files(mode);
+    const Outcome o = run_fw("--can usvnosuch0 --vessel 1 --config " + files.config());
+    EXPECT_EQ(o.status, 2) << o.err;
+    EXPECT_EQ(o.err.rfind("usv-fw: " + files.key() + ": ", 0), 0u) << o.err;
+    EXPECT_NE(o.err.find("group or others"), std::string::npos) << o.err;
+    EXPECT_EQ(o.err.find('\n'), o.err.size() - 1) << "one line: " << o.err;
+    EXPECT_EQ((o.out + o.err).find("aaaaaaaa"), std::string::npos) << "the key is never printed";
+  }
+  const ConfigWithKey missing(perms::none);
+  const Outcome o = run_fw("--can usvnosuch0 --vessel 1 --config " + missing.config());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find(missing.key()), std::string::npos) << o.err;
+  EXPECT_EQ(o.err.find('\n'), o.err.size() - 1) << "one line: " << o.err;
+}
+
 // This machine's kernel has no CAN (the HIL test runs the real thing in a VM): the socket or the
 // interface is missing, and usv-fw says which, once, and exits 2 without running.
 TEST(UsvFwCli, AMissingInterfaceIsAClearErrorAndExitTwo) {
-  const Outcome o = run_fw("--can usvnosuch0 --vessel 1 --config " + kConfig);
+  const ConfigWithKey files(std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  const Outcome o = run_fw("--can usvnosuch0 --vessel 1 --config " + files.config());
   EXPECT_EQ(o.status, 2);
   const bool no_can = o.err.find("cannot open a CAN socket") != std::string::npos;
   const bool no_iface = o.err.find("no such CAN interface 'usvnosuch0'") != std::string::npos;
