@@ -129,6 +129,9 @@ LinkStatus MemoryLinkNetwork::send_from(std::size_t index, const std::uint8_t* d
   // the fates are rolled whether or not it could be taken, so that a full store does not shift
   // the random sequence.
   const std::uint16_t slot = take_slot(data, length);
+  // The send holds its own reference while it hands out the deliveries: a delivery dropped on a
+  // full queue releases its reference, and must not free the payload the next ones still share.
+  if (slot != kNoSlot) store_[slot].references = 1;
   for (std::size_t to = 0; to < endpoint_count_; ++to) {
     if (to == index) continue;
     Delivery delivery;
@@ -145,7 +148,7 @@ LinkStatus MemoryLinkNetwork::send_from(std::size_t index, const std::uint8_t* d
       arrive(delivery);
     }
   }
-  if (slot != kNoSlot && store_[slot].references == 0) free_slots_.push(slot);  // every copy lost
+  if (slot != kNoSlot) release(slot);  // the send's own reference: freed here when every copy was lost
   return LinkStatus::kOk;
 }
 

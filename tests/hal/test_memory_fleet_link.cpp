@@ -431,6 +431,28 @@ TEST_F(LinkTest, InvalidImpairmentsAreRefusedAndChangeNothing) {
   EXPECT_EQ(network->impairment(5, 1).delay_s, 0.0);
 }
 
+// A receiver that never reads (its queue full) must not take the payload from those that do:
+// the send's deliveries share one stored payload, and the one dropped on the full queue released
+// it while the next receiver's delivery still pointed at it, so later sends overwrote what that
+// receiver had not read yet (seen as replayed datagrams by the fleet link; found in the offline
+// link runs, 2026-12-17).
+TEST_F(LinkTest, AFullQueueElsewhereNeverCorruptsWhatAReaderGets) {
+  // Endpoint 1 never reads; endpoint 2 reads after every send, for ten queues' worth.
+  const std::uint32_t sends = 10 * MemoryLinkNetwork::kQueueDatagrams;
+  std::vector<std::uint32_t> got;
+  for (std::uint32_t n = 0; n < sends; ++n) {
+    ASSERT_EQ(send_numbered(network->endpoint(0), n), LinkStatus::kOk);
+    for (const ReceivedDatagram& r : drain(2)) got.push_back(number_of(r));
+  }
+  ASSERT_EQ(got.size(), sends);
+  for (std::uint32_t n = 0; n < sends; ++n) ASSERT_EQ(got[n], n) << "datagram " << n;
+  EXPECT_EQ(network->counters(1).overflowed, sends - MemoryLinkNetwork::kQueueDatagrams);
+  // Only endpoint 1's queued ones still hold payloads, once each.
+  EXPECT_EQ(network->stored(), MemoryLinkNetwork::kQueueDatagrams);
+  drain(1);
+  EXPECT_EQ(network->stored(), 0U);
+}
+
 TEST_F(LinkTest, FullQueuesAndPendingBufferOverflowAndCount) {
   // Nobody reads: endpoint 1's queue fills up.
   const std::size_t extra = 10;
