@@ -16,13 +16,16 @@ struct Value {
   bool boolean = false;
   double number = 0.0;
   std::string text;
-  std::vector<Value> items;                            // array
-  std::vector<std::pair<std::string, Value>> members;  // object, in file order
+  std::vector<Value> items;          // array
+  // Object, in file order: keys[i] names member_values[i]. Two vectors, not one of pairs: a
+  // pair holding the incomplete Value does not compile with Clang and libstdc++ 12.
+  std::vector<std::string> keys;
+  std::vector<Value> member_values;
 
   // Member `key` of an object, or nullptr.
   const Value* get(const std::string& key) const {
-    for (const auto& [k, v] : members) {
-      if (k == key) return &v;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (keys[i] == key) return &member_values[i];
     }
     return nullptr;
   }
@@ -87,13 +90,15 @@ class Reader {
       if (i_ < s_.size() && s_[i_] == '}') return ++i_, true;
       while (true) {
         skip();
-        std::pair<std::string, Value> member;
-        if (!string(member.first)) return false;
+        std::string key;
+        if (!string(key)) return false;
         skip();
         if (i_ >= s_.size() || s_[i_] != ':') return false;
         ++i_;
-        if (!value(member.second, depth + 1)) return false;
-        v.members.push_back(std::move(member));
+        Value member;
+        if (!value(member, depth + 1)) return false;
+        v.keys.push_back(std::move(key));
+        v.member_values.push_back(std::move(member));
         skip();
         if (i_ < s_.size() && s_[i_] == ',') {
           ++i_;
