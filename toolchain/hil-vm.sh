@@ -2,16 +2,21 @@
 # Hardware-in-the-loop on real SocketCAN inside a QEMU virtual machine (docs/hil.md).
 #
 #   toolchain/hil-vm.sh --bin DIR --out DIR [--work DIR] [--kernel-dir DIR] [--duration S]
-#                       [--error-duration S] [--no-error-tests] [--accel-only]
+#                       [--error-duration S] [--no-error-tests] [--netem SPEC|none] [--accel-only]
 #
 # Builds an initramfs (busybox-static, usv-sim and usv-fw from --bin with the shared libraries ldd
-# names, ip, tc, candump, cansend, cangen, the kernel modules can, can-raw, can-dev, vcan, sch_tbf
-# of Debian's linux-image-amd64, kept in --kernel-dir, default WORK/kernel), boots that kernel in
-# qemu-system-x86_64 and, inside: creates vcan0, logs it with candump -L, runs usv-sim hil --case 3
-# and three usv-fw, then a second, shorter run with the SocketCAN error checks (queue full,
-# interface down/up, wrong DLC). The results come out over the second serial port as base64 of a
-# tar.gz and land in --out:
-#   main/{timeseries.csv,metrics.json,status.csv,hil_truth.csv,candump.log,usv-sim.log,fw*.log,*.rc,alive.txt}
+# names, ip, tc, candump, cansend, cangen, the kernel modules can, can-raw, can-dev, vcan, sch_tbf,
+# sch_netem of Debian's linux-image-amd64, kept in --kernel-dir, default WORK/kernel), boots that
+# kernel in qemu-system-x86_64 and, inside: brings lo up, creates vcan0, vcan1, vcan2 (one bus per
+# vessel), makes a fresh fleet key (/cfg/fleet.key, 32 random bytes, mode 600, never printed), puts
+# `tc qdisc add dev lo root netem SPEC` on the loopback interface that carries the fleet link
+# (default SPEC: "delay 100ms loss 10%"; none: no qdisc), logs each bus with candump -L, runs
+# usv-sim hil --case 3 --can vcan0,vcan1,vcan2 and usv-fw i on vcan<i>, then (netem removed) a
+# second, shorter run with the SocketCAN error checks (queue full and interface down/up on every
+# bus, wrong DLC on vcan1). The results come out over the second serial port as base64 of a tar.gz
+# and land in --out:
+#   main/{timeseries.csv,metrics.json,status.csv,hil_truth.csv,candump{0,1,2}.log,usv-sim.log,fw*.log,
+#         *.rc,alive.txt,netem.txt,ping.txt,key.txt}
 #   errors/{...same...,events.txt,probe.txt}
 #   console.log (the VM's console), timings.txt
 # Accelerator: KVM when a short probe boot under KVM reaches /init, else TCG; one line says which
@@ -26,6 +31,7 @@ die() { echo "hil-vm: $*" >&2; exit 1; }
 skip() { echo "hil-vm: SKIP: $*" >&2; exit 77; }
 
 bin="" out="" work="" kdir="" duration=40 error_duration=30 error_tests=1 accel_only=0
+netem="delay 100ms loss 10%"
 while [ $# -gt 0 ]; do
   case "$1" in
     --bin) bin=$2; shift 2 ;;
@@ -34,6 +40,7 @@ while [ $# -gt 0 ]; do
     --duration) duration=$2; shift 2 ;;
     --error-duration) error_duration=$2; shift 2 ;;
     --no-error-tests) error_tests=0; shift ;;
+    --netem) netem=$2; shift 2 ;;
     --kernel-dir) kdir=$2; shift 2 ;;
     --accel-only) accel_only=1; shift ;;
     -h|--help) sed -n '2,/^set /{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
@@ -49,6 +56,9 @@ for v in probe_s silence_s; do
   case "${!v}" in ''|*[!0-9]*|0) echo "hil-vm: HIL_KVM_PROBE_S and HIL_SILENCE_S must be whole seconds > 0" >&2; exit 2 ;; esac
 done
 case "$accel_request" in auto|tcg|kvm) ;; *) echo "hil-vm: HIL_ACCEL must be auto, tcg or kvm, got '$accel_request'" >&2; exit 2 ;; esac
+case "$netem" in
+  *[!A-Za-z0-9%.\ ]*|'') echo "hil-vm: --netem: letters, digits, '.', '%' and spaces only (e.g. 'delay 100ms loss 10%'), or none" >&2; exit 2 ;;
+esac
 for v in duration error_duration; do
   case "${!v}" in ''|*[!0-9]*) echo "hil-vm: --${v/_/-} must be whole seconds, got '${!v}'" >&2; exit 2 ;; esac
 done
@@ -91,7 +101,7 @@ build_initramfs() {
   # Reused from an earlier run in the same WORK when nothing it is made of has changed.
   local stamp
   stamp=$(cat "$0" "$bin/usv-sim" "$bin/usv-fw" "$busybox_bin" "$here"/firmware/config/case3/vessel*.conf |
-    md5sum | cut -d' ' -f1)-$kver-$duration-$error_duration-$error_tests
+    md5sum | cut -d' ' -f1)-$kver-$duration-$error_duration-$error_tests-$(echo "$netem" | tr -c 'A-Za-z0-9%.\n' _)
   if [ -f "$work/initramfs.gz" ] && [ "$(cat "$work/initramfs.stamp" 2>/dev/null)" = "$stamp" ]; then
     initramfs_built=1; return 0
   fi
@@ -118,7 +128,7 @@ for tool in ip tc candump cansend cangen; do
   rm -f "$root/bin/$tool"  # busybox may have its own ip/tc: use iproute2's (vcan, qdiscs)
   copy_with_libs "$(command -v $tool)" usr/sbin/$tool
 done
-for m in net/can/can net/can/can-raw drivers/net/can/dev/can-dev drivers/net/can/vcan net/sched/sch_tbf; do
+for m in net/can/can net/can/can-raw drivers/net/can/dev/can-dev drivers/net/can/vcan net/sched/sch_tbf net/sched/sch_netem; do
   f=$(ls "$moddir/$m".ko* 2>/dev/null | head -n1) || true
   [ -n "$f" ] || die "kernel module $m not in $kver"
   case "$f" in
@@ -133,6 +143,7 @@ cat >"$root/init" <<EOF
 DURATION=$duration
 ERROR_DURATION=$error_duration
 ERROR_TESTS=$error_tests
+NETEM="$netem"
 EOF
 cat >>"$root/init" <<'EOF'
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
@@ -145,22 +156,34 @@ if grep -q hil_probe=1 /proc/cmdline; then echo HIL-PROBE-OK; poweroff -f; fi
 echo "HIL: init at $(cut -d' ' -f1 /proc/uptime) s"
 # A heartbeat on the console: the host's watchdog takes 60 s of silence for a hang.
 ( while :; do sleep 10; echo "HIL: alive at $(cut -d' ' -f1 /proc/uptime) s"; done ) &
-for m in can can-raw can-dev vcan sch_tbf; do insmod /modules/$m.ko || echo "HIL: insmod $m failed"; done
-/usr/sbin/ip link add dev vcan0 type vcan && /usr/sbin/ip link set up vcan0 || echo "HIL: vcan0 could not be created"
-/usr/sbin/ip -d link show vcan0
+for m in can can-raw can-dev vcan sch_tbf sch_netem; do insmod /modules/$m.ko || echo "HIL: insmod $m failed"; done
+# The fleet link runs over UDP on 127.0.0.1 (the configurations' link.bind and link.peers): lo up.
+/usr/sbin/ip link set up lo || echo "HIL: lo could not be brought up"
+# One CAN bus per vessel, as at sea: vessel i's sensors (0x20 + i) and controller (0x10 + i) on
+# vcan<i> only; nothing connects two of them.
+for i in 0 1 2; do
+  /usr/sbin/ip link add dev vcan$i type vcan && /usr/sbin/ip link set up vcan$i || echo "HIL: vcan$i could not be created"
+done
+/usr/sbin/ip -br link show
+# The fleet key: made fresh at every boot, 32 random bytes, private from its creation (umask 077,
+# then mode 600), never printed; the configurations name it fleet.key, beside them in /cfg.
+(umask 077 && head -c 32 /dev/urandom >/cfg/fleet.key) && chmod 600 /cfg/fleet.key || echo "HIL: the key file could not be made"
 
-# run NAME SIM_DURATION: usv-sim hil and three usv-fw on vcan0, results in /out/NAME
+# run NAME SIM_DURATION: usv-sim hil on vcan0,vcan1,vcan2 and usv-fw i on vcan<i>, results in /out/NAME
 start_run() {
   d=/out/$1
   mkdir -p $d
-  candump -L vcan0 >$d/candump.log 2>$d/candump.err &
-  CD=$!
-  usv-sim hil --can vcan0 --case 3 --duration $2 --out $d >$d/usv-sim.log 2>&1 &
+  stat -c '%a %s' /cfg/fleet.key >$d/key.txt  # its mode and size, never its bytes
+  for i in 0 1 2; do
+    candump -L vcan$i >$d/candump$i.log 2>$d/candump$i.err &
+    eval CD$i=\$!
+  done
+  usv-sim hil --can vcan0,vcan1,vcan2 --case 3 --duration $2 --out $d >$d/usv-sim.log 2>&1 &
   SIM=$!
   sleep 1
-  usv-fw --can vcan0 --vessel 1 --config /cfg/vessel1.conf >$d/fw1.log 2>&1 &
+  usv-fw --can vcan1 --vessel 1 --config /cfg/vessel1.conf >$d/fw1.log 2>&1 &
   F1=$!
-  usv-fw --can vcan0 --vessel 2 --config /cfg/vessel2.conf >$d/fw2.log 2>&1 &
+  usv-fw --can vcan2 --vessel 2 --config /cfg/vessel2.conf >$d/fw2.log 2>&1 &
   F2=$!
   sleep 1
   usv-fw --can vcan0 --vessel 0 --config /cfg/vessel0.conf >$d/fw0.log 2>&1 &
@@ -180,11 +203,26 @@ finish_run() {
   done
   for v in 0 1 2; do eval pid=\$F$v; wait $pid; echo $? >$d/fw$v.rc; done
   sleep 0.2
-  kill -TERM $CD 2>/dev/null; wait $CD
+  for i in 0 1 2; do eval pid=\$CD$i; kill -TERM $pid 2>/dev/null; wait $pid; done
 }
 
+# The fleet link's impairment: netem on lo, the interface every datagram of the link crosses once
+# (sender's socket -> lo's egress qdisc -> loopback -> receiver's socket; each unicast copy to each
+# peer is its own datagram, delayed and lost on its own). ping crosses it twice (request and reply).
+mkdir -p /out/main
+echo "spec $NETEM" >/out/main/netem.txt
+if [ "$NETEM" != none ]; then
+  /usr/sbin/tc qdisc add dev lo root netem $NETEM || echo "HIL: netem could not be put on lo"
+fi
+/usr/sbin/tc qdisc show dev lo >>/out/main/netem.txt
+ping -c 10 -i 0.2 -W 2 127.0.0.1 >/out/main/ping.txt 2>&1
+echo "before" >>/out/main/netem.txt
+/usr/sbin/tc -s qdisc show dev lo >>/out/main/netem.txt
 start_run main $DURATION
 finish_run main
+echo "after" >>/out/main/netem.txt
+/usr/sbin/tc -s qdisc show dev lo >>/out/main/netem.txt
+[ "$NETEM" != none ] && /usr/sbin/tc qdisc del dev lo root
 
 if [ "$ERROR_TESTS" = 1 ]; then
   d=/out/errors
@@ -200,31 +238,36 @@ if [ "$ERROR_TESTS" = 1 ]; then
   stamp() { echo "$(cut -d' ' -f1 /proc/uptime) $*" >>$ev; }
   stamp started
   sleep 8
-  # wrong DLC: 129025 from vessel 1's sensors with 2 bytes; force command of vessel 1 with 3 bytes
-  for k in 1 2 3 4 5; do cansend vcan0 09F80121#0102; cansend vcan0 08FF1111#FC9F01; done
-  stamp wrong-dlc sent 5 + 5
+  # wrong DLC on vessel 1's bus: 129025 from its sensors with 2 bytes; its force command with 3 bytes
+  for k in 1 2 3 4 5; do cansend vcan1 09F80121#0102; cansend vcan1 08FF1111#FC9F01; done
+  stamp wrong-dlc sent 5 + 5 on vcan1
   sleep 2
-  # transmit queue full: a 16 kbit/s token bucket with a 256-byte queue on vcan0 (about 120
-  # frames/s of the 550 offered): the rest is dropped at the qdisc and the senders get ENOBUFS.
-  # A cangen stream (1 ms gap, its own ENOBUFS ignored) keeps the queue full at every phase of
-  # the 0.1 s cycle: without it a usv-fw whose sends fell just after the queue drained met no
-  # ENOBUFS in a whole window (one CI run, 2026-12-13).
-  /usr/sbin/tc qdisc add dev vcan0 root tbf rate 16kbit burst 256 limit 256 && stamp tbf on
-  cangen vcan0 -e -g 1 -i -n 5000 -L 8 -I 18FF0099 >$d/flood.txt 2>&1 &
-  flood=$!
+  # transmit queue full on every vessel's bus: a 16 kbit/s token bucket with a 256-byte queue
+  # (about 120 frames/s) on each vcan<i>, and beside each a cangen stream (1 ms gap, its own
+  # ENOBUFS ignored) that keeps the queue full at every phase of the 0.1 s cycle: every sender on
+  # every bus gets ENOBUFS (without the stream one CI run, 2026-12-13, had a usv-fw whose sends
+  # fell just after the queue drained and met none).
+  floods=""
+  for i in 0 1 2; do
+    /usr/sbin/tc qdisc add dev vcan$i root tbf rate 16kbit burst 256 limit 256 && stamp tbf on vcan$i
+    cangen vcan$i -e -g 1 -i -n 5000 -L 8 -I 18FF0099 >$d/flood$i.txt 2>&1 &
+    floods="$floods $!"
+  done
   sleep 2
-  kill $flood 2>/dev/null || true
-  wait $flood 2>/dev/null || true
-  /usr/sbin/tc -s qdisc show dev vcan0 >>$ev
-  /usr/sbin/tc qdisc del dev vcan0 root && stamp tbf off
+  for p in $floods; do kill $p 2>/dev/null; wait $p 2>/dev/null; done
+  for i in 0 1 2; do
+    echo "vcan$i:" >>$ev
+    /usr/sbin/tc -s qdisc show dev vcan$i >>$ev
+    /usr/sbin/tc qdisc del dev vcan$i root && stamp tbf off vcan$i
+  done
   sleep 5
-  /usr/sbin/ip link set vcan0 down && stamp vcan0 down
+  # every vessel's bus down for 2 s, then up
+  for i in 0 1 2; do /usr/sbin/ip link set vcan$i down && stamp vcan$i down; done
   sleep 2
-  /usr/sbin/ip link set vcan0 up && stamp vcan0 up
+  for i in 0 1 2; do /usr/sbin/ip link set vcan$i up && stamp vcan$i up; done
   finish_run errors
   stamp finished
 fi
-
 echo "HIL: packing results at $(cut -d' ' -f1 /proc/uptime) s"
 stty -F /dev/ttyS1 raw -echo 2>/dev/null
 (cd /out && tar czf /tmp/out.tgz .)

@@ -247,14 +247,16 @@ int main(int argc, char** argv) {
       const usv::link::ReceiverCounters& r = link->receiver_counters();
       std::fprintf(stderr,
                    "usv-fw: link sent=%llu send_busy=%llu accepted=%llu malformed=%llu bad_mac=%llu unknown_sender=%llu "
-                   "own_id=%llu wrong_role=%llu replayed=%llu too_old=%llu from_the_future=%llu degraded_cycles=%u\n",
+                   "own_id=%llu wrong_role=%llu replayed=%llu too_old=%llu from_the_future=%llu trajectories_taken=%llu "
+                   "degraded_cycles=%u\n",
                    static_cast<unsigned long long>(link->counters().sent),
                    static_cast<unsigned long long>(link->counters().send_busy),
                    static_cast<unsigned long long>(r.accepted), static_cast<unsigned long long>(r.malformed),
                    static_cast<unsigned long long>(r.bad_mac), static_cast<unsigned long long>(r.unknown_sender),
                    static_cast<unsigned long long>(r.own_id), static_cast<unsigned long long>(r.wrong_role),
                    static_cast<unsigned long long>(r.replayed), static_cast<unsigned long long>(r.too_old),
-                   static_cast<unsigned long long>(r.from_the_future), c.degraded_cycles);
+                   static_cast<unsigned long long>(r.from_the_future),
+                   static_cast<unsigned long long>(link->counters().trajectories_taken), c.degraded_cycles);
     }
   }
   return 0;

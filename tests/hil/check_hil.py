@@ -58,9 +58,124 @@ def window_mean_error(timeseries, start_s):
     return {v: sums[v] / n for v in VESSELS} if n else None, n
 
 
-def fw_counters(log_text):
-    m = re.search(r"usv-fw: counters (.*)", log_text)
+def fw_counters(log_text, line="counters"):
+    """The key=value counters of usv-fw's exit line `usv-fw: counters ...` (line "counters") or
+    `usv-fw: link ...` (line "link")."""
+    m = re.search(r"usv-fw: " + line + r" (\w+=.*)", log_text)
     return {k: int(v) for k, v in (kv.split("=") for kv in m.group(1).split())} if m else {}
+
+
+CANDUMP_BUS_LINE = re.compile(r"\((\d+\.\d+)\)\s+(\S+)\s+([0-9A-Fa-f]{8})#([0-9A-Fa-f]*)\s*$")
+BUSES = 3  # vcan0, vcan1, vcan2: one per vessel
+
+
+def candump_logs(d):
+    """The per-bus candump -L logs of a run: candump<i>.log of vcan<i>."""
+    return [os.path.join(d, f"candump{i}.log") for i in range(BUSES)]
+
+
+def merged_log(d, tmp):
+    """The three buses' logs in one candump -L file, in time order (each line keeps its
+    interface), for the decoder: what a logger on all three buses would have written."""
+    lines = []
+    for path in candump_logs(d):
+        with open(path) as f:
+            for line in f:
+                m = CANDUMP_BUS_LINE.match(line)
+                if m:
+                    lines.append((float(m.group(1)), line if line.endswith("\n") else line + "\n"))
+    lines.sort(key=lambda x: x[0])
+    out = os.path.join(tmp, "candump-all.log")
+    with open(out, "w") as f:
+        f.writelines(l for _, l in lines)
+    return out
+
+
+def netem_spec(d):
+    """The netem settings of the run (netem.txt's first line `spec ...`): (delay s, loss), or
+    (0, 0) for none."""
+    text = read(os.path.join(d, "netem.txt"))
+    spec = text.split("\n")[0].removeprefix("spec ").strip()
+    delay = re.search(r"delay\s+([\d.]+)(us|ms|s)\b", spec)
+    loss = re.search(r"loss\s+([\d.]+)%", spec)
+    scale = {"us": 1e-6, "ms": 1e-3, "s": 1.0}
+    return spec, (float(delay.group(1)) * scale[delay.group(2)] if delay else 0.0), (
+        float(loss.group(1)) / 100 if loss else 0.0)
+
+
+def netem_stats(text, marker):
+    """Packets sent and dropped by lo's root qdisc in the `tc -s qdisc show` after marker."""
+    part = text.split("\n" + marker + "\n", 1)
+    if len(part) < 2:
+        return None
+    m = re.search(r"Sent \d+ bytes (\d+) pkt \(dropped (\d+)", part[1])
+    return (int(m.group(1)), int(m.group(2))) if m else None
+
+
+def bus_separation(d):
+    """No frame of one vessel's bus on another's: every frame of candump<i>.log was seen on vcan<i>
+    and comes from vessel i's sensors (0x20 + i, the simulator) or controller (0x10 + i, its
+    usv-fw); both are there, with the GNSS time (126992); the leader's trajectory (0x1FF10) is on
+    no bus (it crosses the fleet link)."""
+    for i, path in enumerate(candump_logs(d)):
+        ifaces, sources, pgns, n = {}, {}, {}, 0
+        with open(path) as f:
+            for line in f:
+                m = CANDUMP_BUS_LINE.match(line)
+                if not m:
+                    continue
+                n += 1
+                can_id = int(m.group(3), 16)
+                ifaces[m.group(2)] = ifaces.get(m.group(2), 0) + 1
+                sources[can_id & 0xFF] = sources.get(can_id & 0xFF, 0) + 1
+                pgns[(can_id & 0xFF, pgn_of(can_id))] = pgns.get((can_id & 0xFF, pgn_of(can_id)), 0) + 1
+        own = {0x10 + i, 0x20 + i}
+        foreign = {f"0x{s:02X}": c for s, c in sources.items() if s not in own}
+        check(n > 0 and list(ifaces) == [f"vcan{i}"] and not foreign and all(sources.get(s, 0) > 0 for s in own),
+              f"vcan{i}: {n} frames, all on vcan{i} ({ifaces}), from vessel {i}'s controller 0x{0x10 + i:02X} "
+              f"({sources.get(0x10 + i, 0)}) and sensors 0x{0x20 + i:02X} ({sources.get(0x20 + i, 0)}) only; "
+              f"other sources: {foreign or 'none'}")
+        check(pgns.get((0x20 + i, 126992), 0) > 0,
+              f"vcan{i}: GNSS time (126992) from 0x{0x20 + i:02X}: {pgns.get((0x20 + i, 126992), 0)} frames")
+        trajectory = sum(c for (s, pgn), c in pgns.items() if pgn == 0x1FF10)
+        check(trajectory == 0, f"vcan{i}: no leader trajectory frame (0x1FF10) on the bus ({trajectory})")
+
+
+def link_checks(d, expected, loss, what="formation"):
+    """The fleet link's counters each usv-fw printed at exit (`usv-fw: link ...`): nothing refused
+    but, rarely, a datagram too old; each vessel accepted what the others sent it less the link's
+    loss (netem on lo: each datagram to each peer crosses it once); every follower took the
+    leader's trajectories and was seldom degraded."""
+    links = [fw_counters(read(os.path.join(d, f"fw{i}.log")), "link") for i in range(3)]
+    if not check(all(links), f"every usv-fw printed its link counters ({[bool(l) for l in links]})"):
+        return
+    peers = 2  # `sent` counts datagrams; each goes to both peers, as its own UDP datagram
+    for i, c in enumerate(links):
+        print(f"  info  usv-fw {i} link: " + " ".join(f"{k}={v}" for k, v in c.items()))
+        refused = {k: c.get(k, 0) for k in ("malformed", "bad_mac", "unknown_sender", "own_id", "wrong_role",
+                                            "replayed", "from_the_future")}
+        check(not any(refused.values()) and c.get("too_old", 0) <= 0.01 * max(c.get("accepted", 0), 1),
+              f"usv-fw {i}: link accepted {c.get('accepted')}, nothing refused ({refused}), too old "
+              f"{c.get('too_old')} (<= 1 % of the accepted)")
+        offered = sum(links[s]["sent"] for s in range(3) if s != i)
+        ratio = c.get("accepted", 0) / max(offered, 1)
+        check(abs(ratio - (1 - loss)) <= 0.05,
+              f"usv-fw {i}: accepted {c.get('accepted')} of the {offered:.0f} datagrams the others sent it = "
+              f"{100 * ratio:.1f} % (1 - loss = {100 * (1 - loss):.0f} % +- 5 points: the loss applied once per "
+              f"datagram)")
+        if i == 0:
+            check(c.get("sent", 0) >= 0.9 * 2 * expected,
+                  f"leader: {c.get('sent')} datagrams sent, each to its {peers} peers (a trajectory and a beacon "
+                  f"per cycle: >= 90 % of {2 * expected})")
+        else:
+            taken = c.get("trajectories_taken", 0)
+            check(taken >= 0.75 * (1 - loss) * expected,
+                  f"follower {i}: {taken} leader trajectories taken (>= 75 % of the {(1 - loss) * expected:.0f} "
+                  f"the lossy link delivers in {expected} cycles)")
+            cycles = fw_counters(read(os.path.join(d, f"fw{i}.log"))).get("cycles", 0)
+            check(c.get("degraded_cycles", 0) <= 0.05 * max(cycles, 1),
+                  f"follower {i}: {c.get('degraded_cycles')} of {cycles} cycles degraded (trajectory older than "
+                  f"link.degraded_after_s; <= 5 %)")
 
 
 def formation(a):
@@ -80,14 +195,36 @@ def formation(a):
         c = fw_counters(log)
         check(f"fw{i} alive" in alive, f"usv-fw {i} still running when the {a.duration:g} s run ended")
         check(read(os.path.join(d, f"fw{i}.rc")).strip() == "0", f"usv-fw {i} exited 0 on SIGTERM")
-        check("on vcan0" in log and c.get("bus_sent", 0) > 0.95 * expected,
-              f"usv-fw {i} ran on SocketCAN vcan0: {c.get('cycles')} cycles, {c.get('bus_sent')} frames sent, "
+        check(f"on vcan{i}," in log and c.get("bus_sent", 0) > 0.95 * expected,
+              f"usv-fw {i} ran on SocketCAN vcan{i}: {c.get('cycles')} cycles, {c.get('bus_sent')} frames sent, "
               f"{c.get('bus_received')} received")
         vs = hil["vessels"][VESSELS[i]]
         check(vs["commands_accepted"] >= 0.95 * expected and vs["status_frames"] >= 0.95 * expected,
               f"{VESSELS[i]}: {vs['commands_accepted']} commands and {vs['status_frames']} status frames reached "
               f"the simulator (>= 95 % of {expected})")
     check(hil["frames_rejected"] == 0, f"no frame rejected by the simulator ({hil['frames_rejected']})")
+    key = read(os.path.join(d, "key.txt")).split()
+    check(key == ["600", "32"], f"fleet key made in the VM: mode {key[0] if key else None}, "
+          f"{key[1] if len(key) > 1 else None} bytes (600, 32)")
+    bus_separation(d)
+    spec, delay_s, loss = netem_spec(d)
+    netem_text = read(os.path.join(d, "netem.txt"))
+    print(f"  info  fleet link: UDP on 127.0.0.1, netem on lo: {spec}")
+    if spec != "none":
+        check("netem" in netem_text.split("before")[0], "netem qdisc on lo")
+        ping = read(os.path.join(d, "ping.txt"))
+        rtt = re.search(r"min/avg/max = ([\d.]+)/([\d.]+)/([\d.]+)", ping)
+        lost = re.search(r"(\d+)% packet loss", ping)
+        check(rtt is not None and 2 * delay_s * 1e3 - 1 <= float(rtt.group(1)) <= 2 * delay_s * 1e3 + 100,
+              f"ping 127.0.0.1 round trip {rtt.group(0) if rtt else None} ms: two crossings of lo's netem "
+              f"(2 x {delay_s * 1e3:g} ms; {lost.group(1) if lost else '?'} % of 10 lost)")
+        before, after = netem_stats(netem_text, "before"), netem_stats(netem_text, "after")
+        if before and after:
+            sent, dropped = after[0] - before[0], after[1] - before[1]
+            share = dropped / max(sent + dropped, 1)
+            print(f"  info  netem on lo during the run: {sent} packets passed, {dropped} dropped "
+                  f"({100 * share:.1f} %, spec {100 * loss:g} %)")
+    link_checks(d, expected, loss)
     print(f"  info  frames sent {hil['frames_sent']}, received {hil['frames_received']}, rejected "
           f"{hil['frames_rejected']}, ignored {hil['frames_ignored']}, send busy {hil['send_busy']}; ticks "
           f"{hil['ticks']}, overruns {hil['overruns']}, missed ticks {hil['missed_ticks']}, max latency "
@@ -126,7 +263,11 @@ def errors(a):
     m = json.loads(read(os.path.join(d, "metrics.json")))
     hil = m["hil"]
     expected = round(m["duration_s"] / m["period_s"])
-    check("tbf on" in events and "vcan0 down" in events and "vcan0 up" in events, "all events happened")
+    # The faults are applied to every vessel's bus (queue full, interface down and up), the short
+    # frames to vessel 1's bus: each usv-fw meets each fault on its own bus.
+    check(all(f"tbf on vcan{i}" in events and f"vcan{i} down" in events and f"vcan{i} up" in events
+              for i in range(BUSES)) and "wrong-dlc" in events,
+          "all events happened, on every bus (tbf on, down, up on vcan0, vcan1, vcan2; wrong DLC on vcan1)")
     check(hil["send_busy"] > 0, f"simulator: ENOBUFS while the queue was full counted ({hil['send_busy']} frames)")
     # Not blocked: measured against the main run of the same VM minutes before (no faults), since
     # how many 10 ms ticks an emulated CPU misses depends on the host's load (4.4 % in a fault-free
@@ -144,7 +285,8 @@ def errors(a):
           f"simulator loop not blocked: {hil['missed_ticks']} of {hil['ticks']} ticks missed ({100 * fraction:.1f} %; "
           f"fault-free main run {100 * base_fraction:.1f} %, allowed {100 * allowed:.1f} %), largest wake-up latency "
           f"{hil['max_latency_s'] * 1e3:.0f} ms (< 1000)")
-    check(hil["reopens"] >= 1, f"simulator reopened its socket after the interface came back ({hil['reopens']})")
+    check(hil["reopens"] >= BUSES,
+          f"simulator reopened its sockets after the interfaces came back ({hil['reopens']}, >= one per bus)")
     alive = read(os.path.join(d, "alive.txt")).split("\n")
     status = list(csv.DictReader(open(os.path.join(d, "status.csv"))))
     for i in range(3):
@@ -174,6 +316,9 @@ def errors(a):
                   f"simulator: the 5 force commands with DLC 3 rejected ({vs['commands_rejected']})")
     for v in m["vessels"]:
         print(f"  info  {v['name']}: final error {v['final_error_m']:.3f} m, converged {v['converged']}")
+    for i in range(3):
+        c = fw_counters(read(os.path.join(d, f"fw{i}.log")), "link")
+        print(f"  info  usv-fw {i} link: " + " ".join(f"{k}={v}" for k, v in c.items()))
 
 
 RESOLUTION = {  # canboatjs field -> (truth field, resolution)
@@ -347,8 +492,9 @@ def canboat(a):
     if not os.path.exists(a.analyzer):
         print(f"FAIL: {a.analyzer} missing: run tests/hil/install_decoder.sh")
         sys.exit(1)
-    log = os.path.join(d, "candump.log")
-    print(f"canboatjs analyzerjs on {log}")
+    tmp = tempfile.TemporaryDirectory()
+    log = merged_log(d, tmp.name)
+    print(f"canboatjs analyzerjs on {', '.join(candump_logs(d))} (merged in time order: {log})")
     truth = {}
     for r in csv.DictReader(open(os.path.join(d, "hil_truth.csv"))):
         key = (int(r["source"]), int(r["pgn"]))
