@@ -141,6 +141,29 @@ def bus_separation(d):
         check(trajectory == 0, f"vcan{i}: no leader trajectory frame (0x1FF10) on the bus ({trajectory})")
 
 
+def gnss_time_spread(d):
+    """How far each vessel's GNSS time is off: every 126992 on vcan<i> carries the simulator's
+    time, and its candump stamp (the kernel's, the same for every socket, usv-fw's included) is
+    when it reached the bus. usv-fw takes its GNSS offset from the latest frame, so the spread of
+    stamp - time over the frames is the error of that offset (the first frame: the minimum).
+    Reported: it bounds how far a follower's idea of the leader's trajectory age is off."""
+    for i, path in enumerate(candump_logs(d)):
+        offsets = []
+        with open(path) as f:
+            for line in f:
+                m = CANDUMP_BUS_LINE.match(line)
+                if not m or pgn_of(int(m.group(3), 16)) != 126992 or len(m.group(4)) < 16:
+                    continue
+                data = bytes.fromhex(m.group(4))
+                days = int.from_bytes(data[2:4], "little")
+                seconds = int.from_bytes(data[4:8], "little") * 1e-4
+                offsets.append(float(m.group(1)) - (days * 86400 + seconds))
+        if offsets:
+            late = sorted(1e3 * (o - min(offsets)) for o in offsets)
+            print(f"  info  vcan{i}: 126992 stamp - its time over {len(late)} frames, above the least: median "
+                  f"{late[len(late) // 2]:.2f} ms, 90 % {late[int(0.9 * len(late))]:.2f} ms, max {late[-1]:.2f} ms")
+
+
 def link_checks(d, expected, loss, what="formation"):
     """The fleet link's counters each usv-fw printed at exit (`usv-fw: link ...`): nothing refused
     but, rarely, a datagram too old; each vessel accepted what the others sent it less the link's
@@ -207,6 +230,7 @@ def formation(a):
     check(key == ["600", "32"], f"fleet key made in the VM: mode {key[0] if key else None}, "
           f"{key[1] if len(key) > 1 else None} bytes (600, 32)")
     bus_separation(d)
+    gnss_time_spread(d)
     spec, delay_s, loss = netem_spec(d)
     netem_text = read(os.path.join(d, "netem.txt"))
     print(f"  info  fleet link: UDP on 127.0.0.1, netem on lo: {spec}")
