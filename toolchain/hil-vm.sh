@@ -17,7 +17,7 @@
 # and land in --out:
 #   main/{timeseries.csv,metrics.json,status.csv,hil_truth.csv,candump{0,1,2}.log,usv-sim.log,fw*.log,
 #         *.rc,alive.txt,netem.txt,ping.txt,key.txt}
-#   errors/{...same...,events.txt,probe.txt}
+#   errors/{...same but the candump logs...,events.txt,probe.txt}
 #   console.log (the VM's console), timings.txt
 # Accelerator: KVM when a short probe boot under KVM reaches /init, else TCG; one line says which
 # and why. --accel-only stops after that line. Environment: HIL_ACCEL=auto|tcg|kvm (default auto;
@@ -169,15 +169,20 @@ done
 # then mode 600), never printed; the configurations name it fleet.key, beside them in /cfg.
 (umask 077 && head -c 32 /dev/urandom >/cfg/fleet.key) && chmod 600 /cfg/fleet.key || echo "HIL: the key file could not be made"
 
-# run NAME SIM_DURATION: usv-sim hil on vcan0,vcan1,vcan2 and usv-fw i on vcan<i>, results in /out/NAME
+# run NAME SIM_DURATION [nolog]: usv-sim hil on vcan0,vcan1,vcan2 and usv-fw i on vcan<i>, results
+# in /out/NAME; each bus logged by candump unless nolog (the errors run: nothing reads its logs,
+# and three candumps formatting the three cangen floods cost the emulated CPU ticks)
 start_run() {
   d=/out/$1
   mkdir -p $d
   stat -c '%a %s' /cfg/fleet.key >$d/key.txt  # its mode and size, never its bytes
-  for i in 0 1 2; do
-    candump -L vcan$i >$d/candump$i.log 2>$d/candump$i.err &
-    eval CD$i=\$!
-  done
+  CD0="" CD1="" CD2=""
+  if [ "$3" != nolog ]; then
+    for i in 0 1 2; do
+      candump -L vcan$i >$d/candump$i.log 2>$d/candump$i.err &
+      eval CD$i=\$!
+    done
+  fi
   usv-sim hil --can vcan0,vcan1,vcan2 --case 3 --duration $2 --out $d >$d/usv-sim.log 2>&1 &
   SIM=$!
   sleep 1
@@ -203,7 +208,7 @@ finish_run() {
   done
   for v in 0 1 2; do eval pid=\$F$v; wait $pid; echo $? >$d/fw$v.rc; done
   sleep 0.2
-  for i in 0 1 2; do eval pid=\$CD$i; kill -TERM $pid 2>/dev/null; wait $pid; done
+  for i in 0 1 2; do eval pid=\$CD$i; [ -n "$pid" ] && { kill -TERM $pid 2>/dev/null; wait $pid; }; done
 }
 
 # The fleet link's impairment: netem on lo, the interface every datagram of the link crosses once
@@ -234,7 +239,7 @@ if [ "$ERROR_TESTS" = 1 ]; then
   echo "cangen rc $? (txqueuelen 1)" >>$d/probe.txt
   /usr/sbin/ip -s link show vcan0 >>$d/probe.txt
   /usr/sbin/ip link set vcan0 txqueuelen 0
-  start_run errors $ERROR_DURATION
+  start_run errors $ERROR_DURATION nolog
   stamp() { echo "$(cut -d' ' -f1 /proc/uptime) $*" >>$ev; }
   stamp started
   sleep 8
