@@ -20,7 +20,7 @@ struct HoldCourseSettings {
 
 class HoldCourse {
  public:
-  HoldCourse(const VesselParams& params, const HoldCourseSettings& settings = {}, const InputLimits& limits = {});
+  explicit HoldCourse(const VesselParams& params, const HoldCourseSettings& settings = {}, const InputLimits& limits = {});
 
   /// Entering the degraded state: the heading to hold is the one it has now.
   void start(const State& chi);

@@ -21,12 +21,12 @@ std::unique_ptr<FormationRig> FormationRig::create(const hal::Clock& clock, std:
   options.origin_latitude_deg = rig->configs_[0].origin_latitude_deg;
   options.origin_longitude_deg = rig->configs_[0].origin_longitude_deg;
   rig->buses_ = std::make_unique<plant::SeparateBuses>(clock, options);
-  plant::SeparateBuses& buses = *rig->buses_;
+  plant::SeparateBuses& fleet = *rig->buses_;
   for (int i = 0; i < kVessels; ++i) {
     const FirmwareConfig& c = rig->configs_[static_cast<std::size_t>(i)];
-    buses.add_vessel(i, c.can.sensors, c.can.controller);
+    fleet.add_vessel(i, c.can.sensors, c.can.controller);
     rig->apps_[static_cast<std::size_t>(i)] =
-        VesselApp::create(c, buses.vessel_bus(i), buses.vessel_clock(i), &buses.vessel_link(i), &buses.key());
+        VesselApp::create(c, fleet.vessel_bus(i), fleet.vessel_clock(i), &fleet.vessel_link(i), &fleet.key());
   }
   // Case 3 (docs/scenarios.md): at rest at (3, 10), (4, 14), (6, 3).
   rig->states_ = {state_at_rest(3.0, 10.0), state_at_rest(4.0, 14.0), state_at_rest(6.0, 3.0)};

@@ -15,7 +15,7 @@ static_assert(kMaxSeparateVessels + 1 <= static_cast<int>(hal::MemoryLinkNetwork
 SeparateBuses::SeparateBuses(const hal::Clock& truth, const SeparateBusesOptions& options)
     : truth_(truth), vessels_(std::clamp(options.vessels, 1, kMaxSeparateVessels)), air_(options.air) {
   // The fleet's key, from the seed: a simulation's, never a vessel's (those come from key files).
-  hal::sim::SplitMix64 random(options.seed ^ 0x6b65792d666c6565ull);
+  hal::sim::SplitMix64 random(options.seed ^ 0x6b65792d666c6565ULL);
   std::array<std::uint8_t, link::kKeyBytes> bytes{};
   for (std::size_t k = 0; k < bytes.size(); k += 8) {
     std::uint64_t word = random.next();

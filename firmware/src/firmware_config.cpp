@@ -222,9 +222,9 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
     f.fail("can.leader_address", "must differ from can.controller_address");
   }
   struct KeyedValue {
-    const char* key;
-    double* value;
-    bounds::Range range;
+    const char* key = nullptr;
+    double* value = nullptr;
+    bounds::Range range = bounds::kTimeoutS;
   };
   const std::array<KeyedValue, 6> timeouts = {{{"timeout.position_s", &c.timeouts.position_s, bounds::kTimeoutS},
                                                {"timeout.attitude_s", &c.timeouts.attitude_s, bounds::kTimeoutS},

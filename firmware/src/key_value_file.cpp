@@ -1,6 +1,7 @@
 #include "key_value_file.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -48,19 +49,19 @@ bool parse_numbers(const std::string& text, std::vector<double>& out) {
 std::string quoted(std::string_view text) { return "'" + printable(text) + "'"; }
 
 std::string number_text(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
+  std::array<char, 32> buf{};
+  (void)std::snprintf(buf.data(), buf.size(), "%.10g", x);
+  return buf.data();
 }
 
 std::string exact_text(double x) {
-  char buf[64];
+  std::array<char, 64> buf{};
   for (int digits = 6; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    (void)std::snprintf(buf.data(), buf.size(), "%.*g", digits, x);
     double back = 0.0;
-    if (parse_number(buf, back) && back == x) break;
+    if (parse_number(buf.data(), back) && back == x) break;
   }
-  return buf;
+  return buf.data();
 }
 
 std::string range_text(const bounds::Range& range) {
@@ -127,9 +128,9 @@ std::optional<KeyValueFile> KeyValueFile::parse(const std::string& text, const s
 
 std::optional<KeyValueFile> KeyValueFile::load(const std::string& path, const std::set<std::string>& known_keys,
                                                std::string& error) {
-  std::string text;
-  if (!read_text_file(path, text, error)) return std::nullopt;
-  return parse(text, path, known_keys, error);
+  std::string contents;
+  if (!read_text_file(path, contents, error)) return std::nullopt;
+  return parse(contents, path, known_keys, error);
 }
 
 std::string KeyValueFile::text(const std::string& key) const {

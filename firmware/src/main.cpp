@@ -95,7 +95,12 @@ int bench_loop_main(int argc, char** argv) {
                                      : arg == "--seconds" ? "a number in " + usv::cfg::range_text(usv::bounds::kDurationS)
                                                           : "a whole number in " +
                                                                 usv::cfg::range_text(usv::bounds::kFifoPriority);
-        return value_error(arg + ": expected " + expected + ", got " + usv::cfg::quoted(value));
+        std::string message = arg;
+        message += ": expected ";
+        message += expected;
+        message += ", got ";
+        message += usv::cfg::quoted(value);
+        return value_error(message);
       }
     } else {
       return usage_error("--bench-loop: unknown or incomplete argument " + usv::cfg::quoted(arg));
@@ -103,13 +108,76 @@ int bench_loop_main(int argc, char** argv) {
   }
   // Every cycle's timings are kept: the run length has the simulator's bound.
   if (usv::bounds::check_run_length(options.seconds, options.period_s) != usv::bounds::RunLength::kOk) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "--seconds / --period = %g s / %g s: expected 1 to %.0f cycles", options.seconds,
-                  options.period_s, usv::bounds::kMaxControlPeriods);
-    return value_error(buf);
+    std::array<char, 160> buf{};
+    (void)std::snprintf(buf.data(), buf.size(), "--seconds / --period = %g s / %g s: expected 1 to %.0f cycles",
+                        options.seconds, options.period_s, usv::bounds::kMaxControlPeriods);
+    return value_error(buf.data());
   }
   options.fifo_priority = static_cast<int>(fifo);
   return usv::fw::run_bench_loop(options, stdout);
+}
+
+/// The fleet link's key (docs/link.md, "Key file"): refused when group- or world-readable, never
+/// printed; a file named relatively is beside the configuration. False with a one-line error.
+bool load_fleet_key(const usv::fw::FirmwareConfig& config, const std::string& config_path, usv::link::FleetKey& key,
+                    std::string& error) {
+  if (usv::link::init_crypto() != usv::link::CryptoStatus::kOk) {
+    error = "cannot initialise libsodium";
+    return false;
+  }
+  std::filesystem::path key_path = config.link.key_file;
+  if (key_path.is_relative()) key_path = std::filesystem::path(config_path).parent_path() / key_path;
+  return usv::link::load_key_file(key_path.string(), key, error) == usv::link::KeyFileStatus::kOk;
+}
+
+/// The fleet link's UDP socket from the link.* keys; false with a one-line error.
+bool open_fleet_link(const usv::fw::FirmwareConfig& config, usv::hal::UdpFleetLink& udp, std::string& error) {
+  usv::hal::UdpLinkOptions options;
+  options.bind_address = config.link.bind_address;
+  options.port = config.link.port;
+  options.peers = config.link.peers;
+  options.multicast_group = config.link.multicast_group;
+  options.multicast_port = config.link.multicast_port;
+  if (udp.open(options, error)) return true;
+  error = "fleet link: " + error;
+  return false;
+}
+
+/// One line of the fleet link's counters at exit (docs/link.md, docs/hil.md): what it sent, and
+/// each verdict on what it received.
+void print_link_counters(const usv::fleet::FleetLinkClient& link, const usv::fw::LoopCounters& c) {
+  const usv::link::ReceiverCounters& r = link.receiver_counters();
+  (void)std::fprintf(stderr,
+                     "usv-fw: link sent=%llu send_busy=%llu accepted=%llu malformed=%llu bad_mac=%llu "
+                     "unknown_sender=%llu own_id=%llu wrong_role=%llu replayed=%llu too_old=%llu from_the_future=%llu "
+                     "trajectories_taken=%llu degraded_cycles=%u\n",
+                     static_cast<unsigned long long>(link.counters().sent),
+                     static_cast<unsigned long long>(link.counters().send_busy),
+                     static_cast<unsigned long long>(r.accepted), static_cast<unsigned long long>(r.malformed),
+                     static_cast<unsigned long long>(r.bad_mac), static_cast<unsigned long long>(r.unknown_sender),
+                     static_cast<unsigned long long>(r.own_id), static_cast<unsigned long long>(r.wrong_role),
+                     static_cast<unsigned long long>(r.replayed), static_cast<unsigned long long>(r.too_old),
+                     static_cast<unsigned long long>(r.from_the_future),
+                     static_cast<unsigned long long>(link.counters().trajectories_taken), c.degraded_cycles);
+}
+
+/// The lines usv-fw prints at exit (logs and the HIL test, docs/hil.md): the loop, the SocketCAN
+/// driver and the fleet link.
+void print_exit_report(const usv::fw::VesselApp& app, const usv::hal::LoopTimer& timer,
+                       const usv::hal::SocketCanBus& bus) {
+  const usv::fw::LoopCounters& c = app.counters();
+  (void)std::fprintf(stderr, "usv-fw: stopped after %u cycles, %llu overruns, %u failsafe entries, zero commands sent\n",
+                     c.cycles, static_cast<unsigned long long>(timer.stats().overruns), c.failsafe_entries);
+  // One line of counters for logs and the HIL test (docs/hil.md): loop and SocketCAN driver.
+  const usv::hal::SocketCanCounters& b = bus.counters();
+  (void)std::fprintf(stderr,
+                     "usv-fw: counters cycles=%u frames_received=%u frames_ignored=%u decode_errors=%u send_busy=%u "
+                     "send_errors=%u failsafe_entries=%u bus_sent=%u bus_received=%u bus_tx_busy=%u bus_tx_errors=%u "
+                     "bus_rx_errors=%u bus_reopen_attempts=%u max_latency_ns=%lld\n",
+                     c.cycles, c.frames_received, c.frames_ignored, c.decode_errors, c.send_busy, c.send_errors,
+                     c.failsafe_entries, b.sent, b.received, b.tx_busy, b.tx_errors, b.rx_errors, b.reopen_attempts,
+                     static_cast<long long>(timer.stats().max_latency_ns));
+  if (const auto& link = app.loop().link()) print_link_counters(*link, c);
 }
 
 }  // namespace
@@ -163,20 +231,11 @@ int main(int argc, char** argv) {
                        std::to_string(vessel));
   }
 
-  // The fleet link's key before any interface (refused when group- or world-readable, never
-  // printed), then the CAN bus, then the link's socket. A key file named relatively is beside the
-  // configuration.
+  // The fleet link's key before any interface, then the CAN bus, then the link's socket.
   usv::link::FleetKey key;
   usv::hal::UdpFleetLink udp;
   const bool use_link = config->link.transport == usv::fw::LinkConfig::Transport::kUdp;
-  if (use_link) {
-    if (usv::link::init_crypto() != usv::link::CryptoStatus::kOk) return value_error("cannot initialise libsodium");
-    std::filesystem::path key_path = config->link.key_file;
-    if (key_path.is_relative()) key_path = std::filesystem::path(config_path).parent_path() / key_path;
-    if (usv::link::load_key_file(key_path.string(), key, error) != usv::link::KeyFileStatus::kOk) {
-      return value_error(error);
-    }
-  }
+  if (use_link && !load_fleet_key(*config, config_path, key, error)) return value_error(error);
   usv::hal::SocketCanOptions can_options;
   const std::array<std::uint32_t, 6> wanted = {usv::can::kPgnPositionRapid, usv::can::kPgnAttitude, usv::can::kPgnRateOfTurn,
                                   usv::can::kPgnSpeedComponents, usv::can::kPgnRollRate,
@@ -185,13 +244,7 @@ int main(int argc, char** argv) {
   usv::hal::SocketCanBus bus;
   if (!bus.open(iface, can_options, error)) return value_error(error);
   if (use_link) {
-    usv::hal::UdpLinkOptions link_options;
-    link_options.bind_address = config->link.bind_address;
-    link_options.port = config->link.port;
-    link_options.peers = config->link.peers;
-    link_options.multicast_group = config->link.multicast_group;
-    link_options.multicast_port = config->link.multicast_port;
-    if (!udp.open(link_options, error)) return value_error("fleet link: " + error);
+    if (!open_fleet_link(*config, udp, error)) return value_error(error);
   } else if (!quiet) {
     std::fprintf(stderr, "usv-fw: no fleet link (link.transport = none): %s\n",
                  config->is_leader() ? "the trajectory is not sent" : "no trajectory, the vessel stays in failsafe");
@@ -231,35 +284,6 @@ int main(int argc, char** argv) {
     app->step(static_cast<std::uint32_t>(timer.stats().overruns), down);
   }
   app->send_zero_commands();
-  if (!quiet) {
-    const usv::fw::LoopCounters& c = app->counters();
-    std::fprintf(stderr, "usv-fw: stopped after %u cycles, %llu overruns, %u failsafe entries, zero commands sent\n",
-                 c.cycles, static_cast<unsigned long long>(timer.stats().overruns), c.failsafe_entries);
-    // One line of counters for logs and the HIL test (docs/hil.md): loop and SocketCAN driver.
-    const usv::hal::SocketCanCounters& b = bus.counters();
-    std::fprintf(stderr,
-                 "usv-fw: counters cycles=%u frames_received=%u frames_ignored=%u decode_errors=%u send_busy=%u "
-                 "send_errors=%u failsafe_entries=%u bus_sent=%u bus_received=%u bus_tx_busy=%u bus_tx_errors=%u "
-                 "bus_rx_errors=%u bus_reopen_attempts=%u max_latency_ns=%lld\n",
-                 c.cycles, c.frames_received, c.frames_ignored, c.decode_errors, c.send_busy, c.send_errors,
-                 c.failsafe_entries, b.sent, b.received, b.tx_busy, b.tx_errors, b.rx_errors, b.reopen_attempts,
-                 static_cast<long long>(timer.stats().max_latency_ns));
-    // The fleet link's counters (docs/link.md): what it sent, and each verdict on what it received.
-    if (const auto& link = app->loop().link()) {
-      const usv::link::ReceiverCounters& r = link->receiver_counters();
-      std::fprintf(stderr,
-                   "usv-fw: link sent=%llu send_busy=%llu accepted=%llu malformed=%llu bad_mac=%llu unknown_sender=%llu "
-                   "own_id=%llu wrong_role=%llu replayed=%llu too_old=%llu from_the_future=%llu trajectories_taken=%llu "
-                   "degraded_cycles=%u\n",
-                   static_cast<unsigned long long>(link->counters().sent),
-                   static_cast<unsigned long long>(link->counters().send_busy),
-                   static_cast<unsigned long long>(r.accepted), static_cast<unsigned long long>(r.malformed),
-                   static_cast<unsigned long long>(r.bad_mac), static_cast<unsigned long long>(r.unknown_sender),
-                   static_cast<unsigned long long>(r.own_id), static_cast<unsigned long long>(r.wrong_role),
-                   static_cast<unsigned long long>(r.replayed), static_cast<unsigned long long>(r.too_old),
-                   static_cast<unsigned long long>(r.from_the_future),
-                   static_cast<unsigned long long>(link->counters().trajectories_taken), c.degraded_cycles);
-    }
-  }
+  if (!quiet) print_exit_report(*app, timer, bus);
   return 0;
 }

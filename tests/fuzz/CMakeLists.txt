@@ -68,9 +68,11 @@ target_link_libraries(usv_fuzz_link PUBLIC usv::sodium PRIVATE usv_warnings usv_
 # other sources are not needed).
 set(fw_dir ${PROJECT_SOURCE_DIR}/firmware/src)
 usv_fuzz_library(usv_fuzz_config ${fw_dir}/key_value_file.cpp ${fw_dir}/shared_keys.cpp ${fw_dir}/firmware_config.cpp)
-target_include_directories(usv_fuzz_config PUBLIC ${fw_dir})
+# firmware_config.hpp includes the fleet link's settings (firmware/fleet, hal/link headers).
+target_include_directories(usv_fuzz_config PUBLIC ${fw_dir} ${PROJECT_SOURCE_DIR}/firmware/fleet)
 # firmware_config.cpp reads the thruster timeout into can::ThrusterControl (can/command_messages.hpp).
-target_link_libraries(usv_fuzz_config PUBLIC usv_fuzz_control usv_fuzz_can PRIVATE usv_warnings usv_embedded_flags)
+target_link_libraries(usv_fuzz_config PUBLIC usv_fuzz_control usv_fuzz_can usv_fuzz_link PRIVATE usv_warnings
+                                              usv_embedded_flags)
 
 # QP file readers (usv_qp_io).
 usv_fuzz_library(usv_fuzz_qp_io ${PROJECT_SOURCE_DIR}/sim_host/qp_tool/qp_io.cpp)

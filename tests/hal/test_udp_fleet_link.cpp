@@ -102,12 +102,15 @@ TEST(UdpFleetLink, ReceiveTimeIsTheArrivalNotTheRead) {
   MonotonicClock clock;
   const std::int64_t sent_ns = clock.now_ns();
   ASSERT_EQ(send_numbered(*a, 1), LinkStatus::kOk);
-  clock.sleep_until_ns(sent_ns + 30 * kMs);  // read late: the kernel's stamp still says when
+  // Read late: the kernel's stamp still says when it arrived. The margin is wide because on a
+  // loaded 2-core host loopback delivery itself took over 10 ms (a 30 ms wait and a 20 ms
+  // margin failed once there).
+  clock.sleep_until_ns(sent_ns + 400 * kMs);
   const std::int64_t read_ns = clock.now_ns();
   ReceivedDatagram d;
   ASSERT_EQ(b->receive(d), LinkStatus::kOk);
   EXPECT_GE(d.receive_time_ns, sent_ns - kMs);
-  EXPECT_LT(d.receive_time_ns, read_ns - 20 * kMs);
+  EXPECT_LT(d.receive_time_ns, read_ns - 250 * kMs);
 }
 
 TEST(UdpFleetLink, ReceiveWithNothingPendingReturnsEmptyAtOnce) {
