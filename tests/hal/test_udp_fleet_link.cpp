@@ -94,23 +94,46 @@ TEST(UdpFleetLink, TwoLinksOnLoopbackExchangeDatagrams) {
   EXPECT_EQ(a->counters().tx_errors + b->counters().tx_errors, 0U);
 }
 
+/// Sends one datagram a -> b, waits 20 ms and polls b for it (bounded); false when it never came.
+/// `call_ns`: when the receive call that returned it began.
+bool send_then_read(UdpFleetLink& a, UdpFleetLink& b, std::uint32_t n, std::int64_t& sent_ns, std::int64_t& call_ns,
+                    ReceivedDatagram& d) {
+  MonotonicClock clock;
+  sent_ns = clock.now_ns();
+  if (send_numbered(a, n) != LinkStatus::kOk) return false;
+  clock.sleep_until_ns(sent_ns + 20 * kMs);
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    call_ns = clock.now_ns();
+    if (b.receive(d) == LinkStatus::kOk) return true;
+    clock.sleep_until_ns(call_ns + 10 * kMs);
+  }
+  return false;
+}
+
+// The stamp is the kernel's arrival time, not the read's: earlier than the moment the receive
+// call that returns the datagram began (no timing margin, so host load does not matter). Linux
+// turns receive time stamping on for the whole stack a moment after the first socket asks for it
+// (a deferred static key): datagrams before that carry none and read as "now". Once one carries
+// a stamp (within 2 s), every later one must.
 TEST(UdpFleetLink, ReceiveTimeIsTheArrivalNotTheRead) {
   auto a = loopback_link();
   auto b = loopback_link();
   std::string error;
   ASSERT_TRUE(a->add_peer(kLoopback, b->local_port(), error)) << error;
-  MonotonicClock clock;
-  const std::int64_t sent_ns = clock.now_ns();
-  ASSERT_EQ(send_numbered(*a, 1), LinkStatus::kOk);
-  // Read late: the kernel's stamp still says when it arrived. The margin is wide because on a
-  // loaded 2-core host loopback delivery itself took over 10 ms (a 30 ms wait and a 20 ms
-  // margin failed once there).
-  clock.sleep_until_ns(sent_ns + 400 * kMs);
-  const std::int64_t read_ns = clock.now_ns();
+  std::int64_t sent_ns = 0;
+  std::int64_t call_ns = 0;
   ReceivedDatagram d;
-  ASSERT_EQ(b->receive(d), LinkStatus::kOk);
-  EXPECT_GE(d.receive_time_ns, sent_ns - kMs);
-  EXPECT_LT(d.receive_time_ns, read_ns - 250 * kMs);
+  bool stamped = false;
+  for (std::uint32_t n = 0; n < 40 && !stamped; ++n) {
+    ASSERT_TRUE(send_then_read(*a, *b, n, sent_ns, call_ns, d));
+    stamped = d.receive_time_ns < call_ns;
+  }
+  ASSERT_TRUE(stamped) << "no datagram carried the kernel's receive time within 40 tries";
+  for (std::uint32_t n = 100; n < 110; ++n) {
+    ASSERT_TRUE(send_then_read(*a, *b, n, sent_ns, call_ns, d));
+    EXPECT_GE(d.receive_time_ns, sent_ns - kMs) << n;
+    EXPECT_LT(d.receive_time_ns, call_ns) << n;
+  }
 }
 
 TEST(UdpFleetLink, ReceiveWithNothingPendingReturnsEmptyAtOnce) {

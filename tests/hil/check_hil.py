@@ -328,8 +328,20 @@ def errors(a):
               f"usv-fw {i}: failsafe on interface down (bus_down), socket back after up "
               f"({c.get('bus_reopen_attempts')} reopen attempts)")
         mine = [r for r in status if r["vessel"] == name]
-        check(len(mine) > 0 and mine[-1]["mode"] == "tracking",
-              f"{name}: tracking again at the end (last status: {mine[-1]['mode'] if mine else None})")
+        # Back to tracking after the interface came back: 2 s of tracking in a row after the
+        # interface-down gap (the longest silence of the vessel's status frames: none cross a down
+        # interface). The very last status is not the test: on a starved host a late publication
+        # near the end can make a sensor stale once more (docs/hil.md).
+        times = [float(r["t_s"]) for r in mine]
+        gap = max(range(len(times) - 1), key=lambda k: times[k + 1] - times[k]) if len(times) > 1 else -1
+        after = mine[gap + 1:]
+        run = best = 0
+        for r in after:
+            run = run + 1 if r["mode"] == "tracking" else 0
+            best = max(best, run)
+        check(best >= 20,
+              f"{name}: tracking again after the interface came back ({best} status frames in a row, >= 20; "
+              f"last status: {mine[-1]['mode'] if mine else None})")
         vs = hil["vessels"][name]
         check(vs["failsafe_entries"] >= 1, f"{name}: failsafe entries seen on the bus {vs['failsafe_entries']}, "
               f"reasons {vs['failsafe_reason_frames']}")
