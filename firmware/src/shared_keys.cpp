@@ -1,5 +1,6 @@
 #include "shared_keys.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -126,13 +127,13 @@ std::string td_step_error(double td_speed_factor_radps, double period_s) {
 namespace {
 
 struct VesselParamKey {
-  const char* name;
-  double VesselParams::*field;
-  bounds::Range range;
+  const char* name = nullptr;
+  double VesselParams::*field = nullptr;
+  bounds::Range range = bounds::kDamping;
 };
 
 // Table 1, in the order of VesselParams.
-constexpr VesselParamKey kVesselParamKeys[] = {
+constexpr std::array<VesselParamKey, 18> kVesselParamKeys = {{
     {"m_kg", &VesselParams::mass_kg, bounds::kMassKg},
     {"x_udot_kg", &VesselParams::x_udot_kg, bounds::kAddedMass},
     {"y_vdot_kg", &VesselParams::y_vdot_kg, bounds::kAddedMass},
@@ -151,7 +152,7 @@ constexpr VesselParamKey kVesselParamKeys[] = {
     {"w_n", &VesselParams::weight_n, bounds::kWeightN},
     {"z_g_m", &VesselParams::z_g_m, bounds::kCentreHeightM},
     {"z_b_m", &VesselParams::z_b_m, bounds::kCentreHeightM},
-};
+}};
 
 
 }  // namespace
