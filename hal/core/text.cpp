@@ -1,5 +1,6 @@
 #include "hal/text.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -46,9 +47,9 @@ std::string printable(std::string_view text, std::size_t max_bytes) {
     if (byte >= 0x20 && byte < 0x7F) {
       out += ch;
     } else {
-      char buf[5];
-      (void)std::snprintf(buf, sizeof buf, "\\x%02X", static_cast<unsigned>(byte));
-      out += buf;
+      std::array<char, 5> buf{};
+      (void)std::snprintf(buf.data(), buf.size(), "\\x%02X", static_cast<unsigned>(byte));
+      out += buf.data();
     }
   }
   if (cut) out += "...";
