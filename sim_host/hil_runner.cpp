@@ -28,7 +28,6 @@ namespace {
 volatile std::sig_atomic_t g_hil_stop = 0;
 void on_hil_signal(int) { g_hil_stop = 1; }
 
-constexpr double kDivergedErrorM = 1000.0;
 /// Frames drained per plant tick at most (the bus carries about 60 frames per 0.1 s).
 constexpr int kMaxFramesPerTick = 256;
 /// While the interface is down, reopen attempts every this many ticks.
