@@ -44,7 +44,7 @@ class FollowerController {
                           const LeaderBroadcast& leader) {
     const double h = settings_.period_s;
     std::array<PathKinematics, Np + 1> slot;
-    // The slot over the horizon: after a formation change the new one, so the plan sees it coming.
+    // The slot over the horizon: after a formation change the changed one, so the plan sees it coming.
     for (int s = 0; s <= Np; ++s) {
       const double ts = t_s + s * h;
       slot[s] = formation_slot(pose_at(leader, h, ts), change_ && ts >= change_->at_s ? change_->offset_body_m

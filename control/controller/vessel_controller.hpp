@@ -2,7 +2,7 @@
 /// One vessel's whole controller, wired once for the firmware loop, the offline simulator,
 /// lock-step and HIL: the disturbance observer, the leader's or a follower's controller at the
 /// horizon the period and variant call for, the previous input, the d_hat policy and the guard
-/// that never lets a non-finite command out. Fixed-size, no heap after construction, no throw.
+/// that never lets a non-finite command out. Fixed-size, no heap after construction, no exceptions.
 #include <cstdint>
 #include <optional>
 #include <variant>

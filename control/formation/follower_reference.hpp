@@ -42,7 +42,7 @@ class FollowerReference {
   bool used_smoothed_heading() const { return used_smoothed_; }
 
   const FollowerReferenceSettings& settings() const { return settings_; }
-  /// A new slot (a formation change): the next step() places the follower there.
+  /// A changed slot (a formation change): the next step() places the follower there.
   void set_offset(const Eigen::Vector2d& offset_body_m) { settings_.offset_body_m = offset_body_m; }
 
  private:

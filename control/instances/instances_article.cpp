@@ -3,7 +3,7 @@
 // qp_solver.hpp declare them `extern template`, so no other translation unit compiles them.
 // One horizon per file, as before in sim_host: a callee shared by two horizons in one unit is no
 // longer "called once" for GCC's inliner (+1,400 instructions per MPC step), and the files
-// compile in parallel. A new size belongs in a file here and in its header's extern list.
+// compile in parallel. Another size belongs in a file here and in its header's extern list.
 #include "controller/controller_settings.hpp"
 #include "mpc/qih_mpc.hpp"
 #include "qp/qp_solver.hpp"
