@@ -79,14 +79,16 @@ build_preset() {
   echo "run.sh: configuring and building preset '$build'"
   mkdir -p build
   cmake --preset "$preset" >"build/$preset.log" 2>&1 || { cat "build/$preset.log"; return 1; }
+  local start=$SECONDS
   cmake --build --preset "$build" -j"$JOBS" >>"build/$preset.log" 2>&1 || { tail -n 60 "build/$preset.log"; return 1; }
+  echo "run.sh: preset '$build' built in $((SECONDS - start)) s"
 }
 
 # The stages of `test`: each one's result is kept for the summary, and the suite goes on.
 STAGES=()
 FAILED=0
 run_stage() {  # run_stage NAME COMMAND...: the command's output is shown and kept for the summary
-  local name=$1 status=0 log
+  local name=$1 status=0 log start=$SECONDS
   shift
   log=$(mktemp)
   echo "run.sh: stage '$name': $*"
@@ -94,10 +96,11 @@ run_stage() {  # run_stage NAME COMMAND...: the command's output is shown and ke
   local counts
   counts=$(grep -E '^[0-9]+% tests passed' "$log" | tail -n 1)
   rm -f "$log"
+  local took="$((SECONDS - start)) s"
   if [ "$status" -eq 0 ]; then
-    STAGES+=("passed   $name${counts:+ ($counts)}")
+    STAGES+=("passed   $name${counts:+ ($counts)}, $took")
   else
-    STAGES+=("FAILED   $name${counts:+ ($counts)}")
+    STAGES+=("FAILED   $name${counts:+ ($counts)}, $took")
     FAILED=1
   fi
 }
@@ -107,7 +110,7 @@ skip_stage() {  # skip_stage NAME WHY
 }
 print_summary() {
   echo
-  echo "run.sh test: summary"
+  echo "run.sh test: summary (${SECONDS} s in all)"
   printf '  %s\n' "${STAGES[@]}"
   if [ "$FAILED" -ne 0 ]; then
     echo "run.sh: the suite FAILED" >&2

@@ -172,15 +172,28 @@ class QpSolver {
     return fail(QpStatus::kIllConditioned);
   }
 
-  /// True when x_ satisfies every bound and row within primal_tol, evaluated at x_ itself (into
-  /// v_x_). O(N + M) for cumulative rows, O(N) per dense row. A NaN is a violation.
+  /// True when x_ satisfies every bound within primal_tol and every row within primal_tol plus the
+  /// rounding of evaluating it (row_rounding()), at x_ itself (into v_x_). O(N + M) for cumulative
+  /// rows, O(N) per dense row, O(N) more per row beyond primal_tol. A NaN is a violation.
   bool primal_feasible(const QpSettings& settings) {
     rows_.values(x_.data(), v_x_.data());
     for (int i = 0; i < C; ++i) {
       const double v = v_x_[at(i)];
-      if (!(v - hi_[at(i)] <= settings.primal_tol) || !(lo_[at(i)] - v <= settings.primal_tol)) return false;
+      const double miss = std::fmax(v - hi_[at(i)], lo_[at(i)] - v);
+      if (miss <= settings.primal_tol) continue;
+      if (!(miss == miss) || i < N || !(miss <= settings.primal_tol + row_rounding(i - N))) return false;
     }
     return true;
+  }
+
+  /// Rounding bound of row r's value at x_: 2 N eps sum_j |a_rj x_j| (a sum of N products, by the
+  /// dot product or the cumulative recursion). An absolute primal_tol below it cannot be met by any
+  /// x: rows of entries 1e6 with |x| ~ 1 miss 1e-9 by rounding alone.
+  double row_rounding(int r) const {
+    const double* a = rows_.row(r);
+    double terms = 0.0;
+    for (int j = 0; j < N; ++j) terms += std::fabs(a[j] * x_(j));
+    return 2.0 * N * std::numeric_limits<double>::epsilon() * terms;
   }
 
   /// v_unc += Abar x - v(lambda): afterwards the constraint values the iteration computes at the

@@ -80,7 +80,9 @@ struct QpProblem {
 struct QpSettings {
   /// Cap on active-set changes (each addition or removal counts one). Clamped to [0, 100000].
   int max_iterations = 1000;
-  /// A constraint counts as violated when it exceeds its bound by more than this (units of the row).
+  /// A constraint counts as violated when it exceeds its bound by more than this (units of the
+  /// row; at the returned x a row may also miss by the rounding of evaluating it,
+  /// 2 N eps sum_j |a_j x_j|: docs/qp.md step 7).
   double primal_tol = 1e-9;
   /// An inequality multiplier counts as having the wrong sign below -dual_tol.
   double dual_tol = 1e-12;

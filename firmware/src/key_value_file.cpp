@@ -118,7 +118,7 @@ std::optional<KeyValueFile> KeyValueFile::parse(const std::string& text, const s
     }
     const auto it = file.entries_.find(key);
     if (it != file.entries_.end()) {
-      error = concat(where, "key '", key, "' given twice (first on line ", std::to_string(it->second.line), ")");
+      error = concat(where, "key ", quoted(key), " given twice (first on line ", std::to_string(it->second.line), ")");
       return std::nullopt;
     }
     file.entries_[key] = Entry{trim(line.substr(eq + 1)), line_no};

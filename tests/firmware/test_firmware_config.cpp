@@ -186,6 +186,14 @@ TEST(FirmwareConfig, ARandomOrHugeFileIsRefusedWithOnePrintableLine) {
   EXPECT_EQ(error, "/dev/zero is larger than 1048576 bytes");
 }
 
+// Found by fuzz_config_parser: a repeated key was printed raw, so its bytes reached the terminal.
+TEST(FirmwareConfig, ARepeatedKeyWithRawBytesIsNamedInPrintableText) {
+  const std::string key = "vesse\xff\x1b[2J";
+  std::string error;
+  EXPECT_FALSE(cfg::KeyValueFile::parse(key + " = 1\n" + key + " = 2\n", "r.conf", {key}, error));
+  EXPECT_EQ(error, "r.conf:2: key 'vesse\\xFF\\x1B[2J' given twice (first on line 1)");
+}
+
 TEST(FirmwareConfig, UnknownRepeatedAndMissingKeysAreErrors) {
   std::string error;
   EXPECT_FALSE(parse_firmware_config(valid_follower() + "speed = 3\n", "f.conf", error));

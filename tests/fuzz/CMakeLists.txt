@@ -9,6 +9,9 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 set(USV_FUZZ_SECONDS 8 CACHE STRING "Seconds each CTest fuzz test (label fuzz) fuzzes its target")
+# A fixed libFuzzer seed: the suite explores the same inputs on every run, so a CI failure is
+# reproducible and never a roll of the dice; `./run.sh fuzz` explores with random seeds.
+set(USV_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the CTest fuzz tests (0: random)")
 
 # vptr: the vessel-side sources are built without RTTI (as in the asan preset). No recovery: any
 # UBSan report aborts, so libFuzzer sees it as a crash.
@@ -101,7 +104,7 @@ function(usv_add_fuzz_target name)
   endif()
   add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:${name}> -DCORPUS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
-                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${name} -DSECONDS=${USV_FUZZ_SECONDS} -DDICT=${dict}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${name} -DSECONDS=${USV_FUZZ_SECONDS} -DSEED=${USV_FUZZ_SEED} -DDICT=${dict}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz_test.cmake)
   math(EXPR timeout "${USV_FUZZ_SECONDS} + 300")
   set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT ${timeout})

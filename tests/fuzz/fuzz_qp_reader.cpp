@@ -58,7 +58,7 @@ void solve_small(const QpRecord& r) {
   static usv::qp::QpSolver<8, 6> solver;
   usv::qp_io::to_problem(r, qp);
   const usv::qp::QpStatus s = solver.solve(qp);
-  FUZZ_CHECK(static_cast<unsigned>(s) <= static_cast<unsigned>(usv::qp::QpStatus::kInvalid), "a documented status");
+  FUZZ_CHECK(static_cast<unsigned>(s) <= static_cast<unsigned>(usv::qp::QpStatus::kIllConditioned), "a documented status");
 }
 
 void text_reader(const std::string& bytes) {

@@ -19,7 +19,9 @@
 // and, when the problem is in the checked regime (H exactly symmetric, every entry of H, g, A and
 // every finite bound of magnitude <= 1e6, eigenvalues of H >= 1e-6 and cond(H) <= 1e8 by an
 // independent eigen-decomposition; qp_types.hpp: the defaults suit entries of order 1e-3..1e3):
-//  - not_convex and ill_conditioned never happen; with no finite constraint the status is optimal;
+//  - not_convex never happens; with no finite constraint the status is optimal; ill_conditioned
+//    only with constraints, and then H and g alone are optimal (the working set's conditioning,
+//    not H's, stopped the solve: docs/quality.md, "Findings");
 //  - optimal: x, multipliers and objective finite; KKT holds with relative tolerances
 //    (kkt_violation() below); a second, warm solve from the returned working set that is also
 //    optimal has the same objective (within the first-order effect of the primal tolerances).
@@ -330,10 +332,10 @@ void run(ByteReader& in) {
   double lambda_min = 0.0;
   if (!checked_regime(qp, lambda_min)) return;
 
-  if (s == QpStatus::kNotConvex || s == QpStatus::kIllConditioned) {
+  if (s == QpStatus::kNotConvex) {
     dump(qp, solver, to_string(s));
     std::fprintf(stderr, "lambda_min(H) %.17g\n", lambda_min);
-    FUZZ_CHECK(false, "not_convex or ill_conditioned for an H with cond <= 1e8");
+    FUZZ_CHECK(false, "not_convex for an H with cond <= 1e8");
   }
   bool constrained = false;
   for (int i = 0; i < N; ++i) constrained = constrained || std::isfinite(qp.lb(i)) || std::isfinite(qp.ub(i));
@@ -341,6 +343,19 @@ void run(ByteReader& in) {
   if (!constrained && s != QpStatus::kOptimal) {
     dump(qp, solver, "not optimal without constraints");
     FUZZ_CHECK(false, "a QP without a finite bound is optimal");
+  }
+  if (s == QpStatus::kIllConditioned) {
+    // Allowed only for the constraints: a working set whose Gram matrix is too ill-conditioned for
+    // the dependence test (docs/quality.md, "Findings"). The same H and g alone must be optimal.
+    static QpProblem<N, M> free;
+    free = QpProblem<N, M>{};
+    free.H = qp.H;
+    free.g = qp.g;
+    if (solve_checked<N, M>(solver, free, nullptr, QpSettings{}) != QpStatus::kOptimal) {
+      dump(free, solver, "ill_conditioned H with cond <= 1e8");
+      FUZZ_CHECK(false, "ill_conditioned for an H with cond <= 1e8");
+    }
+    return;
   }
   if (s != QpStatus::kOptimal) return;
   double tol1 = 0.0;

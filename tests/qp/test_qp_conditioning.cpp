@@ -135,5 +135,28 @@ TEST(QpConditioning, OptimalMeansEveryConstraintHoldsWithinPrimalTolAtTheReturne
   check_badly_scaled<60>(712, 40);
 }
 
+// Found by fuzz_qp_solver: rows of entries 1e6 (three copies of 1e6 (x1 + x2 + x3 + x4) = 1e6) came
+// back ill_conditioned. Their values are sums of terms ~4e6 whose rounding (~1e-9) alone reaches
+// the absolute primal_tol; the returned x is checked against primal_tol plus that rounding.
+TEST(QpConditioning, RowsOfLargeEntriesAreOptimalWithinTheirRounding) {
+  QpProblem<4, 3> qp;
+  qp.H = Eigen::Vector4d(1.0, 2.0, 3.0, 4.0).asDiagonal();
+  qp.g << 1.0, 1.0, 7.375, 0.0;
+  qp.lb << -15.5, -QpProblem<4, 3>::kInf(), -QpProblem<4, 3>::kInf(), -13.25;
+  qp.ub << QpProblem<4, 3>::kInf(), QpProblem<4, 3>::kInf(), QpProblem<4, 3>::kInf(), 1e6;
+  qp.A.setConstant(1e6);
+  qp.lbA.setConstant(1e6);
+  qp.ubA.setConstant(1e6);
+  QpSolver<4, 3> s;
+  ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
+  // Closed form: min 1/2 x'Hx + g'x with sum x = 1: x_i = (mu - g_i) / h_i, mu from sum x = 1.
+  const Eigen::Vector4d h_inv = qp.H.diagonal().cwiseInverse();
+  const double mu = (1.0 + qp.g.cwiseProduct(h_inv).sum()) / h_inv.sum();
+  const Eigen::Vector4d x_exact = (mu * Eigen::Vector4d::Ones() - qp.g).cwiseProduct(h_inv);
+  EXPECT_LT((s.x() - x_exact).lpNorm<Eigen::Infinity>(), 1e-12);
+  // Within primal_tol plus the rounding of a sum of four terms of 1e6 |x_i|.
+  EXPECT_LE((violation<4, 3>(qp, s.x())), 1e-9 + 8 * 4 * 2.3e-16 * 1e6 * x_exact.cwiseAbs().sum());
+}
+
 }  // namespace
 }  // namespace usv::qp::test
