@@ -55,10 +55,8 @@ void NmpcMethod::reset_link(const Scenario& scenario) {
   network_ = std::make_unique<hal::MemoryLinkNetwork>(link_clock_, static_cast<std::size_t>(vessel_count_),
                                                       options_.link_seed);
   network_->set_impairment_all(*options_.link);
-  // The simulation's own key (the firmware reads its key from a file).
-  std::array<std::uint8_t, link::kKeyBytes> bytes{};
-  for (std::size_t b = 0; b < bytes.size(); ++b) bytes[b] = static_cast<std::uint8_t>(0xA5u ^ (b * 29u));
-  key_ = std::make_unique<link::FleetKey>(bytes.data());
+  key_ = std::make_unique<link::FleetKey>();
+  plant::simulation_fleet_key(options_.link_seed, *key_);
   for (int i = 0; i < vessel_count_; ++i) {
     fleet::FleetLinkSettings s;
     s.fleet_id = 1;
@@ -108,7 +106,7 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
     const ctl::VesselStep& r =
         !network_ ? c.step(t_s, states[k], dt_s, i == 0 ? nullptr : &controllers_[0]->broadcast())
         : i == 0  ? leader_step_on_link(now_ns, states[k], dt_s)
-                  : follower_step_on_link(i, t_s, now_ns, states[k], dt_s);
+                  : follower_step_on_link(i, now_ns, states[k], dt_s);
     if (network_) {
       fleet::FleetLinkClient& client = *clients_[k];
       if (i == 0) client.send_trajectory(c.broadcast(), now_ns);
@@ -139,8 +137,8 @@ const ctl::VesselStep& NmpcMethod::leader_step_on_link(std::int64_t now_ns, cons
   return controllers_[0]->step(last_step_s_, chi, dt_s, nullptr);
 }
 
-const ctl::VesselStep& NmpcMethod::follower_step_on_link(int vessel, double /*t_s*/, std::int64_t now_ns,
-                                                          const State& chi, double dt_s) {
+const ctl::VesselStep& NmpcMethod::follower_step_on_link(int vessel, std::int64_t now_ns, const State& chi,
+                                                          double dt_s) {
   const auto k = static_cast<std::size_t>(vessel);
   fleet::FleetLinkClient& client = *clients_[k];
   ctl::VesselController& c = *controllers_[k];

@@ -81,9 +81,9 @@ class NmpcMethod final : public FormationMethod {
   void reset_link(const Scenario& scenario);
   /// The leader's step at GNSS time now_ns (its mission time is the simulation's).
   const ctl::VesselStep& leader_step_on_link(std::int64_t now_ns, const State& chi, double dt_s);
-  /// A follower's step through the link at GNSS time now_ns.
-  const ctl::VesselStep& follower_step_on_link(int vessel, double t_s, std::int64_t now_ns, const State& chi,
-                                               double dt_s);
+  /// A follower's step through the link at GNSS time now_ns (its mission time is the leader's,
+  /// from the trajectory it holds).
+  const ctl::VesselStep& follower_step_on_link(int vessel, std::int64_t now_ns, const State& chi, double dt_s);
 
   NmpcOptions options_;
   std::array<std::optional<ctl::VesselController>, kMaxVessels> controllers_;

@@ -12,16 +12,19 @@ static_assert(kMaxSeparateVessels + 1 <= static_cast<int>(hal::MemoryLinkNetwork
               "every vessel and the air have a link endpoint");
 }  // namespace
 
-SeparateBuses::SeparateBuses(const hal::Clock& truth, const SeparateBusesOptions& options)
-    : truth_(truth), vessels_(std::clamp(options.vessels, 1, kMaxSeparateVessels)), air_(options.air) {
-  // The fleet's key, from the seed: a simulation's, never a vessel's (those come from key files).
-  hal::sim::SplitMix64 random(options.seed ^ 0x6b65792d666c6565ULL);
+void simulation_fleet_key(std::uint64_t seed, link::FleetKey& key) {
+  hal::sim::SplitMix64 random(seed ^ 0x6b65792d666c6565ULL);
   std::array<std::uint8_t, link::kKeyBytes> bytes{};
   for (std::size_t k = 0; k < bytes.size(); k += 8) {
     std::uint64_t word = random.next();
     for (std::size_t b = 0; b < 8 && k + b < bytes.size(); ++b, word >>= 8) bytes[k + b] = static_cast<std::uint8_t>(word);
   }
-  key_.set(bytes.data());
+  key.set(bytes.data());
+}
+
+SeparateBuses::SeparateBuses(const hal::Clock& truth, const SeparateBusesOptions& options)
+    : truth_(truth), vessels_(std::clamp(options.vessels, 1, kMaxSeparateVessels)), air_(options.air) {
+  simulation_fleet_key(options.seed, key_);
   link_ = std::make_unique<hal::MemoryLinkNetwork>(truth, static_cast<std::size_t>(vessels_ + (air_ ? 1 : 0)),
                                                    options.seed);
   for (int i = 0; i < vessels_; ++i) {

@@ -41,6 +41,10 @@ class VesselClock final : public hal::Clock {
   double drift_ppm_;
 };
 
+/// The fleet key of a simulation, from its seed (offline runs, lock-step, the HIL's plant): never
+/// a vessel's, whose key comes from its key file (docs/link.md, "Key file").
+void simulation_fleet_key(std::uint64_t seed, link::FleetKey& key);
+
 struct SeparateBusesOptions {
   int vessels = 3;                 ///< 1 .. kMaxSeparateVessels
   std::uint64_t seed = 1;          ///< the key's bytes and the link's random numbers

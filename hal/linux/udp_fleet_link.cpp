@@ -113,9 +113,10 @@ bool UdpFleetLink::open(const UdpLinkOptions& options, std::string& error) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) return fail(error, "cannot open a UDP socket" + errno_text(errno));
   fd_ = fd;
-  // Receive stamps (wall clock, shifted to CLOCK_MONOTONIC in receive()); without them the time
-  // of the read is used, so a refusal is not fatal.
-  set_option(fd, SOL_SOCKET, SO_TIMESTAMPNS, 1);
+  // Receive stamps (wall clock, shifted to CLOCK_MONOTONIC in receive()), in ns, else in us (qemu's
+  // user-mode emulation refuses SO_TIMESTAMPNS); without either the time of the read is used, so
+  // a refusal is not fatal.
+  if (!set_option(fd, SOL_SOCKET, SO_TIMESTAMPNS, 1)) set_option(fd, SOL_SOCKET, SO_TIMESTAMP, 1);
 
   const std::uint16_t port = multicast_ ? options.multicast_port : options.port;
   const std::string where = endpoint_text(options.bind_address, port);
@@ -230,7 +231,7 @@ LinkStatus UdpFleetLink::receive(ReceivedDatagram& out) {
   for (int attempt = 0; attempt < kMaxSkippedPerReceive; ++attempt) {
     std::array<std::uint8_t, kMaxDatagramBytes> buffer{};  // `out` is written only on kOk
     iovec iov{buffer.data(), buffer.size()};
-    alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec))> control{};
+    alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(timeval))> control{};
     msghdr msg{};
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
@@ -249,14 +250,21 @@ LinkStatus UdpFleetLink::receive(ReceivedDatagram& out) {
     }
     std::int64_t stamp_ns = now_ns(CLOCK_MONOTONIC);
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
+      if (c->cmsg_level != SOL_SOCKET) continue;
+      std::int64_t wall_ns = -1;
+      if (c->cmsg_type == SO_TIMESTAMPNS) {
         timespec ts{};
         std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-        // The stamp is wall-clock; the loop runs on CLOCK_MONOTONIC, so shift by its age now.
-        const std::int64_t age_ns =
-            now_ns(CLOCK_REALTIME) - (static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec);
-        if (age_ns >= 0 && age_ns < kNsPerS) stamp_ns -= age_ns;
+        wall_ns = static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+      } else if (c->cmsg_type == SO_TIMESTAMP) {
+        timeval tv{};
+        std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
+        wall_ns = static_cast<std::int64_t>(tv.tv_sec) * kNsPerS + static_cast<std::int64_t>(tv.tv_usec) * 1000;
       }
+      if (wall_ns < 0) continue;
+      // The stamp is wall-clock; the loop runs on CLOCK_MONOTONIC, so shift by its age now.
+      const std::int64_t age_ns = now_ns(CLOCK_REALTIME) - wall_ns;
+      if (age_ns >= 0 && age_ns < kNsPerS) stamp_ns -= age_ns;
     }
     const auto length = static_cast<std::size_t>(n);
     std::memcpy(out.data.data(), buffer.data(), length);
