@@ -2,7 +2,8 @@
 # One entry point for users and CI. See README.md.
 #   ./run.sh demo   install what is missing, build, run the article's three cases: tables and plots
 #   ./run.sh test   install what is missing, build, run the test suite (release with the HIL VM, asan with
-#                   the fuzz runs, aarch64 unit tests under qemu; CI)
+#                   the fuzz runs; CI)
+#   ./run.sh test-aarch64  the aarch64 unit tests under qemu, compared with release (CI, after `test`)
 #   ./run.sh test-cross  aarch64 and armhf cross builds, their tests under qemu user emulation
 #   ./run.sh fuzz TARGET SECONDS  libFuzzer run of one target (or all) from its corpus (docs/quality.md)
 #   ./run.sh tsan   ThreadSanitizer build and run of the threaded parts (the sweep)
@@ -19,7 +20,7 @@ BUILD_PACKAGES=(cmake make g++ libeigen3-dev libgtest-dev libbenchmark-dev libso
 DEMO_PACKAGES=(python3-matplotlib)
 # The asan preset and the fuzz targets are built by Clang (libFuzzer, and half GCC's compile time).
 SANITIZER_PACKAGES=(clang libclang-rt-14-dev)
-# aarch64 (in `test`) and armhf (in `test-cross` only). libsodium for the targets comes from Debian
+# aarch64 (in `test-aarch64` and `test-cross`) and armhf (in `test-cross` only). libsodium for the targets comes from Debian
 # multiarch (ensure_cross_sodium); its static archive is linked, so the cross sysroot stays the
 # only C library of the tests (docs/cross.md, "libsodium: one C library per target").
 AARCH64_PACKAGES=(g++-aarch64-linux-gnu qemu-user googletest)
@@ -146,14 +147,12 @@ case "$cmd" in
     cat results/tables.md
     ;;
   test)
-    # The suite CI runs: release (with the HIL virtual machine, label hil: docs/hil.md), asan
-    # (with 10 s of each fuzz target, label fuzz: docs/quality.md), and the aarch64 unit tests
-    # under qemu with the case 3 comparison against release (docs/cross.md). The whole cross
-    # suites are `./run.sh test-cross`. Every stage runs even when an earlier one failed (a stage
-    # whose build failed is not run); the summary at the end shows each, and the exit is non-zero
-    # when any failed.
-    ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}" "${AARCH64_PACKAGES[@]}"
-    ensure_cross_sodium arm64
+    # The suite: release (with the HIL virtual machine, label hil: docs/hil.md) and asan (with
+    # 10 s of each fuzz target, label fuzz: docs/quality.md). The cross builds, a third and fourth
+    # tree to compile, are `test-aarch64` (CI runs it after this) and `test-cross` (docs/quality.md,
+    # "Suite time"). Every stage runs even when an earlier one failed (a stage whose build failed
+    # is not run); the summary at the end shows each, and the exit is non-zero when any failed.
+    ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}"
     ensure_hil_packages
     release_built=0
     build_preset release && release_built=1
@@ -177,12 +176,16 @@ case "$cmd" in
     else
       skip_stage "asan tests" "the asan build failed (build/asan.log)"
     fi
-    if build_preset aarch64 aarch64-unit; then
-      run_stage "aarch64 tests" ctest --preset aarch64-unit -j"$JOBS"
-    else
-      skip_stage "aarch64 tests" "the aarch64 build failed"
-    fi
     print_summary
+    ;;
+  test-aarch64)
+    # The unit tests cross-built for aarch64 under qemu-aarch64, with the case 3 comparison
+    # against the release build (docs/cross.md); the whole cross suites are `test-cross`.
+    ensure_packages "${BUILD_PACKAGES[@]}" "${AARCH64_PACKAGES[@]}"
+    ensure_cross_sodium arm64
+    [ -x build/release/bin/usv-trace-case3 ] || build_preset release
+    build_preset aarch64 aarch64-unit
+    ctest --preset aarch64-unit -j"$JOBS"
     ;;
   test-cross)
     # Cross builds under qemu (docs/cross.md): aarch64 (label cross, compared with release; the

@@ -12,15 +12,20 @@ endif()
 
 option(USV_UNITY_TESTS "Compile each test program as one translation unit" ON)
 
-# usv_add_gtest(<target> [LABEL <label>] <sources>...): one GoogleTest executable, registered with
-# CTest, its tests labelled with the folder they come from (model, qp, mpc, ...) or <label>.
+# usv_add_gtest(<target> [LABEL <label>] [UNITY_BATCH <n>] <sources>...): one GoogleTest
+# executable, registered with CTest, its tests labelled with the folder they come from (model, qp,
+# mpc, ...) or <label>. UNITY_BATCH: at most n files per translation unit, for a program whose
+# files are heavy enough to be worth compiling on both cores.
 function(usv_add_gtest target)
-  cmake_parse_arguments(arg "" "LABEL" "" ${ARGN})
+  cmake_parse_arguments(arg "" "LABEL;UNITY_BATCH" "" ${ARGN})
   add_executable(${target} ${arg_UNPARSED_ARGUMENTS})
   # One translation unit per test program: the test files of a program share most of their
   # headers (GoogleTest, Eigen) and template instances (solver shapes, the MPC), which otherwise
   # compile once per file; the suite is compile-bound (docs/quality.md, "Suite time").
   set_target_properties(${target} PROPERTIES UNITY_BUILD ${USV_UNITY_TESTS})
+  if(arg_UNITY_BATCH)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD_BATCH_SIZE ${arg_UNITY_BATCH})
+  endif()
   target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main usv_warnings)
   get_filename_component(part ${CMAKE_CURRENT_SOURCE_DIR} NAME)
   if(arg_LABEL)

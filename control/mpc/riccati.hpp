@@ -152,4 +152,16 @@ double ellipsoid_level_inside_polytope(const Eigen::Matrix<double, Nx, Nx>& p_in
   return ellipsoid_level_from_spreads<Rows>(ellipsoid_spreads<Nx, Rows>(p_inverse, rows), bounds);
 }
 
+// The size the product solves (xi of condensing.hpp: 8 states and 3 inputs), compiled once in
+// terminal_ingredients.cpp; a test of that size links it instead of compiling its own.
+extern template MatrixEquationStatus solve_dare<11, 3>(const Eigen::Matrix<double, 11, 11>&,
+                                                       const Eigen::Matrix<double, 11, 3>&,
+                                                       const Eigen::Matrix<double, 11, 11>&,
+                                                       const Eigen::Matrix<double, 3, 3>&,
+                                                       Eigen::Matrix<double, 11, 11>&, Eigen::Matrix<double, 3, 11>&,
+                                                       int, double);
+extern template MatrixEquationStatus solve_discrete_lyapunov<11>(const Eigen::Matrix<double, 11, 11>&,
+                                                                 const Eigen::Matrix<double, 11, 11>&,
+                                                                 Eigen::Matrix<double, 11, 11>&, int, double);
+
 }  // namespace usv::mpc

@@ -6,6 +6,16 @@
 
 namespace usv::mpc {
 
+// The extern templates of riccati.hpp.
+static_assert(kXiDim == 11 && kInputDim == 3, "update the extern templates of riccati.hpp");
+template MatrixEquationStatus solve_dare<11, 3>(const Eigen::Matrix<double, 11, 11>&, const Eigen::Matrix<double, 11, 3>&,
+                                                const Eigen::Matrix<double, 11, 11>&, const Eigen::Matrix<double, 3, 3>&,
+                                                Eigen::Matrix<double, 11, 11>&, Eigen::Matrix<double, 3, 11>&, int,
+                                                double);
+template MatrixEquationStatus solve_discrete_lyapunov<11>(const Eigen::Matrix<double, 11, 11>&,
+                                                          const Eigen::Matrix<double, 11, 11>&,
+                                                          Eigen::Matrix<double, 11, 11>&, int, double);
+
 namespace {
 /// Relative residual below which mu X is taken as Eq. 14's solution (the DARE stops at 1e-13).
 constexpr double kLyapunovResidualTolerance = 1e-9;

@@ -12,7 +12,7 @@ if(CMAKE_CROSSCOMPILING)
   set(native_trace_tool ${USV_NATIVE_BUILD_DIR}/bin/usv-trace-case3)
   # COMMAND names a target: CTest runs it through CMAKE_CROSSCOMPILING_EMULATOR.
   add_test(NAME cross_case3_trace COMMAND usv-trace-case3 --write ${trace_file} --steps 200)
-  # Label compare: the aarch64-unit test preset of ./run.sh test selects them with the unit tests.
+  # Label compare: the aarch64-unit test preset of ./run.sh test-aarch64 selects them with the unit tests.
   set_tests_properties(cross_case3_trace PROPERTIES LABELS "sim;compare" TIMEOUT 600
                        FIXTURES_SETUP cross_case3)
   add_test(NAME cross_case3_matches_native COMMAND ${native_trace_tool} --compare ${trace_file} --steps 200)

@@ -116,12 +116,10 @@ TEST(TerminalIngredients, ResidualsStabilityAndConsistencyOnTheVesselModel) {
   const Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
   const Eigen::Matrix<double, kXiDim, kXiDim> closed = a + b * k;
   // Lyapunov residual (Eq. 14, mu = 1) ...
-  const Eigen::Matrix<double, kXiDim, kXiDim> lyap = closed.transpose() * p * closed - p + q_bar + k.transpose() * r * k;
-  EXPECT_LT(lyap.norm() / p.norm(), 1e-9);
+  const Eigen::Matrix<double, kXiDim, kXiDim> q_closed = q_bar + k.transpose() * r * k;
+  EXPECT_LT(usv::test::lyapunov_residual(closed, q_closed, p) / p.norm(), 1e-9);
   // ... the DARE residual of the same P (mu = 1 makes them one matrix) ...
-  const Eigen::Matrix<double, kXiDim, kXiDim> dare =
-      a.transpose() * p * a - p - a.transpose() * p * b * (r + b.transpose() * p * b).inverse() * b.transpose() * p * a + q_bar;
-  EXPECT_LT(dare.norm() / p.norm(), 1e-9);
+  EXPECT_LT(usv::test::dare_residual(a, b, q_bar, r, p) / p.norm(), 1e-9);
   // ... and a stable closed loop.
   const double rho = usv::test::spectral_radius(closed);
   EXPECT_LT(rho, 1.0);
@@ -135,9 +133,9 @@ TEST(TerminalIngredients, TerminalLawRespectsTheLimitsOnTheEllipsoid) {
   mpc.step(ref.chi[0], ref.tau[0], ref, Disturbance::Zero());
   const double a = mpc.terminal_level();
   ASSERT_GT(a, 0.0);
-  const Eigen::LLT<Eigen::Matrix<double, kXiDim, kXiDim>> llt(mpc.terminal_weight());
+  const Eigen::LLT<Eigen::MatrixXd> llt(Eigen::MatrixXd(mpc.terminal_weight()));  // dynamic: compile time
   const Eigen::Matrix<double, kXiDim, kXiDim> l_inv_t =
-      llt.matrixU().solve(Eigen::Matrix<double, kXiDim, kXiDim>::Identity());  // maps the unit sphere onto P
+      llt.matrixU().solve(Eigen::MatrixXd::Identity(kXiDim, kXiDim));  // maps the unit sphere onto P
   std::mt19937_64 rng(2);
   std::normal_distribution<double> n(0.0, 1.0);
   const Input& tau_ref = ref.tau[kNp - 1];

@@ -10,6 +10,8 @@ namespace usv::mpc {
 namespace {
 
 using usv::test::spectral_radius;
+using usv::test::dare_residual;
+using usv::test::lyapunov_residual;
 
 TEST(Dare, ScalarCaseMatchesClosedForm) {
   // x = a^2 x - a^2 b^2 x^2 / (r + b^2 x) + q  <=>  b^2 x^2 + (r - a^2 r - q b^2) x - q r = 0.
@@ -40,9 +42,7 @@ TEST(Dare, RandomSystemsHaveSmallResidualAndStableClosedLoop) {
     Eigen::Matrix<double, 11, 11> x;
     Eigen::Matrix<double, 3, 11> k;
     ASSERT_EQ((solve_dare<11, 3>(a, b, q, r, x, k)), MatrixEquationStatus::kConverged) << trial;
-    const Eigen::Matrix<double, 11, 11> residual =
-        a.transpose() * x * a - x - a.transpose() * x * b * (r + b.transpose() * x * b).inverse() * b.transpose() * x * a + q;
-    EXPECT_LT(residual.norm() / x.norm(), 1e-9) << trial;
+    EXPECT_LT(dare_residual(a, b, q, r, x) / x.norm(), 1e-9) << trial;
     EXPECT_LT(spectral_radius(a + b * k), 1.0) << trial;
   }
 }
@@ -70,7 +70,7 @@ TEST(Lyapunov, ResidualIsSmallAndMatchesTheDareWhenMuIsOne) {
     // Backward error: the residual against the size of the terms that cancel in it (|A_K|^2 |P|
     // can be far above |P| for a lightly damped closed loop; FMA on aarch64 moves the last bits).
     const double scale = ak.norm() * ak.norm() * p.norm() + p.norm() + qk.norm();
-    EXPECT_LT((ak.transpose() * p * ak - p + qk).norm() / scale, 1e-12);
+    EXPECT_LT(lyapunov_residual(ak, qk, p) / scale, 1e-12);
     EXPECT_LT((p - x).norm() / x.norm(), 1e-9);  // mu = 1: the Lyapunov weight is the Riccati solution
   }
 }

@@ -33,35 +33,36 @@ void check_cholesky(std::uint64_t seed, double condition) {
   for (int trial = 0; trial < 10; ++trial) {
     const Eigen::Matrix<double, N, N> h = random_spd<N>(rng, condition);
     ASSERT_TRUE(factor->factor(h, 1e-14)) << "N " << N << " trial " << trial;
-    Eigen::Matrix<double, N, N> l = Eigen::Matrix<double, N, N>::Zero();
+    // The truths on dynamic-size copies: one instance for every N (compile time).
+    const Eigen::MatrixXd h_dyn = h;
+    Eigen::MatrixXd l = Eigen::MatrixXd::Zero(N, N);
     for (int i = 0; i < N; ++i) {
       for (int j = 0; j <= i; ++j) l(i, j) = factor->l(i, j);
     }
-    const double h_norm = h.template lpNorm<Eigen::Infinity>();
+    const double h_norm = h_dyn.lpNorm<Eigen::Infinity>();
     // Backward stability of Cholesky: |L L' - H| is a few N eps |H|, whatever the condition.
-    EXPECT_LE((l * l.transpose() - h).template lpNorm<Eigen::Infinity>(), 4.0 * N * kFactorEps * h_norm)
+    EXPECT_LE((l * l.transpose() - h_dyn).lpNorm<Eigen::Infinity>(), 4.0 * N * kFactorEps * h_norm)
         << "N " << N << " trial " << trial;
     // Solves: residual |H x - b| small against |H| |x|.
-    Eigen::Matrix<double, N, 1> b;
+    Eigen::VectorXd b(N);
     for (int i = 0; i < N; ++i) b(i) = normal(rng);
-    Eigen::Matrix<double, N, 1> x = b;
+    Eigen::VectorXd x = b;
     factor->solve(x.data());
-    EXPECT_LE((h * x - b).template lpNorm<Eigen::Infinity>(),
-              8.0 * N * kFactorEps * h_norm * x.template lpNorm<Eigen::Infinity>())
+    EXPECT_LE((h_dyn * x - b).lpNorm<Eigen::Infinity>(), 8.0 * N * kFactorEps * h_norm * x.lpNorm<Eigen::Infinity>())
         << "N " << N << " trial " << trial;
     // negative_solve is -solve on the padded vector, bit for bit.
     typename CholeskyFactor<N>::VectorP rhs = CholeskyFactor<N>::VectorP::Zero();
-    rhs.template head<N>() = b;
+    for (int i = 0; i < N; ++i) rhs(i) = b(i);
     typename CholeskyFactor<N>::VectorP out;
     factor->negative_solve(rhs, out);
     for (int i = 0; i < N; ++i) EXPECT_EQ(out(i), -x(i));
     // solve_unit(i) is the solve of e_i (same operations but for the skipped zeros).
     for (int i = 0; i < N; ++i) {
-      Eigen::Matrix<double, N, 1> unit = Eigen::Matrix<double, N, 1>::Unit(i);
+      Eigen::VectorXd unit = Eigen::VectorXd::Unit(N, i);
       factor->solve(unit.data());
-      Eigen::Matrix<double, N, 1> fast;
+      Eigen::VectorXd fast(N);
       factor->solve_unit(i, fast.data());
-      EXPECT_LE((fast - unit).template lpNorm<Eigen::Infinity>(), 1e-13 * unit.template lpNorm<Eigen::Infinity>())
+      EXPECT_LE((fast - unit).lpNorm<Eigen::Infinity>(), 1e-13 * unit.lpNorm<Eigen::Infinity>())
           << "N " << N << " unit " << i;
     }
   }
@@ -74,26 +75,27 @@ void check_sweep(std::uint64_t seed, double condition) {
   for (int trial = 0; trial < 10; ++trial) {
     const Eigen::Matrix<double, N, N> h = random_spd<N>(rng, condition);
     ASSERT_TRUE(sweep->factor(h, 1e-14)) << "N " << N << " trial " << trial;
-    Eigen::Matrix<double, N, N> neg_inv;
+    const Eigen::MatrixXd h_dyn = h;
+    Eigen::MatrixXd neg_inv(N, N);
     for (int j = 0; j < N; ++j) {
       const double* col = sweep->negative_inverse_column(j);
       for (int i = 0; i < N; ++i) neg_inv(i, j) = col[i];
     }
     // (-H^-1) H = -I to within cond(H) rounding (Gauss-Jordan without pivoting: a larger constant
     // than a triangular solve, 1.6e-7 at N = 5, cond 1e6); symmetric.
-    const Eigen::Matrix<double, N, N> identity = Eigen::Matrix<double, N, N>::Identity();
-    EXPECT_LE((neg_inv * h + identity).template lpNorm<Eigen::Infinity>(), 1e3 * N * kFactorEps * condition)
+    EXPECT_LE((neg_inv * h_dyn + Eigen::MatrixXd::Identity(N, N)).lpNorm<Eigen::Infinity>(),
+              1e3 * N * kFactorEps * condition)
         << "N " << N << " trial " << trial;
-    EXPECT_LE((neg_inv - neg_inv.transpose()).template lpNorm<Eigen::Infinity>(),
-              1e-13 * neg_inv.template lpNorm<Eigen::Infinity>());
+    EXPECT_LE((neg_inv - neg_inv.transpose()).lpNorm<Eigen::Infinity>(), 1e-13 * neg_inv.lpNorm<Eigen::Infinity>());
     // negative_solve multiplies by -H^-1, and keeps the padding at zero.
     typename SweptInverse<N>::VectorP rhs = SweptInverse<N>::VectorP::Zero();
-    for (int i = 0; i < N; ++i) rhs(i) = static_cast<double>(i % 5) - 2.0;
+    Eigen::VectorXd rhs_dyn(N);
+    for (int i = 0; i < N; ++i) rhs_dyn(i) = rhs(i) = static_cast<double>(i % 5) - 2.0;
     typename SweptInverse<N>::VectorP out;
     sweep->negative_solve(rhs, out);
-    const Eigen::Matrix<double, N, 1> expect = -h.ldlt().solve(rhs.template head<N>());
+    const Eigen::VectorXd expect = -h_dyn.ldlt().solve(rhs_dyn);
     EXPECT_LE((out.template head<N>() - expect).template lpNorm<Eigen::Infinity>(),
-              1e3 * N * kFactorEps * condition * (1.0 + expect.template lpNorm<Eigen::Infinity>()));
+              1e3 * N * kFactorEps * condition * (1.0 + expect.lpNorm<Eigen::Infinity>()));
     for (int i = N; i < SweptInverse<N>::kPad; ++i) EXPECT_EQ(out(i), 0.0);
   }
 }

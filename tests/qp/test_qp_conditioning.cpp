@@ -16,14 +16,12 @@
 namespace usv::qp::test {
 namespace {
 
-/// Q diag(eig) Q' for a random orthonormal Q (from a QR of a random matrix, via random_spd).
+/// Q diag(eig) Q' for a random orthonormal Q (test_linalg.hpp).
 template <int N>
 Eigen::Matrix<double, N, N> with_eigenvalues(std::mt19937_64& rng, const Eigen::Matrix<double, N, 1>& eig) {
-  const Eigen::Matrix<double, N, N> spd = random_spd<N>(rng, 10.0);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> es(spd);
-  const Eigen::Matrix<double, N, N> q = es.eigenvectors();
-  const Eigen::Matrix<double, N, N> h = q * eig.asDiagonal() * q.transpose();
-  return 0.5 * (h + h.transpose());
+  Eigen::Matrix<double, N, N> h;
+  usv::test::with_eigenvalues_into(rng, eig, h);
+  return h;
 }
 
 /// Eigenvalues from `smallest` to `largest`, log-spaced.
