@@ -14,6 +14,9 @@ static_assert(ctl::kArticleHorizon == 7 && mpc::QihMpc<7, 7>::kDecision == 21,
               "the horizon changed: update the instances here and the extern templates of the headers");
 
 template class qp::QpSolver<21, 21>;  // QihMpc<7, 7>; usv-qp on the base and fast sequences
+static_assert(mpc::QihMpc<7, 7>::kSeparationDecision == 22 && mpc::QihMpc<7, 7>::kSeparationQpRows == 69,
+              "the separation QP changed: update the instance here and the extern templates of qp_solver.hpp");
+template class qp::QpSolver<22, 69>;  // QihMpc<7, 7> with separation rows
 template class mpc::QihMpc<7, 7>;
 
 }  // namespace usv

@@ -12,6 +12,9 @@ static_assert(ctl::kFineHorizon == 40 && ctl::kFineControlHorizon == 20 && mpc::
 
 template class qp::QpSolver<21, 35>;   // usv-qp on the state14 sequence
 template class qp::QpSolver<60, 120>;  // usv-qp on any other size (padded)
+static_assert(mpc::QihMpc<40, 20>::kSeparationDecision == 61 && mpc::QihMpc<40, 20>::kSeparationQpRows == 220,
+              "the separation QP changed: update the instance here and the extern templates of qp_solver.hpp");
+template class qp::QpSolver<61, 220>;  // QihMpc<40, 20> with separation rows
 template class mpc::QihMpc<40, 20>;    // ours below kFinePeriodS (kFineHorizon, kFineControlHorizon)
 
 }  // namespace usv

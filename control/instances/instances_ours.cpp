@@ -10,6 +10,9 @@ static_assert(ctl::kOursHorizon == 20 && mpc::QihMpc<20, 20>::kDecision == 60,
               "the horizon changed: update the instances here and the extern templates of the headers");
 
 template class qp::QpSolver<60, 60>;  // QihMpc<20, 20> and QihMpc<40, 20>
+static_assert(mpc::QihMpc<20, 20>::kSeparationDecision == 61 && mpc::QihMpc<20, 20>::kSeparationQpRows == 212,
+              "the separation QP changed: update the instance here and the extern templates of qp_solver.hpp");
+template class qp::QpSolver<61, 212>;  // QihMpc<20, 20> with separation rows
 template class mpc::QihMpc<20, 20>;
 
 }  // namespace usv

@@ -4,6 +4,7 @@
 
 #include "formation/input_limits.hpp"
 #include "model/vessel_types.hpp"
+#include "mpc/separation.hpp"
 #include "qp/qp_types.hpp"
 
 namespace usv::mpc {
@@ -37,6 +38,7 @@ struct MpcSettings {
   double max_linearization_roll_rad = 0.0;    ///< roll used in Jacobians is clamped to this
   TerminalReuse terminal_reuse;
   qp::QpSettings qp;
+  SeparationSettings separation;              ///< rows against neighbours (step() with a NeighbourSet)
 };
 
 }  // namespace usv::mpc

@@ -12,6 +12,7 @@
 #include "mpc/condensing.hpp"
 #include "mpc/heading_rotation.hpp"
 #include "mpc/mpc_settings.hpp"
+#include "mpc/separation.hpp"
 #include "mpc/terminal_ingredients.hpp"
 #include "qp/qp_solver.hpp"
 
@@ -37,6 +38,11 @@ struct MpcStepReport {
   MatrixEquationStatus dare_status = MatrixEquationStatus::kNotConverged;
   MatrixEquationStatus lyapunov_status = MatrixEquationStatus::kNotConverged;
   bool terminal_recomputed = false;        ///< DARE and Lyapunov were solved at this step (not reused)
+  // Separation (docs/separation.md): only steps given neighbours with rows in range solve the QP
+  // with the rows; every other step solves today's QP.
+  int separation_rows = 0;                 ///< separation rows of this step's QP (0: today's QP)
+  int separation_active = 0;               ///< of them, active at the solution
+  double separation_slack = 0.0;           ///< the slack sigma at the solution (0: every row holds)
 };
 
 /// Benchmarks only (tests/bench/bench_mpc.cpp): calls the private stages of QihMpc::step() one
@@ -59,23 +65,53 @@ class QihMpc {
   using XiMatrix = Eigen::Matrix<double, kXiDim, kXiDim>;
   using Sensitivity = Eigen::Matrix<double, kStateDim, kDecision>;  ///< dx(s)/dU, 8 x 3Nc
   using StepResponses = std::array<InputJacobian, Np + 1>;
+  // The QP with separation rows (docs/separation.md): U and one slack sigma >= 0 (index kSlack);
+  // today's 3 Nc input rows first, then kSeparationRows rows, row (j, t) = neighbour slot j at
+  // row step t (SeparationSteps<Np>); an unused row is the unit row of sigma with infinite bounds.
+  using SeparationStepsOf = SeparationSteps<Np>;
+  static constexpr int kSeparationRows = kMaxNeighbours * SeparationStepsOf::kCount;
+  static constexpr int kSlack = kDecision;
+  static constexpr int kSeparationDecision = kDecision + 1;
+  static constexpr int kSeparationQpRows = kDecision + kSeparationRows;
+  using SeparationSolver = qp::QpSolver<kSeparationDecision, kSeparationQpRows>;
+  using SeparationProblem = qp::QpProblem<kSeparationDecision, kSeparationQpRows>;
+  using SeparationRows = std::array<SeparationRow, static_cast<std::size_t>(kSeparationRows)>;
 
   QihMpc(const VesselParams& params, const MpcSettings& settings)
       : params_(params), settings_(settings), input_jacobian_(vessel_input_jacobian(params)) {
     working_set_.clear();
     // The rows tau(k-1) + sum dtau: the same at every step (only their bounds move).
     for (int i = 0; i < Nc; ++i) problem_.A.template middleRows<kInputDim>(kInputDim * i) = selector(i);
+    separation_working_set_.clear();
+    separation_problem_.A.setZero();
+    separation_problem_.A.template topLeftCorner<kDecision, kDecision>() = problem_.A;
+    for (int r = 0; r < kSeparationRows; ++r) separation_problem_.A(kDecision + r, kSlack) = 1.0;
+    separation_problem_.H.setZero();
   }
 
   /// Forgets the previous solution (no warm start, no reused terminal ingredients at the next step).
   void reset() {
     working_set_.clear();
+    separation_working_set_.clear();
+    previous_ids_valid_ = false;
+    has_plan_ = false;
+    yielding_ = 0;
     terminal_cached_ = false;
   }
 
   /// One control step from the measured state chi, the input applied until now and the desired
   /// trajectory; d_hat is held constant over the horizon (Eq. 17).
-  MpcStepReport step(const State& chi, const Input& tau_prev, const Reference& ref_in, const Disturbance& d_hat);
+  MpcStepReport step(const State& chi, const Input& tau_prev, const Reference& ref_in, const Disturbance& d_hat) {
+    return step_impl(chi, tau_prev, ref_in, d_hat, nullptr);
+  }
+
+  /// The same step, kept apart from the neighbours by the separation rows (docs/separation.md):
+  /// neighbours with rows in range make the QP the one with rows and a slack; with none (an
+  /// empty set, or every neighbour out of range) the step is exactly step() above.
+  MpcStepReport step(const State& chi, const Input& tau_prev, const Reference& ref_in, const Disturbance& d_hat,
+                     const NeighbourSet& neighbours) {
+    return step_impl(chi, tau_prev, ref_in, d_hat, &neighbours);
+  }
 
   /// Predicted states x(s|k), s = k .. k+Np+1 (the last by the terminal law), after step().
   const std::array<State, Np + 2>& predicted_states() const { return predicted_states_; }
@@ -83,6 +119,11 @@ class QihMpc {
   const std::array<Input, Np + 1>& predicted_inputs() const { return predicted_inputs_; }
   /// The QP of the last step (for --dump-qp and tests).
   const Problem& last_problem() const { return problem_; }
+  /// The separation rows of the last step with neighbours (position space) and its QP with rows
+  /// (meaningful when its report's separation_rows > 0).
+  const SeparationRows& separation_rows() const { return separation_rows_; }
+  const SeparationProblem& last_separation_problem() const { return separation_problem_; }
+  const SeparationSolver& separation_solver() const { return separation_solver_; }
   /// Terminal gain K (3 x 11), weight P (11 x 11) and level a of the last step.
   const Eigen::Matrix<double, kInputDim, kXiDim>& terminal_gain() const { return gain_; }
   const XiMatrix& terminal_weight() const { return terminal_weight_; }
@@ -106,6 +147,101 @@ class QihMpc {
 
  private:
   static std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
+  MpcStepReport step_impl(const State& chi, const Input& tau_prev, const Reference& ref_in, const Disturbance& d_hat,
+                          const NeighbourSet* neighbours);
+
+  /// This vessel's predicted positions at s = 0 .. Np for the planes: the previous plan shifted
+  /// by one step, or the free response when there is none (after reset()).
+  void own_plan(std::array<Eigen::Vector2d, Np + 1>& plan) const {
+    for (int s = 0; s <= Np; ++s) {
+      plan[at(s)] = has_plan_ ? predicted_states_[at(s + 1)].template head<2>() : free_[at(s)].template head<2>();
+    }
+  }
+
+  /// separation_problem_ from today's QP (problem_) and separation_rows_: the position of step s
+  /// is free(s) + sum_i S_{s-i}[x, y] dtau_i (the condensed prediction), so the row
+  /// n' p_s - w sigma <= offset is sum_i n' S_{s-i}[x, y] dtau_i - w sigma <= offset - n' free(s).
+  void separation_qp() {
+    SeparationProblem& qp = separation_problem_;
+    const SeparationSettings& sep = settings_.separation;
+    qp.H.template topLeftCorner<kDecision, kDecision>() = problem_.H;
+    qp.H(kSlack, kSlack) = sep.slack_weight;
+    qp.g.template head<kDecision>() = problem_.g;
+    qp.g[kSlack] = sep.slack_penalty;
+    qp.lb.template head<kDecision>() = problem_.lb;
+    qp.ub.template head<kDecision>() = problem_.ub;
+    qp.lb[kSlack] = 0.0;
+    qp.ub[kSlack] = SeparationProblem::kInf();
+    qp.lbA.template head<kDecision>() = problem_.lbA;
+    qp.ubA.template head<kDecision>() = problem_.ubA;
+    for (int r = 0; r < kSeparationRows; ++r) {
+      const SeparationRow& row = separation_rows_[at(r)];
+      const int k = kDecision + r;
+      qp.lbA[k] = -SeparationProblem::kInf();
+      if (row.neighbour < 0) {
+        // Unused: the unit row of sigma, never active (a structured row, O(1) in the solver).
+        if (row_used_[at(r)]) {
+          qp.A.row(k).setZero();
+          qp.A(k, kSlack) = 1.0;
+          row_used_[at(r)] = false;
+        }
+        qp.ubA[k] = SeparationProblem::kInf();
+        continue;
+      }
+      row_used_[at(r)] = true;
+      const int s = row.step;
+      for (int i = 0; i < Nc; ++i) {
+        const Eigen::Matrix<double, 1, kInputDim> a =
+            i < s ? Eigen::Matrix<double, 1, kInputDim>(row.normal.transpose() * step_[at(s - i)].template topRows<2>())
+                  : Eigen::Matrix<double, 1, kInputDim>::Zero();
+        for (int c = 0; c < kInputDim; ++c) qp.A(k, kInputDim * i + c) = a[c];
+      }
+      qp.A(k, kSlack) = -row.weight;
+      qp.ubA[k] = row.offset_m - row.normal.dot(free_[at(s)].template head<2>());
+    }
+  }
+
+  /// Warm start of the QP with rows: the previous working set (of whichever QP was solved) moved
+  /// one step earlier; sigma at its lower bound unless the previous solve with rows had it free; a
+  /// separation row from the same neighbour's row one row step later (the same row when rows
+  /// are on every second step or more).
+  typename SeparationSolver::WorkingSet separation_warm_start(const NeighbourSet& neighbours) const {
+    typename SeparationSolver::WorkingSet ws;
+    ws.clear();
+    const auto& big = separation_working_set_.side;
+    for (int part = 0; part < 2; ++part) {  // bounds, then input rows
+      const int small_base = part * kDecision;
+      const int big_base = part * kSeparationDecision;
+      for (int i = 0; i + 1 < Nc; ++i) {
+        for (int j = 0; j < kInputDim; ++j) {
+          const int to = kInputDim * i + j;
+          const int from = to + kInputDim;
+          ws.side[at(big_base + to)] =
+              last_separation_ ? big[at(big_base + from)] : working_set_.side[at(small_base + from)];
+        }
+      }
+    }
+    ws.side[at(kSlack)] = last_separation_ ? big[at(kSlack)] : qp::QpActive::kLower;
+    if (!last_separation_ || !previous_ids_valid_) return ws;
+    constexpr int kSteps = SeparationStepsOf::kCount;
+    constexpr int kShift = SeparationStepsOf::kStride == 1 ? 1 : 0;
+    const int count = neighbours.count < kMaxNeighbours ? neighbours.count : kMaxNeighbours;
+    for (int j = 0; j < count && j < previous_count_; ++j) {
+      if (neighbours.items[at(j)].id != previous_ids_[at(j)]) continue;
+      for (int t = 0; t + kShift < kSteps; ++t) {
+        const int base = kSeparationDecision + kDecision + j * kSteps;
+        ws.side[at(base + t)] = big[at(base + t + kShift)];
+      }
+    }
+    return ws;
+  }
+
+  void remember_neighbours(const NeighbourSet& neighbours) {
+    previous_count_ = neighbours.count < kMaxNeighbours ? neighbours.count : kMaxNeighbours;
+    for (int j = 0; j < previous_count_; ++j) previous_ids_[at(j)] = neighbours.items[at(j)].id;
+    previous_ids_valid_ = true;
+  }
 
   /// Cumulative-sum selector: tau(s) = tau(k-1) + selector(s) U.
   static Eigen::Matrix<double, kInputDim, kDecision> selector(int s) {
@@ -269,13 +405,25 @@ class QihMpc {
   typename Solver::WorkingSet working_set_;
   std::array<State, Np + 2> predicted_states_{};
   std::array<Input, Np + 1> predicted_inputs_{};
+  bool has_plan_ = false;                                     ///< predicted_states_ hold a plan (not after reset())
+  // Separation (docs/separation.md).
+  SeparationRows separation_rows_{};
+  std::array<bool, static_cast<std::size_t>(kSeparationRows)> row_used_{};  ///< A holds a separation row there
+  SeparationProblem separation_problem_;
+  SeparationSolver separation_solver_;
+  typename SeparationSolver::WorkingSet separation_working_set_;
+  bool last_separation_ = false;                              ///< the last solve was the QP with rows
+  bool previous_ids_valid_ = false;
+  int previous_count_ = 0;
+  std::array<std::uint8_t, static_cast<std::size_t>(kMaxNeighbours)> previous_ids_{};
+  std::uint32_t yielding_ = 0;                                ///< a leader: ids it yields to (hysteresis)
 };
 
 // Out of the class body, so that a translation unit that sees an `extern template` below does not
 // compile the controller again.
 template <int Np, int Nc>
-MpcStepReport QihMpc<Np, Nc>::step(const State& chi, const Input& tau_prev, const Reference& ref_in,
-                                   const Disturbance& d_hat) {
+MpcStepReport QihMpc<Np, Nc>::step_impl(const State& chi, const Input& tau_prev, const Reference& ref_in,
+                                        const Disturbance& d_hat, const NeighbourSet* neighbours) {
   MpcStepReport report;
   // The desired heading on the branch nearest the vessel's, so errors are wrapped.
   Reference ref = ref_in;
@@ -286,18 +434,57 @@ MpcStepReport QihMpc<Np, Nc>::step(const State& chi, const Input& tau_prev, cons
   prediction_model(chi, tau_prev, ref, d_hat);
   condense(chi, tau_prev, ref);
 
-  const bool solved = solver_.solve(problem_, shifted_working_set(), settings_.qp) == qp::QpStatus::kOptimal;
-  report.qp_status = solver_.status();
-  report.qp_iterations = solver_.iterations();
+  int rows = 0;
+  if (neighbours != nullptr && neighbours->count > 0) {
+    std::array<Eigen::Vector2d, Np + 1> plan;
+    own_plan(plan);
+    rows = build_separation_rows<Np>(settings_.separation, chi.template head<2>(), plan, settings_.period_s,
+                                     *neighbours, separation_rows_, yielding_);
+  }
+  bool solved = false;
   Decision u = Decision::Zero();
+  if (rows == 0) {
+    // Today's QP, exactly (no neighbour in range).
+    solved = solver_.solve(problem_, shifted_working_set(), settings_.qp) == qp::QpStatus::kOptimal;
+    report.qp_status = solver_.status();
+    report.qp_iterations = solver_.iterations();
+    if (solved) {
+      u = solver_.x();
+      working_set_ = solver_.working_set();
+    }
+    last_separation_ = false;
+  } else {
+    separation_qp();
+    const typename SeparationSolver::WorkingSet warm = separation_warm_start(*neighbours);
+    solved = separation_solver_.solve(separation_problem_, warm, settings_.qp) == qp::QpStatus::kOptimal;
+    report.qp_status = separation_solver_.status();
+    report.qp_iterations = separation_solver_.iterations();
+    report.separation_rows = rows;
+    remember_neighbours(*neighbours);
+    if (solved) {
+      const typename SeparationSolver::VectorN& x = separation_solver_.x();
+      u = x.template head<kDecision>();
+      report.separation_slack = x[kSlack];
+      separation_working_set_ = separation_solver_.working_set();
+      for (int r = 0; r < kSeparationRows; ++r) {
+        const int i = kSeparationDecision + kDecision + r;
+        report.separation_active += separation_working_set_.side[at(i)] != qp::QpActive::kInactive ? 1 : 0;
+      }
+      // Today's QP keeps a warm start of the same bounds and input rows.
+      for (int i = 0; i < kDecision; ++i) {
+        working_set_.side[at(i)] = separation_working_set_.side[at(i)];
+        working_set_.side[at(kDecision + i)] = separation_working_set_.side[at(kSeparationDecision + i)];
+      }
+    }
+    last_separation_ = solved;
+  }
   if (solved) {
-    u = solver_.x();
-    working_set_ = solver_.working_set();
     report.dtau = u.template head<kInputDim>();
     report.tau = tau_prev + report.dtau;
   } else {
     // Terminal law dtau = K xi at the current point, within the limits.
     working_set_.clear();
+    separation_working_set_.clear();
     Eigen::Matrix<double, kXiDim, 1> xi0;
     xi0 << chi - ref.chi[0], tau_prev - ref.tau[0];
     xi0[kPsi] = wrap_angle_rad(xi0[kPsi]);
@@ -307,6 +494,7 @@ MpcStepReport QihMpc<Np, Nc>::step(const State& chi, const Input& tau_prev, cons
     u.template head<kInputDim>() = report.dtau;
   }
   predict(tau_prev, u, ref);
+  has_plan_ = true;
   const Eigen::Matrix<double, kXiDim, 1> xi_n = terminal_state(ref);
   report.terminal_value = xi_n.dot(terminal_weight_ * xi_n);
   report.terminal_level = terminal_level_;

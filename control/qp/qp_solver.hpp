@@ -669,5 +669,10 @@ extern template class QpSolver<21, 21>;
 extern template class QpSolver<21, 35>;
 extern template class QpSolver<60, 60>;
 extern template class QpSolver<60, 120>;
+// The MPC's QPs with separation rows (control/mpc/separation.hpp): 3 Nc + 1 variables (the
+// slack), 3 Nc input rows and 8 neighbours' rows (QihMpc::kSeparationQpRows).
+extern template class QpSolver<22, 69>;   // QihMpc<7, 7>
+extern template class QpSolver<61, 212>;  // QihMpc<20, 20>
+extern template class QpSolver<61, 220>;  // QihMpc<40, 20>
 
 }  // namespace usv::qp

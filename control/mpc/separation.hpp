@@ -1,0 +1,218 @@
+#pragma once
+/// Separation between the vessels of a fleet: buffered Voronoi cells (Zhou, Wang, Bandyopadhyay,
+/// Schwager, IEEE RA-L 2017) on the neighbours' predicted positions, as linear rows of the
+/// condensed QP of QihMpc (docs/separation.md). This header holds the data a vessel receives about
+/// its neighbours and the geometry of the rows; QihMpc turns each row into a QP row on U.
+/// Fixed-size, no heap, no throw, every loop bounded by a compile-time constant.
+#include <Eigen/Core>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+namespace usv::mpc {
+
+/// Neighbours a vessel can keep rows for: the fleet link's kMaxVessels - 1 (hal/link/messages.hpp;
+/// control/ does not include hal/, the integration static_asserts the two agree).
+inline constexpr int kMaxNeighbours = 8;
+/// Predicted positions of one neighbour: the fleet link's kBeaconMaxPoints.
+inline constexpr int kNeighbourMaxPoints = 21;
+/// At most this many predicted steps of a horizon carry separation rows (a longer horizon puts
+/// them on every second step, ...): the row count stays bounded whatever Np.
+inline constexpr int kMaxSeparationSteps = 20;
+
+/// Who yields: followers yield to the leader, followers share between themselves.
+enum class VesselRole : std::uint8_t {
+  kLeader = 0,
+  kFollower = 1,
+};
+
+/// What this vessel knows about one neighbour: the content of its last state beacon.
+struct NeighbourPrediction {
+  std::uint8_t id = 0;                                     ///< vessel id (keeps the warm start when slots move)
+  VesselRole role = VesselRole::kFollower;
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();    ///< at the beacon's send time t0 (x north, y east)
+  Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();  ///< earth frame, at t0
+  double age_s = 0.0;                                      ///< now - t0, >= 0 (a negative age counts as 0)
+  double stride_s = 0.1;                                   ///< points[i] is the position at t0 + (i + 1) stride_s
+  int count = 0;                                           ///< valid points, 0 .. kNeighbourMaxPoints
+  std::array<Eigen::Vector2d, kNeighbourMaxPoints> points{};  ///< predicted positions
+};
+
+/// The neighbours of one step (the first `count` entries are used).
+struct NeighbourSet {
+  int count = 0;                                           ///< 0 .. kMaxNeighbours
+  std::array<NeighbourPrediction, kMaxNeighbours> items{};
+};
+
+/// Settings of the separation rows (docs/separation.md).
+struct SeparationSettings {
+  VesselRole role = VesselRole::kFollower;  ///< this vessel's role
+  double separation_m = 2.5;                ///< d_safe, centre to centre
+  /// A neighbour's region grows by age_s times this: a bound on how fast it can leave the
+  /// positions it broadcast (the vessel's top speed: 50 N against the surge damping, 2.25 m/s).
+  double stale_speed_mps = 2.3;
+  /// A neighbour gets rows at the predicted steps where it is closer to this vessel's predicted
+  /// position than its whole buffer plus this margin: a plan deviates from the previous one by
+  /// far less than 3 m within one period, and the rows beyond it could not be active.
+  double relevance_margin_m = 3.0;
+  /// Exact (L1) penalty rho on the slack of the separation rows, per metre (docs/separation.md:
+  /// rho must exceed the sum of the rows' multipliers of the hard-constrained QP).
+  double slack_penalty = 1e7;
+  /// Quadratic weight on the slack (keeps the QP strictly convex; no effect on exactness).
+  double slack_weight = 1e3;
+  /// Slack coefficient of the last row step (the first has 1, linear between): when the rows
+  /// cannot all hold, the plan may stay at most 1 / this times deeper in the buffer than its
+  /// least violation mid-horizon, and must recover to this fraction of the first row's violation
+  /// by the end of the horizon (docs/separation.md).
+  double slack_weight_last = 0.5;
+  /// A leader that yields to a follower keeps yielding until it is this much farther than d_safe
+  /// (no switching of the rows on and off from one step to the next).
+  double leader_hysteresis_m = 1.0;
+};
+
+/// Position of a neighbour tau_s after its beacon's send time: piecewise linear through its
+/// position at t0 and its predicted points; before the first point and without points, its
+/// beacon velocity; beyond the last point, the last segment's velocity.
+inline Eigen::Vector2d neighbour_position_at(const NeighbourPrediction& n, double tau_s) {
+  const int count = n.count < 0 ? 0 : (n.count > kNeighbourMaxPoints ? kNeighbourMaxPoints : n.count);
+  if (!(tau_s > 0.0)) tau_s = 0.0;
+  if (count == 0 || !(n.stride_s > 0.0)) return n.position_m + tau_s * n.velocity_mps;
+  const double u = tau_s / n.stride_s;  // knots at u = 0 (position_m), 1 (points[0]), ..., count
+  if (u >= static_cast<double>(count)) {
+    const Eigen::Vector2d& last = n.points[static_cast<std::size_t>(count - 1)];
+    const Eigen::Vector2d before = count >= 2 ? n.points[static_cast<std::size_t>(count - 2)] : n.position_m;
+    return last + (u - static_cast<double>(count)) * (last - before);
+  }
+  const int k = static_cast<int>(u);  // 0 .. count - 1
+  const double f = u - static_cast<double>(k);
+  const Eigen::Vector2d a = k == 0 ? n.position_m : n.points[static_cast<std::size_t>(k - 1)];
+  const Eigen::Vector2d& b = n.points[static_cast<std::size_t>(k)];
+  return a + f * (b - a);
+}
+
+/// The predicted steps that carry rows: every `stride`-th step from step 2 on (step 1's position
+/// does not depend on U: x(1) = x(0) + h B tau and B has no position rows).
+template <int Np>
+struct SeparationSteps {
+  static constexpr int kStride = (Np + kMaxSeparationSteps - 1) / kMaxSeparationSteps;
+  static constexpr int kFirst = kStride >= 2 ? 1 : 2;           ///< in units of kStride
+  static constexpr int kCount = Np / kStride - kFirst + 1;      ///< rows per neighbour
+  static constexpr int step(int t) { return kStride * (kFirst + t); }
+  static_assert(kCount >= 1 && kCount <= kMaxSeparationSteps, "horizon too short for separation rows");
+};
+
+/// One separation row in position space: n' p_s <= offset - slack_weight * sigma.
+struct SeparationRow {
+  int neighbour = -1;                                  ///< index into NeighbourSet::items, -1: unused
+  int step = 0;                                        ///< predicted step s
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();   ///< unit vector from own toward the neighbour
+  double offset_m = 0.0;                               ///< n' p_s <= offset_m (shrunk plane)
+  double buffer_m = 0.0;                               ///< this vessel's share of the buffer at this row
+  double weight = 1.0;                                 ///< coefficient of the slack
+};
+
+/// Share of d_safe this vessel keeps against a neighbour and where the plane is anchored:
+/// plane offset n' (p_hat + anchor (q - p_hat)), then shrunk by share * d_safe.
+struct SeparationShare {
+  bool rows = true;     ///< false: no rows (a leader against a follower outside d_safe)
+  double anchor = 0.5;  ///< 0.5: the bisector; 1: the neighbour's own predicted position
+  double share = 0.5;   ///< fraction of d_safe this vessel takes
+};
+
+/// Who yields (fleet.md, Separation): a follower takes the whole buffer against the leader (plane
+/// at the leader's predicted position); the leader keeps its path (no rows) unless the follower
+/// is closer than d_safe (now, or at a predicted step: its plan could not keep clear), then both
+/// share; followers share equally. distance_m: the smallest of those distances.
+inline SeparationShare separation_share(VesselRole own, VesselRole other, double distance_m, double d_safe_m) {
+  if (own == VesselRole::kFollower && other == VesselRole::kLeader) return {true, 1.0, 1.0};
+  if (own == VesselRole::kLeader && other == VesselRole::kFollower) return {distance_m < d_safe_m, 0.5, 0.5};
+  return {true, 0.5, 0.5};
+}
+
+/// Slack weight of the row at step s: 1 at the first row step, falling linearly to `last` at
+/// step Np. When the rows cannot all hold, the penalty minimizes the largest violation divided by
+/// this weight (docs/separation.md).
+template <int Np>
+constexpr double separation_slack_weight(int s, double last) {
+  const int first = SeparationSteps<Np>::step(0);
+  const int span = Np - first;
+  if (span <= 0) return 1.0;
+  const double f = static_cast<double>(s - first) / static_cast<double>(span);
+  return 1.0 - f * (1.0 - last);
+}
+
+/// The rows of one step, in slots: row (j, t) = neighbour j (its index in `neighbours`), row
+/// step t (SeparationSteps). own_plan[s] is this vessel's predicted position at step s (the
+/// previous plan shifted, or the free response), own_now its measured position, period_s = h.
+/// Unused rows (neighbour out of range, beyond the set, or a leader's row against a distant
+/// follower) get neighbour = -1. yielding: bit i set when this vessel (a leader) yields to the
+/// neighbour of id i (i < 32), kept across steps by the caller for the hysteresis. Returns the
+/// number of used rows.
+template <int Np>
+int build_separation_rows(const SeparationSettings& settings, const Eigen::Vector2d& own_now,
+                          const std::array<Eigen::Vector2d, Np + 1>& own_plan, double period_s,
+                          const NeighbourSet& neighbours,
+                          std::array<SeparationRow, static_cast<std::size_t>(kMaxNeighbours * SeparationSteps<Np>::kCount)>& rows,
+                          std::uint32_t& yielding) {
+  using Steps = SeparationSteps<Np>;
+  const double d_safe = settings.separation_m > 0.0 ? settings.separation_m : 0.0;
+  const int count = neighbours.count < 0 ? 0 : (neighbours.count > kMaxNeighbours ? kMaxNeighbours : neighbours.count);
+  int used = 0;
+  for (int j = 0; j < kMaxNeighbours; ++j) {
+    for (int t = 0; t < Steps::kCount; ++t) {
+      SeparationRow& row = rows[static_cast<std::size_t>(j * Steps::kCount + t)];
+      row = SeparationRow{};
+      row.step = Steps::step(t);
+    }
+    if (j >= count) continue;
+    const NeighbourPrediction& n = neighbours.items[static_cast<std::size_t>(j)];
+    const double age = n.age_s > 0.0 ? n.age_s : 0.0;
+    const double growth = std::isfinite(age) ? age * settings.stale_speed_mps : 0.0;
+    const Eigen::Vector2d q_now = neighbour_position_at(n, age);
+    if (!q_now.allFinite() || !std::isfinite(growth)) continue;
+    // The leader yields to a follower closer than d_safe now or at a predicted step.
+    double closest = (q_now - own_now).norm();
+    for (int t = 0; t < Steps::kCount; ++t) {
+      const int s = Steps::step(t);
+      const double dist = (neighbour_position_at(n, age + period_s * static_cast<double>(s)) -
+                           own_plan[static_cast<std::size_t>(s)]).norm();
+      closest = dist < closest ? dist : closest;
+    }
+    const std::uint32_t bit = n.id < 32 ? (std::uint32_t{1} << n.id) : 0U;
+    const bool was_yielding = (yielding & bit) != 0U;
+    const double trigger = d_safe + (was_yielding ? settings.leader_hysteresis_m : 0.0);
+    const SeparationShare share = separation_share(settings.role, n.role, closest, trigger);
+    if (settings.role == VesselRole::kLeader && n.role == VesselRole::kFollower) {
+      yielding = share.rows ? (yielding | bit) : (yielding & ~bit);
+    }
+    if (!share.rows) continue;
+    const double buffer = share.share * d_safe + growth;
+    for (int t = 0; t < Steps::kCount; ++t) {
+      const int s = Steps::step(t);
+      const Eigen::Vector2d& p = own_plan[static_cast<std::size_t>(s)];
+      const Eigen::Vector2d q = neighbour_position_at(n, age + period_s * static_cast<double>(s));
+      const Eigen::Vector2d dq = q - p;
+      const double dist = dq.norm();
+      if (!std::isfinite(dist) || dist > d_safe + growth + settings.relevance_margin_m) continue;
+      SeparationRow& row = rows[static_cast<std::size_t>(j * Steps::kCount + t)];
+      // Coincident predictions: the direction of the current positions, else north.
+      Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
+      if (dist > 1e-9) {
+        normal = dq / dist;
+      } else {
+        const Eigen::Vector2d now = q_now - own_now;
+        if (now.norm() > 1e-9) normal = now / now.norm();
+      }
+      row.neighbour = j;
+      row.normal = normal;
+      row.buffer_m = buffer;
+      row.offset_m = normal.dot(p) + share.anchor * dist - buffer;
+      row.weight = separation_slack_weight<Np>(s, settings.slack_weight_last);
+      ++used;
+    }
+  }
+  return used;
+}
+
+}  // namespace usv::mpc

@@ -1,0 +1,524 @@
+// Separation rows of QihMpc (control/mpc/separation.hpp, docs/separation.md), against
+// independent truths: the geometry of each row computed from the positions, the QP rows against a
+// direct rollout of the prediction model, the KKT conditions of the solved QP, the hard-constrained
+// QP (exact penalty), closed loops with the vessel model, and today's MPC bit for bit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
+
+#include "alloc_counter.hpp"
+#include "formation/leader_path.hpp"
+#include "model/vessel_model.hpp"
+#include "mpc/qih_mpc.hpp"
+#include "mpc/separation.hpp"
+#include "mpc_test_reference.hpp"
+
+namespace usv::mpc {
+namespace {
+
+constexpr int kNp = 20;
+using Mpc = QihMpc<kNp, kNp>;
+using Steps = SeparationSteps<kNp>;
+constexpr double kH = 0.1;
+
+MpcSettings settings_for(VesselRole role) {
+  MpcSettings s;
+  s.q_diagonal << 1000, 1000, 1000, 1000, 100, 100, 100, 100;  // case 1's weights
+  s.linearization = Linearization::kCurrentState;
+  s.terminal_reuse = TerminalReuse{true, 0.05, 0.01, 0.01, 0.0};
+  s.separation.role = role;
+  return s;
+}
+
+Mpc::Reference line_reference(const Eigen::Vector2d& origin, const Eigen::Vector2d& velocity, double t0) {
+  return test::reference_along<kNp>(LeaderPath::line(origin, velocity), t0, kH);
+}
+
+/// The state beacon of a vessel after its step: its state now, its predicted positions at
+/// (i + 1) h (the link's StateBeacon), as the firmware will fill it.
+NeighbourPrediction beacon_of(const Mpc& mpc, const State& chi, std::uint8_t id, VesselRole role, double age_s) {
+  NeighbourPrediction n;
+  n.id = id;
+  n.role = role;
+  n.position_m = chi.head<2>();
+  n.velocity_mps = earth_velocity_mps(chi);
+  n.age_s = age_s;
+  n.stride_s = kH;
+  n.count = kNp < kNeighbourMaxPoints ? kNp : kNeighbourMaxPoints;
+  for (int i = 0; i < n.count; ++i) n.points[static_cast<std::size_t>(i)] = mpc.predicted_states()[static_cast<std::size_t>(i + 1)].head<2>();
+  return n;
+}
+
+/// A neighbour moving at constant velocity from p0 (its beacon predicts exactly that).
+NeighbourPrediction straight_neighbour(const Eigen::Vector2d& p0, const Eigen::Vector2d& v, std::uint8_t id, VesselRole role,
+                                       double age_s = 0.0) {
+  NeighbourPrediction n;
+  n.id = id;
+  n.role = role;
+  n.position_m = p0;
+  n.velocity_mps = v;
+  n.age_s = age_s;
+  n.stride_s = kH;
+  n.count = kNeighbourMaxPoints;
+  for (int i = 0; i < n.count; ++i) n.points[static_cast<std::size_t>(i)] = p0 + (i + 1) * kH * v;
+  return n;
+}
+
+State perturbed(const State& x, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  State out = x;
+  out[kX] += 0.3 * n(rng);
+  out[kY] += 0.3 * n(rng);
+  out[kPsi] += 0.1 * n(rng);
+  out[kU] += 0.1 * n(rng);
+  out[kV] += 0.03 * n(rng);
+  out[kR] += 0.03 * n(rng);
+  return out;
+}
+
+/// Random neighbours around the vessel's path (fixed seed by the caller).
+NeighbourSet random_neighbours(std::mt19937_64& rng, const State& chi, int count) {
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  NeighbourSet set;
+  set.count = count;
+  for (int j = 0; j < count; ++j) {
+    const double ahead = 1.0 + 3.0 * uni(rng);
+    const double angle = 2.0 * kPi * uni(rng);
+    const double r = 2.5 + 5.0 * uni(rng);
+    const Eigen::Vector2d own_ahead = chi.head<2>() + ahead * earth_velocity_mps(chi);
+    const Eigen::Vector2d p0 = own_ahead + r * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    const Eigen::Vector2d v = 1.2 * (uni(rng) - 0.5) * Eigen::Vector2d(std::cos(2 * angle), std::sin(2 * angle)) -
+                              0.3 * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    set.items[static_cast<std::size_t>(j)] =
+        straight_neighbour(p0, v, static_cast<std::uint8_t>(j + 1), uni(rng) < 0.2 ? VesselRole::kLeader : VesselRole::kFollower,
+                           0.3 * uni(rng));
+  }
+  return set;
+}
+
+TEST(Separation, NeighbourPositionInterpolatesItsPredictionAndExtrapolatesBeyondIt) {
+  NeighbourPrediction n;
+  n.position_m = Eigen::Vector2d(1.0, 2.0);
+  n.velocity_mps = Eigen::Vector2d(3.0, 0.0);
+  EXPECT_TRUE(neighbour_position_at(n, 0.5).isApprox(Eigen::Vector2d(2.5, 2.0)));  // no points: velocity
+  n.stride_s = 0.2;
+  n.count = 2;
+  n.points[0] = Eigen::Vector2d(1.0, 3.0);
+  n.points[1] = Eigen::Vector2d(2.0, 3.0);
+  EXPECT_TRUE(neighbour_position_at(n, 0.0).isApprox(Eigen::Vector2d(1.0, 2.0)));
+  EXPECT_TRUE(neighbour_position_at(n, 0.1).isApprox(Eigen::Vector2d(1.0, 2.5)));
+  EXPECT_TRUE(neighbour_position_at(n, 0.3).isApprox(Eigen::Vector2d(1.5, 3.0)));
+  EXPECT_TRUE(neighbour_position_at(n, 0.6).isApprox(Eigen::Vector2d(3.0, 3.0)));  // last segment's velocity
+  EXPECT_TRUE(neighbour_position_at(n, -1.0).isApprox(Eigen::Vector2d(1.0, 2.0)));
+}
+
+TEST(Separation, RowStepsAreBoundedAndSkipTheStepThatUDoesNotMove) {
+  static_assert(SeparationSteps<7>::kCount == 6 && SeparationSteps<7>::step(0) == 2 && SeparationSteps<7>::step(5) == 7);
+  static_assert(SeparationSteps<20>::kCount == 19 && SeparationSteps<20>::step(18) == 20);
+  static_assert(SeparationSteps<40>::kCount == 20 && SeparationSteps<40>::step(0) == 2 && SeparationSteps<40>::step(19) == 40);
+  EXPECT_DOUBLE_EQ(separation_slack_weight<20>(2, 0.5), 1.0);
+  EXPECT_DOUBLE_EQ(separation_slack_weight<20>(20, 0.5), 0.5);
+}
+
+TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
+  const double d = 2.5;
+  EXPECT_EQ(separation_share(VesselRole::kFollower, VesselRole::kLeader, 10.0, d).share, 1.0);
+  EXPECT_EQ(separation_share(VesselRole::kFollower, VesselRole::kLeader, 10.0, d).anchor, 1.0);
+  EXPECT_EQ(separation_share(VesselRole::kFollower, VesselRole::kFollower, 1.0, d).share, 0.5);
+  EXPECT_FALSE(separation_share(VesselRole::kLeader, VesselRole::kFollower, 2.6, d).rows);
+  EXPECT_TRUE(separation_share(VesselRole::kLeader, VesselRole::kFollower, 2.4, d).rows);
+
+  SeparationSettings s;
+  std::array<Eigen::Vector2d, kNp + 1> plan;
+  for (int k = 0; k <= kNp; ++k) plan[static_cast<std::size_t>(k)] = Eigen::Vector2d(0.8 * kH * k, 0.0);
+  NeighbourSet set;
+  set.count = 2;
+  set.items[0] = straight_neighbour(Eigen::Vector2d(0.0, 3.0), Eigen::Vector2d(0.8, 0.0), 1, VesselRole::kFollower, 0.4);
+  set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -3.0), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kLeader, 0.0);
+  std::array<SeparationRow, static_cast<std::size_t>(kMaxNeighbours * Steps::kCount)> rows;
+  std::uint32_t yielding = 0;
+  const int used = build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding);
+  EXPECT_EQ(used, 2 * Steps::kCount);
+  EXPECT_NEAR(rows[0].buffer_m, 0.5 * d + 0.4 * s.stale_speed_mps, 1e-12);
+  EXPECT_NEAR(rows[Steps::kCount].buffer_m, d, 1e-12);
+  EXPECT_EQ(rows[2 * Steps::kCount].neighbour, -1);
+
+  // The leader: no rows against a follower 3 m away, rows once it is within d_safe.
+  s.role = VesselRole::kLeader;
+  set.items[1].role = VesselRole::kFollower;
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), 0);
+  set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -2.0), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kFollower);
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), Steps::kCount);
+  EXPECT_EQ(yielding, 1U << 2);
+  // Hysteresis: having yielded, the leader keeps its rows up to d_safe + 1 m.
+  set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -3.3), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kFollower);
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), Steps::kCount);
+  set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -3.6), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kFollower);
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), 0);
+  EXPECT_EQ(yielding, 0U);
+  // Out of the relevance range: no rows.
+  set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -9.0), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kFollower);
+  s.role = VesselRole::kFollower;
+  set.count = 1;
+  set.items[0] = set.items[1];
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), 0);
+}
+
+/// Signed distance of x beyond the shrunk bisector between p (own) and q (neighbour), computed
+/// from the positions alone: the bisector point moved toward p by the buffer (or, against the
+/// leader, q itself moved by d_safe), measured along (q - p) / |q - p|.
+double shrunk_bisector_distance(const Eigen::Vector2d& x, const Eigen::Vector2d& p, const Eigen::Vector2d& q,
+                                bool anchored_at_neighbour, double buffer) {
+  const Eigen::Vector2d u = (q - p) / (q - p).norm();
+  const Eigen::Vector2d plane = (anchored_at_neighbour ? q : 0.5 * (p + q)) - buffer * u;
+  return (x - plane).dot(u);
+}
+
+TEST(Separation, EachQpRowIsTheSignedDistanceOfTheRolledOutPositionToTheShrunkBisector) {
+  const VesselParams params;
+  auto mpc = std::make_unique<Mpc>(params, settings_for(VesselRole::kFollower));
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Mpc::Reference ref = line_reference(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32), 3.0 + trial);
+    const State chi = perturbed(ref.chi[0], rng);
+    const Input tau_prev(12.0 + 5 * uni(rng), 0.3 * uni(rng), 2.0 * uni(rng));
+    const Disturbance d_hat(uni(rng), uni(rng), 0.1 * uni(rng), 0.5 * uni(rng));
+    const NeighbourSet set = random_neighbours(rng, chi, 1 + trial % kMaxNeighbours);
+    // The planes are built from the previous plan shifted: keep it to compute them independently.
+    std::array<Eigen::Vector2d, kNp + 1> plan;
+    for (int s = 0; s <= kNp; ++s) plan[static_cast<std::size_t>(s)] = mpc->predicted_states()[static_cast<std::size_t>(s + 1)].head<2>();
+    const bool had_plan = trial > 0;
+    const MpcStepReport r = mpc->step(chi, tau_prev, ref, d_hat, set);
+    if (!had_plan) continue;
+    const auto& qp = mpc->last_separation_problem();
+    for (int row = 0; row < Mpc::kSeparationRows; ++row) {
+      const SeparationRow& sr = mpc->separation_rows()[static_cast<std::size_t>(row)];
+      if (sr.neighbour < 0) continue;
+      const NeighbourPrediction& n = set.items[static_cast<std::size_t>(sr.neighbour)];
+      const Eigen::Vector2d p = plan[static_cast<std::size_t>(sr.step)];
+      const Eigen::Vector2d q = n.position_m + (n.age_s + kH * sr.step) * n.velocity_mps;  // exact for a straight neighbour
+      const bool leader = n.role == VesselRole::kLeader;
+      const double buffer = (leader ? 2.5 : 1.25) + n.age_s * 2.3;
+      // A random U, its positions by a direct rollout of the prediction model.
+      Mpc::Decision u;
+      for (int i = 0; i < Mpc::kDecision; ++i) u[i] = 2.0 * uni(rng);
+      State x = chi;
+      Input tau = tau_prev;
+      for (int s = 0; s < sr.step; ++s) {
+        if (s < kNp) tau += u.segment<kInputDim>(kInputDim * s);
+        x = mpc->model_a() * x + mpc->model_b() * tau + mpc->model_c()[static_cast<std::size_t>(s)];
+      }
+      const double truth = shrunk_bisector_distance(x.head<2>(), p, q, leader, buffer);
+      const int k = Mpc::kDecision + row;
+      const double value = qp.A.row(k).head<Mpc::kDecision>().dot(u) - qp.ubA[k];
+      EXPECT_NEAR(value, truth, 1e-9 * (1.0 + std::abs(truth))) << "trial " << trial << " row " << row;
+      EXPECT_DOUBLE_EQ(qp.A(k, Mpc::kSlack), -separation_slack_weight<kNp>(sr.step, SeparationSettings{}.slack_weight_last));
+      ++checked;
+    }
+    EXPECT_EQ(r.separation_rows > 0, r.separation_rows == [&] {
+      int used = 0;
+      for (const SeparationRow& sr : mpc->separation_rows()) used += sr.neighbour >= 0 ? 1 : 0;
+      return used;
+    }());
+  }
+  EXPECT_GT(checked, 500);
+}
+
+/// KKT conditions of the QP with rows at the solver's answer, from the problem data alone.
+template <class Problem, class Solver>
+void expect_kkt(const Problem& qp, const Solver& solver) {
+  const auto& x = solver.x();
+  const auto stationarity = (qp.H * x + qp.g + solver.bound_multipliers() + qp.A.transpose() * solver.row_multipliers()).eval();
+  const double scale = 1.0 + qp.g.template lpNorm<Eigen::Infinity>();
+  EXPECT_LT(stationarity.template lpNorm<Eigen::Infinity>(), 1e-9 * scale);
+  const auto ax = (qp.A * x).eval();
+  const double tol = 1e-7;
+  for (int i = 0; i < x.size(); ++i) {
+    EXPECT_GE(x[i], qp.lb[i] - tol);
+    EXPECT_LE(x[i], qp.ub[i] + tol);
+    const double l = solver.bound_multipliers()[i];
+    if (l > 0) {
+      EXPECT_NEAR(x[i], qp.ub[i], tol);
+    }
+    if (l < 0) {
+      EXPECT_NEAR(x[i], qp.lb[i], tol);
+    }
+  }
+  for (int r = 0; r < ax.size(); ++r) {
+    EXPECT_GE(ax[r], qp.lbA[r] - tol * (1 + std::abs(qp.lbA[r])));
+    EXPECT_LE(ax[r], qp.ubA[r] + tol * (1 + std::abs(qp.ubA[r])));
+    const double l = solver.row_multipliers()[r];
+    if (l > 0) {
+      EXPECT_NEAR(ax[r], qp.ubA[r], tol * (1 + std::abs(qp.ubA[r])));
+    }
+    if (l < 0) {
+      EXPECT_NEAR(ax[r], qp.lbA[r], tol * (1 + std::abs(qp.lbA[r])));
+    }
+  }
+}
+
+TEST(Separation, RandomCasesSolveTheQpWithRowsToItsKktPointAndThePenaltyIsExact) {
+  const VesselParams params;
+  const MpcSettings settings = settings_for(VesselRole::kFollower);
+  auto mpc = std::make_unique<Mpc>(params, settings);
+  auto hard = std::make_unique<Mpc::SeparationSolver>();
+  auto hard_qp = std::make_unique<Mpc::SeparationProblem>();
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  int with_rows = 0, active = 0, compared = 0, slack = 0;
+  double worst_multiplier_sum = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Mpc::Reference ref = line_reference(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32), 2.0 + 0.5 * trial);
+    const State chi = perturbed(ref.chi[0], rng);
+    const Input tau_prev(12.0 + 5 * uni(rng), 0.3 * uni(rng), 2.0 * uni(rng));
+    const NeighbourSet set = random_neighbours(rng, chi, 1 + trial % kMaxNeighbours);
+    if (trial % 10 == 0) mpc->reset();
+    const MpcStepReport r = mpc->step(chi, tau_prev, ref, Disturbance::Zero(), set);
+    ASSERT_EQ(r.qp_status, qp::QpStatus::kOptimal) << "trial " << trial;
+    ASSERT_FALSE(r.fallback);
+    if (r.separation_rows == 0) continue;
+    ++with_rows;
+    active += r.separation_active > 0 ? 1 : 0;
+    expect_kkt(mpc->last_separation_problem(), mpc->separation_solver());
+    // The same rows held hard (sigma fixed at 0): where that QP is feasible, the exact penalty
+    // gives its solution and sigma = 0, since rho exceeds the weighted sum of its multipliers.
+    *hard_qp = mpc->last_separation_problem();
+    hard_qp->ub[Mpc::kSlack] = 0.0;
+    if (hard->solve(*hard_qp) != qp::QpStatus::kOptimal) {
+      EXPECT_GT(r.separation_slack, 0.0);
+      ++slack;
+      continue;
+    }
+    double sum = 0.0;
+    for (int row = 0; row < Mpc::kSeparationRows; ++row) {
+      sum += std::abs(hard->row_multipliers()[Mpc::kDecision + row]) *
+             separation_slack_weight<kNp>(mpc->separation_rows()[static_cast<std::size_t>(row)].step,
+                                                settings.separation.slack_weight_last);
+    }
+    worst_multiplier_sum = std::max(worst_multiplier_sum, sum);
+    ASSERT_LT(sum, settings.separation.slack_penalty);
+    EXPECT_LE(r.separation_slack, 1e-9);
+    EXPECT_LT((mpc->separation_solver().x() - hard->x()).template lpNorm<Eigen::Infinity>(), 1e-6);
+    ++compared;
+  }
+  EXPECT_GT(with_rows, 100);
+  EXPECT_GT(active, 20);
+  EXPECT_GT(compared, 50);
+  RecordProperty("worst_multiplier_sum", std::to_string(worst_multiplier_sum));
+  RecordProperty("infeasible_hard", std::to_string(slack));
+  std::printf("with rows %d, active %d, compared %d, infeasible hard %d, largest weighted multiplier sum %.3g\n", with_rows,
+              active, compared, slack, worst_multiplier_sum);
+}
+
+TEST(Separation, WithoutNeighboursInRangeTheStepIsTodaysBitForBit) {
+  const VesselParams params;
+  const MpcSettings settings = settings_for(VesselRole::kFollower);
+  auto a = std::make_unique<Mpc>(params, settings);
+  auto b = std::make_unique<Mpc>(params, settings);
+  auto c = std::make_unique<Mpc>(params, settings);
+  NeighbourSet none;
+  NeighbourSet far;
+  far.count = 3;
+  for (int j = 0; j < 3; ++j) {
+    far.items[static_cast<std::size_t>(j)] =
+        straight_neighbour(Eigen::Vector2d(200.0 + 30 * j, -100.0), Eigen::Vector2d(0.0, 1.0), static_cast<std::uint8_t>(j), VesselRole::kLeader);
+  }
+  std::mt19937_64 rng(3);
+  Input ta = Input(10.0, 0.0, 0.0), tb = ta, tc = ta;
+  for (int k = 0; k < 300; ++k) {
+    const Mpc::Reference ref = line_reference(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32), 0.1 * k);
+    const State chi = perturbed(ref.chi[0], rng);
+    const MpcStepReport ra = a->step(chi, ta, ref, Disturbance::Zero());
+    const MpcStepReport rb = b->step(chi, tb, ref, Disturbance::Zero(), none);
+    const MpcStepReport rc = c->step(chi, tc, ref, Disturbance::Zero(), far);
+    ASSERT_EQ(rc.separation_rows, 0);
+    ASSERT_EQ(std::memcmp(ra.tau.data(), rb.tau.data(), sizeof(double) * kInputDim), 0) << k;
+    ASSERT_EQ(std::memcmp(ra.tau.data(), rc.tau.data(), sizeof(double) * kInputDim), 0) << k;
+    ASSERT_EQ(ra.qp_iterations, rc.qp_iterations);
+    for (int s = 0; s < kNp + 2; ++s) {
+      ASSERT_EQ(std::memcmp(a->predicted_states()[static_cast<std::size_t>(s)].data(),
+                            c->predicted_states()[static_cast<std::size_t>(s)].data(), sizeof(double) * kStateDim), 0);
+    }
+    ta = ra.tau;
+    tb = rb.tau;
+    tc = rc.tau;
+  }
+}
+
+/// One vessel of a closed loop: its MPC, its plant state, its path.
+struct LoopVessel {
+  std::unique_ptr<Mpc> mpc;
+  State chi;
+  Input tau = Input::Zero();
+  LeaderPath path;
+  std::uint8_t id = 0;
+  VesselRole role = VesselRole::kFollower;
+};
+
+/// Closed loop of vessels exchanging beacons one period old (age h), the plant integrated by RK4
+/// at 10 ms; returns the smallest centre distance over every substep. Every QP must be solved.
+double closed_loop(std::vector<LoopVessel>& fleet, double duration_s, int* slack_steps = nullptr) {
+  const VesselParams params;
+  double closest = 1e9;
+  std::vector<NeighbourPrediction> beacons(fleet.size());
+  std::vector<bool> have(fleet.size(), false);
+  const int steps = static_cast<int>(std::lround(duration_s / kH));
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * kH;
+    std::vector<NeighbourPrediction> next(fleet.size());
+    for (std::size_t i = 0; i < fleet.size(); ++i) {
+      LoopVessel& v = fleet[i];
+      NeighbourSet set;
+      for (std::size_t j = 0; j < fleet.size(); ++j) {
+        if (j == i) continue;
+        NeighbourPrediction n = have[j] ? beacons[j] : NeighbourPrediction{};
+        if (!have[j]) {
+          n.id = fleet[j].id;
+          n.role = fleet[j].role;
+          n.position_m = fleet[j].chi.head<2>();
+          n.velocity_mps = earth_velocity_mps(fleet[j].chi);
+        }
+        set.items[static_cast<std::size_t>(set.count++)] = n;
+      }
+      const Mpc::Reference ref = test::reference_along<kNp>(v.path, t, kH);
+      const MpcStepReport r = v.mpc->step(v.chi, v.tau, ref, Disturbance::Zero(), set);
+      EXPECT_EQ(r.qp_status, qp::QpStatus::kOptimal) << "vessel " << i << " t " << t;
+      EXPECT_FALSE(r.fallback);
+      if (slack_steps != nullptr && r.separation_slack > 1e-9) ++*slack_steps;
+      v.tau = r.tau;
+      next[i] = beacon_of(*v.mpc, v.chi, v.id, v.role, kH);
+    }
+    beacons = next;
+    std::fill(have.begin(), have.end(), true);
+    for (int sub = 0; sub < 10; ++sub) {
+      for (LoopVessel& v : fleet) v.chi = rk4_step(params, v.chi, v.tau, DisturbanceSource{}, t + 0.01 * sub, 0.01);
+      for (std::size_t i = 0; i < fleet.size(); ++i) {
+        for (std::size_t j = i + 1; j < fleet.size(); ++j) {
+          closest = std::min(closest, (fleet[i].chi.head<2>() - fleet[j].chi.head<2>()).norm());
+        }
+      }
+    }
+  }
+  return closest;
+}
+
+LoopVessel vessel_on(const LeaderPath& path, std::uint8_t id, VesselRole role) {
+  LoopVessel v;
+  v.mpc = std::make_unique<Mpc>(VesselParams{}, settings_for(role));
+  v.path = path;
+  const Mpc::Reference ref = test::reference_along<kNp>(path, 0.0, kH);
+  v.chi = ref.chi[0];
+  v.tau = ref.tau[0];
+  v.id = id;
+  v.role = role;
+  return v;
+}
+
+TEST(Separation, TwoVesselsHeadOnKeepTheSafetyDistanceAndPass) {
+  for (const VesselRole second : {VesselRole::kFollower, VesselRole::kLeader}) {
+    std::vector<LoopVessel> fleet;
+    // Paths 0.4 m apart, head on: without rows they would pass 0.4 m from each other at t = 15 s.
+    fleet.push_back(vessel_on(LeaderPath::line(Eigen::Vector2d(-12.0, 0.2), Eigen::Vector2d(0.8, 0.0)), 1, VesselRole::kFollower));
+    fleet.push_back(vessel_on(LeaderPath::line(Eigen::Vector2d(12.0, -0.2), Eigen::Vector2d(-0.8, 0.0)), 2, second));
+    const double closest = closed_loop(fleet, 35.0);
+    EXPECT_GE(closest, 2.5) << "second vessel leader: " << (second == VesselRole::kLeader);
+    // Resolved: each got past the other and back near its path.
+    EXPECT_GT(fleet[0].chi[kX], 5.0);
+    EXPECT_LT(fleet[1].chi[kX], -5.0);
+    std::printf("head-on (second %s): closest %.3f m, end y %.2f / %.2f m\n",
+                second == VesselRole::kLeader ? "leader" : "follower", closest, fleet[0].chi[kY], fleet[1].chi[kY]);
+  }
+}
+
+TEST(Separation, CrossingPathsKeepTheSafetyDistance) {
+  for (const VesselRole second : {VesselRole::kFollower, VesselRole::kLeader}) {
+    std::vector<LoopVessel> fleet;
+    // At right angles, both at the crossing point at t = 12.5 s.
+    fleet.push_back(vessel_on(LeaderPath::line(Eigen::Vector2d(-10.0, 0.0), Eigen::Vector2d(0.8, 0.0)), 1, VesselRole::kFollower));
+    fleet.push_back(vessel_on(LeaderPath::line(Eigen::Vector2d(0.0, -10.0), Eigen::Vector2d(0.0, 0.8)), 2, second));
+    const double closest = closed_loop(fleet, 30.0);
+    EXPECT_GE(closest, 2.5);
+    std::printf("crossing (second %s): closest %.3f m\n", second == VesselRole::kLeader ? "leader" : "follower", closest);
+  }
+}
+
+TEST(Separation, ThreeVesselsMeetingAtOnePoint) {
+  std::vector<LoopVessel> fleet;
+  fleet.push_back(vessel_on(LeaderPath::line(Eigen::Vector2d(-10.0, 0.0), Eigen::Vector2d(0.8, 0.0)), 1, VesselRole::kFollower));
+  fleet.push_back(vessel_on(LeaderPath::line(Eigen::Vector2d(0.3, -10.0), Eigen::Vector2d(0.0, 0.8)), 2, VesselRole::kFollower));
+  fleet.push_back(vessel_on(LeaderPath::line(Eigen::Vector2d(-0.3, 10.0), Eigen::Vector2d(0.0, -0.8)), 3, VesselRole::kLeader));
+  const double closest = closed_loop(fleet, 30.0);
+  EXPECT_GE(closest, 2.5);
+  std::printf("three meeting: closest %.3f m\n", closest);
+}
+
+TEST(Separation, VesselsStartedInsideTheBufferGetASolvedQpAndSeparate) {
+  // Two followers 1 m apart on parallel paths 1 m apart: the rows cannot hold at first.
+  std::vector<LoopVessel> fleet;
+  fleet.push_back(vessel_on(LeaderPath::line(Eigen::Vector2d(0.0, 0.5), Eigen::Vector2d(0.8, 0.0)), 1, VesselRole::kFollower));
+  fleet.push_back(vessel_on(LeaderPath::line(Eigen::Vector2d(0.0, -0.5), Eigen::Vector2d(0.8, 0.0)), 2, VesselRole::kFollower));
+  int slack_steps = 0;
+  closed_loop(fleet, 15.0, &slack_steps);
+  EXPECT_GT(slack_steps, 0);  // the defined answer was needed ...
+  const double end = (fleet[0].chi.head<2>() - fleet[1].chi.head<2>()).norm();
+  EXPECT_GE(end, 2.5 - 1e-3);  // ... and they are apart
+  std::printf("started 1 m apart: %d steps with slack, distance at 15 s %.3f m\n", slack_steps, end);
+
+  // A follower 1 m from the leader's path: the follower takes the whole buffer.
+  const VesselParams params;
+  auto mpc = std::make_unique<Mpc>(params, settings_for(VesselRole::kFollower));
+  const LeaderPath path = LeaderPath::line(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.8, 0.0));
+  State chi = test::reference_along<kNp>(path, 0.0, kH).chi[0];
+  Input tau = test::reference_along<kNp>(path, 0.0, kH).tau[0];
+  double first_slack = 0.0;
+  for (int k = 0; k < 150; ++k) {
+    const double t = k * kH;
+    NeighbourSet set;
+    set.count = 1;
+    set.items[0] = straight_neighbour(Eigen::Vector2d(0.8 * t, 1.0), Eigen::Vector2d(0.8, 0.0), 0, VesselRole::kLeader);
+    const MpcStepReport r = mpc->step(chi, tau, test::reference_along<kNp>(path, t, kH), Disturbance::Zero(), set);
+    ASSERT_EQ(r.qp_status, qp::QpStatus::kOptimal) << t;
+    ASSERT_FALSE(r.fallback);
+    if (k == 0) first_slack = r.separation_slack;
+    tau = r.tau;
+    for (int sub = 0; sub < 10; ++sub) chi = rk4_step(params, chi, tau, DisturbanceSource{}, t + 0.01 * sub, 0.01);
+  }
+  EXPECT_GT(first_slack, 0.0);
+  EXPECT_LE(chi[kY], 1.0 - 2.5 + 0.05);  // on its side of the leader, the whole buffer away
+  std::printf("follower 1 m from the leader: first slack %.3f, y at 15 s %.3f m\n", first_slack, chi[kY]);
+}
+
+TEST(Separation, StepsWithEightNeighboursWithoutHeapAllocation) {
+  const VesselParams params;
+  auto mpc = std::make_unique<Mpc>(params, settings_for(VesselRole::kFollower));
+  std::mt19937_64 rng(7);
+  std::array<Mpc::Reference, 4> refs;
+  std::array<NeighbourSet, 4> sets;
+  for (int i = 0; i < 4; ++i) {
+    refs[static_cast<std::size_t>(i)] = line_reference(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32), 3.0 * i);
+    sets[static_cast<std::size_t>(i)] = random_neighbours(rng, refs[static_cast<std::size_t>(i)].chi[0], kMaxNeighbours);
+  }
+  usv::test::AllocationCounter counter;
+  Eigen::internal::set_is_malloc_allowed(false);
+  Input tau = refs[0].tau[0];
+  int optimal = 0, rows = 0;
+  for (int k = 0; k < 400; ++k) {
+    const auto i = static_cast<std::size_t>(k % 4);
+    const MpcStepReport r = mpc->step(perturbed(refs[i].chi[0], rng), tau, refs[i], Disturbance::Zero(), sets[i]);
+    optimal += r.qp_status == qp::QpStatus::kOptimal ? 1 : 0;
+    rows += r.separation_rows > 0 ? 1 : 0;
+    tau = r.tau;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(counter.allocations(), 0u);
+  EXPECT_EQ(optimal, 400);
+  EXPECT_EQ(rows, 400);
+}
+
+}  // namespace
+}  // namespace usv::mpc
