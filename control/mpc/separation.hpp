@@ -21,6 +21,10 @@ inline constexpr int kNeighbourMaxPoints = 21;
 /// them on every second step, ...): the row count stays bounded whatever Np.
 inline constexpr int kMaxSeparationSteps = 20;
 
+/// Ages beyond this count as this (a NaN age too): the buffer of a lost neighbour keeps growing
+/// to age times the speed bound, 138 m at the defaults, and is never dropped by the MPC.
+inline constexpr double kMaxNeighbourAgeS = 60.0;
+
 /// Who yields: followers yield to the leader, followers share between themselves.
 enum class VesselRole : std::uint8_t {
   kLeader = 0,
@@ -167,8 +171,9 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
     }
     if (j >= count) continue;
     const NeighbourPrediction& n = neighbours.items[static_cast<std::size_t>(j)];
-    const double age = n.age_s > 0.0 ? n.age_s : 0.0;
-    const double growth = std::isfinite(age) ? age * settings.stale_speed_mps : 0.0;
+    // A NaN or huge age counts as kMaxNeighbourAgeS: the region stays large, it never vanishes.
+    const double age = n.age_s <= 0.0 ? 0.0 : (n.age_s < kMaxNeighbourAgeS ? n.age_s : kMaxNeighbourAgeS);
+    const double growth = age * settings.stale_speed_mps;
     const Eigen::Vector2d q_now = neighbour_position_at(n, age);
     if (!q_now.allFinite() || !std::isfinite(growth)) continue;
     // The leader yields to a follower closer than d_safe now or at a predicted step.
