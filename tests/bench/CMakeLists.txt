@@ -26,3 +26,8 @@ target_compile_definitions(usv-bench PRIVATE USV_QP_DATA_DIR="${CMAKE_SOURCE_DIR
 add_executable(usv-bench-driver EXCLUDE_FROM_ALL bench_driver.cpp)
 target_link_libraries(usv-bench-driver PRIVATE usv_bench_harness usv_fw_rig usv_alloc_counter Threads::Threads
                                                usv_warnings)
+
+# usv-bench-separation: the MPC step with 0, 2 and 8 neighbours' separation rows on a closed
+# loop of its own (docs/separation.md); links usv_control only, so it builds in minutes.
+add_executable(usv-bench-separation EXCLUDE_FROM_ALL bench_separation.cpp)
+target_link_libraries(usv-bench-separation PRIVATE benchmark::benchmark_main usv_control usv_warnings)

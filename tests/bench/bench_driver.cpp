@@ -1,11 +1,13 @@
 // usv-bench-driver: deterministic cost and memory figures for ./run.sh bench (docs/benchmarks.md).
 //
-//   usv-bench-driver instructions --what {mpc|formation|firmware|fleet2|fleet4|fleet8}
+//   usv-bench-driver instructions --what {mpc|formation|firmware|fleet2|fleet4|fleet8|sep0|sep2|sep8}
 //       Replays case 3 (bench_harness.hpp) and, under `valgrind --tool=callgrind
 //       --instr-atstart=no --collect-atstart=no`, collects exactly the calls measured:
 //         mpc        every QihMpc<20, 20>::step of the three vessels (3 per control instant)
 //         formation  every sim::NmpcMethod::step (three vessels, observers, TD)
 //         firmware   the three fw::VesselApp::step of each cycle on the in-memory bus
+//         sepN       follower 1's QihMpc<20, 20>::step with N neighbours' separation rows
+//                    (bench_harness.hpp separation_neighbours; sep0: an empty set, today's step)
 //       Prints {"what": ..., "calls": N}; instructions per call = callgrind's total / N.
 //   usv-bench-driver memory
 //       Stack high-water of the same three workloads, measured by painting the stack of a thread
@@ -63,6 +65,29 @@ struct MpcWorkload final : Workload {
       }
     }
     if (mismatches != 0) std::fprintf(stderr, "usv-bench-driver: %ld MPC replays differ from the run\n", mismatches);
+    return n;
+  }
+};
+
+struct SeparationWorkload final : Workload {
+  int neighbours;
+  std::unique_ptr<Mpc> mpc = make_mpc();
+  std::vector<usv::mpc::NeighbourSet> sets;
+  explicit SeparationWorkload(int n) : neighbours(n) {
+    for (const auto& c : formation_calls()[1]) {
+      sets.push_back(usv::bench::separation_neighbours(c.chi, neighbours, formation_run().scenario.period_s));
+    }
+  }
+  long run(void (*before)(), void (*after)()) override {
+    const auto& calls = formation_calls()[1];
+    long n = 0;
+    for (std::size_t k = 0; k < calls.size(); ++k) {
+      const auto& c = calls[k];
+      before();
+      (void)mpc->step(c.chi, c.tau_prev, c.ref, c.d_hat, sets[k]);
+      after();
+      ++n;
+    }
     return n;
   }
 };
@@ -136,6 +161,9 @@ std::unique_ptr<Workload> make_workload(const std::string& what) {
   if (what == "fleet2") return std::make_unique<FleetWorkload>(2);
   if (what == "fleet4") return std::make_unique<FleetWorkload>(4);
   if (what == "fleet8") return std::make_unique<FleetWorkload>(8);
+  if (what == "sep0") return std::make_unique<SeparationWorkload>(0);
+  if (what == "sep2") return std::make_unique<SeparationWorkload>(2);
+  if (what == "sep8") return std::make_unique<SeparationWorkload>(8);
   return nullptr;
 }
 
@@ -146,7 +174,7 @@ int instructions(const std::string& what) {
   (void)formation_calls();  // the recorded run, before instrumentation starts
   std::unique_ptr<Workload> w = make_workload(what);
   if (!w) {
-    std::fprintf(stderr, "usv-bench-driver: --what mpc|formation|firmware|fleet2|fleet4|fleet8\n");
+    std::fprintf(stderr, "usv-bench-driver: --what mpc|formation|firmware|fleet2|fleet4|fleet8|sep0|sep2|sep8\n");
     return 2;
   }
   CALLGRIND_START_INSTRUMENTATION;
@@ -236,7 +264,7 @@ int main(int argc, char** argv) {
   if (mode == "instructions" && argc == 4 && std::strcmp(argv[2], "--what") == 0) return instructions(argv[3]);
   if (mode == "memory" && argc == 2) return memory();
   std::fprintf(stderr,
-               "usage: usv-bench-driver instructions --what {mpc|formation|firmware|fleet2|fleet4|fleet8}\n"
+               "usage: usv-bench-driver instructions --what {mpc|formation|firmware|fleet2|fleet4|fleet8|sep0|sep2|sep8}\n"
                "       usv-bench-driver memory\n");
   return 2;
 }

@@ -14,6 +14,7 @@
 #include "disturbance.hpp"
 #include "formation_method.hpp"
 #include "model/vessel_model.hpp"
+#include "mpc/separation.hpp"
 #include "nmpc_method.hpp"
 #include "observer/disturbance_observer.hpp"
 #include "scenario.hpp"
@@ -151,6 +152,30 @@ std::vector<MpcCall<Np>> leader_calls(int steps) {
     for (int q = 0; q < 10; ++q) x = rk4_step(s.vessels[0], x, u, disturbance, t + q * 0.1 * h, 0.1 * h);
   }
   return calls;
+}
+
+/// Neighbours for the separation benchmarks (BM_MPC_Separation, usv-bench-driver --what sepN):
+/// `count` followers around the vessel at chi, 2.7 m to 4.45 m away at spread bearings, moving
+/// with its earth velocity, their beacons one period old (age h, 21 points at stride h). Rows
+/// at every step, a few of them active (the replayed plan moves toward the nearest ones).
+inline mpc::NeighbourSet separation_neighbours(const State& chi, int count, double h) {
+  mpc::NeighbourSet set;
+  set.count = count < mpc::kMaxNeighbours ? count : mpc::kMaxNeighbours;
+  const Eigen::Vector2d v = earth_velocity_mps(chi);
+  for (int j = 0; j < set.count; ++j) {
+    mpc::NeighbourPrediction& n = set.items[static_cast<std::size_t>(j)];
+    const double bearing = chi[kPsi] + 0.8 + 2.0 * 3.141592653589793 * j / mpc::kMaxNeighbours;
+    const double r = 2.7 + 0.25 * j;
+    n.id = static_cast<std::uint8_t>(j + 1);
+    n.role = mpc::VesselRole::kFollower;
+    n.position_m = chi.head<2>() + r * Eigen::Vector2d(std::cos(bearing), std::sin(bearing)) - h * v;
+    n.velocity_mps = v;
+    n.age_s = h;
+    n.stride_s = h;
+    n.count = mpc::kNeighbourMaxPoints;
+    for (int i = 0; i < n.count; ++i) n.points[static_cast<std::size_t>(i)] = n.position_m + (i + 1) * h * v;
+  }
+  return set;
 }
 
 }  // namespace usv::bench

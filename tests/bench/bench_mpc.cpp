@@ -1,6 +1,8 @@
 // MPC and formation benchmarks on the closed-loop run of case 3 (bench_harness.hpp).
 //   BM_MPC_Step/<vessel>     one QihMpc<20, 20>::step of that vessel, the recorded calls in order
 //   BM_MPC_Stages/<vessel>   the same step cut into its stages (counters: per-stage p50 in us)
+//   BM_MPC_Separation/<neighbours>  follower 1's steps with 0, 2 or 8 neighbours' separation rows
+//                            (bench_harness.hpp separation_neighbours; 0: today's step)
 //   BM_Formation_NmpcStep    sim::NmpcMethod::step: three vessels + observers + TD
 //   BM_Formation_FirmwareCycle  three fw::VesselApp::step on the in-memory bus (FormationRig)
 // Each reports counters p50_us, p99_us, max_us over the steps of the run (bench_timing.hpp), and
@@ -121,6 +123,48 @@ void BM_MPC_Step(benchmark::State& state) {
   cpu.report(state, "cpu_");
   state.counters["qp_iterations"] = static_cast<double>(iterations) / static_cast<double>(steps);
   state.counters["mismatches"] = static_cast<double>(mismatches);
+}
+
+// Follower 1's recorded calls with the rows of `neighbours` synthetic neighbours (docs/separation.md).
+// The replay is open loop (the recorded states, not the ones the rows would give), so the rows'
+// cost is measured on the run's warm starts; 0 neighbours is step() with an empty set (today's).
+void BM_MPC_Separation(benchmark::State& state) {
+  const int neighbours = static_cast<int>(state.range(0));
+  const auto& calls = formation_calls()[1];
+  auto mpc = make_mpc();
+  const double h = formation_run().scenario.period_s;
+  std::vector<usv::mpc::NeighbourSet> sets;
+  sets.reserve(calls.size());
+  for (const auto& c : calls) sets.push_back(usv::bench::separation_neighbours(c.chi, neighbours, h));
+  Samples samples;
+  std::size_t k = 0;
+  long iterations = 0, steps = 0, rows = 0, active = 0, not_optimal = 0, slack = 0;
+  for (auto _ : state) {
+    if (k == calls.size()) {
+      k = 0;
+      mpc->reset();
+    }
+    const auto& c = calls[k];
+    const usv::mpc::NeighbourSet& set = sets[k++];
+    const std::int64_t t0 = now_ns();
+    const usv::mpc::MpcStepReport r = mpc->step(c.chi, c.tau_prev, c.ref, c.d_hat, set);
+    const std::int64_t dt = now_ns() - t0;
+    state.SetIterationTime(1e-9 * static_cast<double>(dt));
+    samples.add(dt);
+    iterations += r.qp_iterations;
+    rows += r.separation_rows;
+    active += r.separation_active;
+    not_optimal += r.qp_status == usv::qp::QpStatus::kOptimal ? 0 : 1;
+    slack += r.separation_slack > 1e-9 ? 1 : 0;
+    ++steps;
+  }
+  samples.report(state);
+  const double n = static_cast<double>(steps);
+  state.counters["qp_iterations"] = static_cast<double>(iterations) / n;
+  state.counters["rows"] = static_cast<double>(rows) / n;
+  state.counters["active_rows"] = static_cast<double>(active) / n;
+  state.counters["not_optimal"] = static_cast<double>(not_optimal);
+  state.counters["slack_steps"] = static_cast<double>(slack);
 }
 
 void BM_MPC_Stages(benchmark::State& state) {
@@ -271,6 +315,7 @@ void BM_Formation_FirmwareCycle(benchmark::State& state) {
 }
 
 BENCHMARK(BM_MPC_Step)->ArgName("vessel")->DenseRange(0, 2)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MPC_Separation)->ArgName("neighbours")->Arg(0)->Arg(2)->Arg(8)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MPC_Stages)->ArgName("vessel")->DenseRange(0, 2)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Formation_NmpcStep)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Formation_Fleet)->ArgName("followers")->Arg(2)->Arg(4)->Arg(8)->UseManualTime()->Unit(benchmark::kMicrosecond);

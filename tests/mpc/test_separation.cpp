@@ -145,6 +145,13 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
   EXPECT_NEAR(rows[0].buffer_m, 0.5 * d + 0.4 * s.stale_speed_mps, 1e-12);
   EXPECT_NEAR(rows[Steps::kCount].buffer_m, d, 1e-12);
   EXPECT_EQ(rows[2 * Steps::kCount].neighbour, -1);
+  // A lost neighbour (NaN or huge age) keeps the largest region, it never vanishes.
+  for (const double age : {std::nan(""), 1e9}) {
+    NeighbourSet lost = set;
+    lost.items[0].age_s = age;
+    EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, lost, rows, yielding), 2 * Steps::kCount);
+    EXPECT_NEAR(rows[0].buffer_m, 0.5 * d + kMaxNeighbourAgeS * s.stale_speed_mps, 1e-9);
+  }
 
   // The leader: no rows against a follower 3 m away, rows once it is within d_safe.
   s.role = VesselRole::kLeader;
