@@ -43,6 +43,9 @@ struct MpcStepReport {
   int separation_rows = 0;                 ///< separation rows of this step's QP (0: today's QP)
   int separation_active = 0;               ///< of them, active at the solution
   double separation_slack = 0.0;           ///< the slack sigma at the solution (0: every row holds)
+  /// The QP with rows was solved (false with rows: today's QP's solution already kept every row,
+  /// so it is the solution of the QP with rows too, with sigma = 0).
+  bool separation_qp_solved = false;
 };
 
 /// Benchmarks only (tests/bench/bench_mpc.cpp): calls the private stages of QihMpc::step() one
@@ -119,6 +122,9 @@ class QihMpc {
   const std::array<Input, Np + 1>& predicted_inputs() const { return predicted_inputs_; }
   /// The QP of the last step (for --dump-qp and tests).
   const Problem& last_problem() const { return problem_; }
+  /// Today's QP solver (its multipliers), and the U applied at the last step.
+  const Solver& solver() const { return solver_; }
+  const Decision& last_decision() const { return last_decision_; }
   /// The separation rows of the last step with neighbours (position space) and its QP with rows
   /// (meaningful when its report's separation_rows > 0).
   const SeparationRows& separation_rows() const { return separation_rows_; }
@@ -200,6 +206,17 @@ class QihMpc {
       qp.A(k, kSlack) = -row.weight;
       qp.ubA[k] = row.offset_m - row.normal.dot(free_[at(s)].template head<2>());
     }
+  }
+
+  /// Every used separation row holds at U (sigma = 0) within the solver's primal tolerance.
+  bool separation_rows_hold(const Decision& u) const {
+    for (int r = 0; r < kSeparationRows; ++r) {
+      if (separation_rows_[at(r)].neighbour < 0) continue;
+      const int k = kDecision + r;
+      const double value = separation_problem_.A.row(k).template head<kDecision>().dot(u);
+      if (!(value - separation_problem_.ubA[k] <= settings_.qp.primal_tol)) return false;
+    }
+    return true;
   }
 
   /// Warm start of the QP with rows: the previous working set (of whichever QP was solved) moved
@@ -405,6 +422,7 @@ class QihMpc {
   typename Solver::WorkingSet working_set_;
   std::array<State, Np + 2> predicted_states_{};
   std::array<Input, Np + 1> predicted_inputs_{};
+  Decision last_decision_ = Decision::Zero();                 ///< U of the last step
   bool has_plan_ = false;                                     ///< predicted_states_ hold a plan (not after reset())
   // Separation (docs/separation.md).
   SeparationRows separation_rows_{};
@@ -455,11 +473,27 @@ MpcStepReport QihMpc<Np, Nc>::step_impl(const State& chi, const Input& tau_prev,
     last_separation_ = false;
   } else {
     separation_qp();
+    report.separation_rows = rows;
+    // Today's QP first: when its solution keeps every separation row, it is also the solution of
+    // the QP with rows (sigma = 0, the rows inactive, sigma's multiplier rho >= 0): exact, and the
+    // common case of a fleet in formation (rows in range, none active).
+    const bool plain = solver_.solve(problem_, shifted_working_set(), settings_.qp) == qp::QpStatus::kOptimal;
+    report.qp_iterations = solver_.iterations();
+    if (plain && separation_rows_hold(solver_.x())) {
+      solved = true;
+      report.qp_status = solver_.status();
+      u = solver_.x();
+      working_set_ = solver_.working_set();
+      last_separation_ = false;
+      remember_neighbours(*neighbours);
+    }
+  }
+  if (rows > 0 && !solved) {
+    report.separation_qp_solved = true;
     const typename SeparationSolver::WorkingSet warm = separation_warm_start(*neighbours);
     solved = separation_solver_.solve(separation_problem_, warm, settings_.qp) == qp::QpStatus::kOptimal;
     report.qp_status = separation_solver_.status();
-    report.qp_iterations = separation_solver_.iterations();
-    report.separation_rows = rows;
+    report.qp_iterations += separation_solver_.iterations();
     remember_neighbours(*neighbours);
     if (solved) {
       const typename SeparationSolver::VectorN& x = separation_solver_.x();
@@ -494,6 +528,7 @@ MpcStepReport QihMpc<Np, Nc>::step_impl(const State& chi, const Input& tau_prev,
     u.template head<kInputDim>() = report.dtau;
   }
   predict(tau_prev, u, ref);
+  last_decision_ = u;
   has_plan_ = true;
   const Eigen::Matrix<double, kXiDim, 1> xi_n = terminal_state(ref);
   report.terminal_value = xi_n.dot(terminal_weight_ * xi_n);

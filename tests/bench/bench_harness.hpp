@@ -155,7 +155,7 @@ std::vector<MpcCall<Np>> leader_calls(int steps) {
 }
 
 /// Neighbours for the separation benchmarks (BM_MPC_Separation, usv-bench-driver --what sepN):
-/// `count` followers around the vessel at chi, 2.7 m to 4.45 m away at spread bearings, moving
+/// `count` followers around the vessel at chi, 3.2 m to 5.3 m away at spread bearings, moving
 /// with its earth velocity, their beacons one period old (age h, 21 points at stride h). Rows
 /// at every step, a few of them active (the replayed plan moves toward the nearest ones).
 inline mpc::NeighbourSet separation_neighbours(const State& chi, int count, double h) {
@@ -165,7 +165,7 @@ inline mpc::NeighbourSet separation_neighbours(const State& chi, int count, doub
   for (int j = 0; j < set.count; ++j) {
     mpc::NeighbourPrediction& n = set.items[static_cast<std::size_t>(j)];
     const double bearing = chi[kPsi] + 0.8 + 2.0 * 3.141592653589793 * j / mpc::kMaxNeighbours;
-    const double r = 2.7 + 0.25 * j;
+    const double r = 3.2 + 0.3 * j;
     n.id = static_cast<std::uint8_t>(j + 1);
     n.role = mpc::VesselRole::kFollower;
     n.position_m = chi.head<2>() + r * Eigen::Vector2d(std::cos(bearing), std::sin(bearing)) - h * v;

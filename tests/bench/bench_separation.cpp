@@ -3,20 +3,22 @@
 // usv-bench needs the simulator and the firmware. (usv-bench's BM_MPC_Separation replays
 // case 3's follower 1 with the same neighbours; this one runs a closed loop of its own.)
 //
-//   BM_Separation_Step/<neighbours>   one QihMpc<20, 20>::step of a follower on case 1's line
-//                                     (case 1's weights, RK4 plant at 10 ms), its neighbours
-//                                     2.7-4.45 m around it moving with it (beacons one period
-//                                     old), 0 neighbours = step() with an empty set (today's).
+//   BM_Separation_Step/neighbours:N/close:C   one QihMpc<20, 20>::step of a follower on case 1's
+//       line (case 1's weights, recorded from an RK4 plant at 10 ms), its N neighbours moving with
+//       it (beacons one period old); close:0 3.2-5.3 m around it (rows in range, almost never
+//       active: today's QP's solution keeps them), close:1 2.7-4.45 m (inside the grown buffer:
+//       every step solves the QP with rows, with the slack). N = 0: step() with an empty set.
 // Counters: p50_us, p99_us, max_us and cpu_p50_us .. (thread CPU time) (bench_timing.hpp), qp_iterations, rows, active_rows,
 // slack_steps, not_optimal. With USV_CALLGRIND set, only the step() calls are collected
-// (CALLGRIND_TOGGLE_COLLECT), so callgrind's total / `steps` is the instructions per step:
+// (CALLGRIND_TOGGLE_COLLECT); instructions per step = callgrind's total / the steps printed at exit:
 //     USV_CALLGRIND=1 valgrind --tool=callgrind --collect-atstart=no
-//         build/release/bin/usv-bench-separation --benchmark_filter='/8$' --benchmark_min_time=2000x
+//         build/release/bin/usv-bench-separation --benchmark_filter='neighbours:8/close:0' --benchmark_min_time=0.05
 //   (one command line)
 #include <benchmark/benchmark.h>
 #include <valgrind/callgrind.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <vector>
@@ -34,6 +36,16 @@ constexpr double kH = 0.1;
 using Mpc = usv::mpc::QihMpc<kNp, kNp>;
 using usv::bench::now_ns;
 using usv::bench::Samples;
+
+/// Steps collected under callgrind over every run of every benchmark (Google Benchmark runs a
+/// function more than once): printed at exit, instructions per step = callgrind's total / it.
+struct CollectedSteps {
+  long count = 0;
+  ~CollectedSteps() {
+    if (count > 0) std::fprintf(stderr, "usv-bench-separation: %ld steps collected\n", count);
+  }
+};
+CollectedSteps collected;
 
 /// Recorded calls of a follower's MPC on case 1's line from a start 2 m off it (so the QP has
 /// active bounds now and then), without separation rows: the replay below is open loop.
@@ -87,14 +99,14 @@ const std::vector<Call>& calls() {
 }
 
 /// The neighbours of usv-bench's BM_MPC_Separation (bench_harness.hpp separation_neighbours).
-usv::mpc::NeighbourSet neighbours_around(const usv::State& chi, int count) {
+usv::mpc::NeighbourSet neighbours_around(const usv::State& chi, int count, bool close) {
   usv::mpc::NeighbourSet set;
   set.count = count;
   const Eigen::Vector2d v = usv::earth_velocity_mps(chi);
   for (int j = 0; j < count; ++j) {
     usv::mpc::NeighbourPrediction& n = set.items[static_cast<std::size_t>(j)];
     const double bearing = chi[usv::kPsi] + 0.8 + 2.0 * 3.141592653589793 * j / usv::mpc::kMaxNeighbours;
-    const double r = 2.7 + 0.25 * j;
+    const double r = close ? 2.7 + 0.25 * j : 3.2 + 0.3 * j;
     n.id = static_cast<std::uint8_t>(j + 1);
     n.role = usv::mpc::VesselRole::kFollower;
     n.position_m = chi.head<2>() + r * Eigen::Vector2d(std::cos(bearing), std::sin(bearing)) - kH * v;
@@ -109,10 +121,11 @@ usv::mpc::NeighbourSet neighbours_around(const usv::State& chi, int count) {
 
 void BM_Separation_Step(benchmark::State& state) {
   const int neighbours = static_cast<int>(state.range(0));
+  const bool close = state.range(1) != 0;
   const std::vector<Call>& c = calls();
   std::vector<usv::mpc::NeighbourSet> sets;
   sets.reserve(c.size());
-  for (const Call& call : c) sets.push_back(neighbours_around(call.chi, neighbours));
+  for (const Call& call : c) sets.push_back(neighbours_around(call.chi, neighbours, close));
   auto mpc = std::make_unique<Mpc>(usv::VesselParams{}, settings());
   const bool callgrind = std::getenv("USV_CALLGRIND") != nullptr;
   Samples samples, cpu;
@@ -131,7 +144,10 @@ void BM_Separation_Step(benchmark::State& state) {
     const usv::mpc::MpcStepReport r = mpc->step(call.chi, call.tau_prev, call.ref, usv::Disturbance::Zero(), set);
     const std::int64_t dt = now_ns() - t0;
     cpu.add(usv::bench::thread_cpu_ns() - c0);
-    if (callgrind) CALLGRIND_TOGGLE_COLLECT;
+    if (callgrind) {
+      CALLGRIND_TOGGLE_COLLECT;
+      ++collected.count;
+    }
     state.SetIterationTime(1e-9 * static_cast<double>(dt));
     samples.add(dt);
     iterations += r.qp_iterations;
@@ -154,4 +170,12 @@ void BM_Separation_Step(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Separation_Step)->ArgName("neighbours")->Arg(0)->Arg(2)->Arg(8)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Separation_Step)
+    ->ArgNames({"neighbours", "close"})
+    ->Args({0, 0})
+    ->Args({2, 0})
+    ->Args({8, 0})
+    ->Args({2, 1})
+    ->Args({8, 1})
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);

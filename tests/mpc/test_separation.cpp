@@ -277,7 +277,7 @@ TEST(Separation, RandomCasesSolveTheQpWithRowsToItsKktPointAndThePenaltyIsExact)
   auto hard_qp = std::make_unique<Mpc::SeparationProblem>();
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  int with_rows = 0, active = 0, compared = 0, slack = 0;
+  int with_rows = 0, active = 0, compared = 0, slack = 0, plain = 0;
   double worst_multiplier_sum = 0.0;
   for (int trial = 0; trial < 200; ++trial) {
     const Mpc::Reference ref = line_reference(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32), 2.0 + 0.5 * trial);
@@ -291,7 +291,19 @@ TEST(Separation, RandomCasesSolveTheQpWithRowsToItsKktPointAndThePenaltyIsExact)
     if (r.separation_rows == 0) continue;
     ++with_rows;
     active += r.separation_active > 0 ? 1 : 0;
-    expect_kkt(mpc->last_separation_problem(), mpc->separation_solver());
+    EXPECT_EQ(r.separation_qp_solved, r.separation_active > 0 || r.separation_slack > 0.0 || r.separation_qp_solved);
+    if (r.separation_qp_solved) {
+      expect_kkt(mpc->last_separation_problem(), mpc->separation_solver());
+    } else {
+      // Today's QP's solution kept every row: its KKT point, and the rows hold at it.
+      expect_kkt(mpc->last_problem(), mpc->solver());
+      const auto& sq = mpc->last_separation_problem();
+      for (int row = 0; row < Mpc::kSeparationRows; ++row) {
+        const int k = Mpc::kDecision + row;
+        EXPECT_LE(sq.A.row(k).head<Mpc::kDecision>().dot(mpc->last_decision()), sq.ubA[k] + 1e-9);
+      }
+      ++plain;
+    }
     // The same rows held hard (sigma fixed at 0): where that QP is feasible, the exact penalty
     // gives its solution and sigma = 0, since rho exceeds the weighted sum of its multipliers.
     *hard_qp = mpc->last_separation_problem();
@@ -310,7 +322,7 @@ TEST(Separation, RandomCasesSolveTheQpWithRowsToItsKktPointAndThePenaltyIsExact)
     worst_multiplier_sum = std::max(worst_multiplier_sum, sum);
     ASSERT_LT(sum, settings.separation.slack_penalty);
     EXPECT_LE(r.separation_slack, 1e-9);
-    EXPECT_LT((mpc->separation_solver().x() - hard->x()).template lpNorm<Eigen::Infinity>(), 1e-6);
+    EXPECT_LT((mpc->last_decision() - hard->x().head<Mpc::kDecision>()).template lpNorm<Eigen::Infinity>(), 1e-6);
     ++compared;
   }
   EXPECT_GT(with_rows, 100);
@@ -318,8 +330,8 @@ TEST(Separation, RandomCasesSolveTheQpWithRowsToItsKktPointAndThePenaltyIsExact)
   EXPECT_GT(compared, 50);
   RecordProperty("worst_multiplier_sum", std::to_string(worst_multiplier_sum));
   RecordProperty("infeasible_hard", std::to_string(slack));
-  std::printf("with rows %d, active %d, compared %d, infeasible hard %d, largest weighted multiplier sum %.3g\n", with_rows,
-              active, compared, slack, worst_multiplier_sum);
+  std::printf("with rows %d (today's QP kept them %d), active %d, compared %d, infeasible hard %d, largest weighted "
+              "multiplier sum %.3g\n", with_rows, plain, active, compared, slack, worst_multiplier_sum);
 }
 
 TEST(Separation, WithoutNeighboursInRangeTheStepIsTodaysBitForBit) {
