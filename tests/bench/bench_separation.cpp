@@ -12,7 +12,7 @@
 // slack_steps, not_optimal. With USV_CALLGRIND set, only the step() calls are collected
 // (CALLGRIND_TOGGLE_COLLECT); instructions per step = callgrind's total / the steps printed at exit:
 //     USV_CALLGRIND=1 valgrind --tool=callgrind --collect-atstart=no
-//         build/release/bin/usv-bench-separation --benchmark_filter='neighbours:8/close:0' --benchmark_min_time=0.05
+//         build/release/bin/usv-bench-separation --benchmark_filter='Replay1000/neighbours:8/close:0/'
 //   (one command line)
 #include <benchmark/benchmark.h>
 #include <valgrind/callgrind.h>
@@ -177,5 +177,17 @@ BENCHMARK(BM_Separation_Step)
     ->Args({8, 0})
     ->Args({2, 1})
     ->Args({8, 1})
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+// The same, exactly once over the 1000 recorded calls: the instruction counts under callgrind.
+BENCHMARK(BM_Separation_Step)
+    ->Name("BM_Separation_Replay1000")
+    ->ArgNames({"neighbours", "close"})
+    ->Args({0, 0})
+    ->Args({2, 0})
+    ->Args({8, 0})
+    ->Args({2, 1})
+    ->Args({8, 1})
+    ->Iterations(1000)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
