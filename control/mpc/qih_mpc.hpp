@@ -128,7 +128,11 @@ class QihMpc {
   /// The separation rows of the last step with neighbours (position space) and its QP with rows
   /// (meaningful when its report's separation_rows > 0).
   const SeparationRows& separation_rows() const { return separation_rows_; }
-  const SeparationProblem& last_separation_problem() const { return separation_problem_; }
+  /// (Built on demand: a step whose rows all held at today's solution did not need it.)
+  const SeparationProblem& last_separation_problem() {
+    if (!separation_built_) separation_qp();
+    return separation_problem_;
+  }
   const SeparationSolver& separation_solver() const { return separation_solver_; }
   /// Terminal gain K (3 x 11), weight P (11 x 11) and level a of the last step.
   const Eigen::Matrix<double, kInputDim, kXiDim>& terminal_gain() const { return gain_; }
@@ -169,6 +173,7 @@ class QihMpc {
   /// is free(s) + sum_i S_{s-i}[x, y] dtau_i (the condensed prediction), so the row
   /// n' p_s - w sigma <= offset is sum_i n' S_{s-i}[x, y] dtau_i - w sigma <= offset - n' free(s).
   void separation_qp() {
+    separation_built_ = true;
     SeparationProblem& qp = separation_problem_;
     const SeparationSettings& sep = settings_.separation;
     qp.H.template topLeftCorner<kDecision, kDecision>() = problem_.H;
@@ -208,13 +213,21 @@ class QihMpc {
     }
   }
 
-  /// Every used separation row holds at U (sigma = 0) within the solver's primal tolerance.
+  /// Every used separation row holds at U (sigma = 0) within the solver's primal tolerance:
+  /// the positions p(s) = free(s) + sum_i S_{s-i} dtau_i (O(Np Nc)), then n' p(s) - offset per row.
   bool separation_rows_hold(const Decision& u) const {
+    std::array<Eigen::Vector2d, Np + 1> p;
+    for (int s = 0; s <= Np; ++s) {
+      Eigen::Vector2d x = free_[at(s)].template head<2>();
+      for (int i = 0; i < Nc && i < s; ++i) {
+        x.noalias() += step_[at(s - i)].template topRows<2>() * u.template segment<kInputDim>(kInputDim * i);
+      }
+      p[at(s)] = x;
+    }
     for (int r = 0; r < kSeparationRows; ++r) {
-      if (separation_rows_[at(r)].neighbour < 0) continue;
-      const int k = kDecision + r;
-      const double value = separation_problem_.A.row(k).template head<kDecision>().dot(u);
-      if (!(value - separation_problem_.ubA[k] <= settings_.qp.primal_tol)) return false;
+      const SeparationRow& row = separation_rows_[at(r)];
+      if (row.neighbour < 0) continue;
+      if (!(row.normal.dot(p[at(row.step)]) - row.offset_m <= settings_.qp.primal_tol)) return false;
     }
     return true;
   }
@@ -431,6 +444,7 @@ class QihMpc {
   SeparationSolver separation_solver_;
   typename SeparationSolver::WorkingSet separation_working_set_;
   bool last_separation_ = false;                              ///< the last solve was the QP with rows
+  bool separation_built_ = false;                             ///< separation_problem_ is the last step's
   bool previous_ids_valid_ = false;
   int previous_count_ = 0;
   std::array<std::uint8_t, static_cast<std::size_t>(kMaxNeighbours)> previous_ids_{};
@@ -472,7 +486,7 @@ MpcStepReport QihMpc<Np, Nc>::step_impl(const State& chi, const Input& tau_prev,
     }
     last_separation_ = false;
   } else {
-    separation_qp();
+    separation_built_ = false;
     report.separation_rows = rows;
     // Today's QP first: when its solution keeps every separation row, it is also the solution of
     // the QP with rows (sigma = 0, the rows inactive, sigma's multiplier rho >= 0): exact, and the
@@ -490,6 +504,7 @@ MpcStepReport QihMpc<Np, Nc>::step_impl(const State& chi, const Input& tau_prev,
   }
   if (rows > 0 && !solved) {
     report.separation_qp_solved = true;
+    separation_qp();
     const typename SeparationSolver::WorkingSet warm = separation_warm_start(*neighbours);
     solved = separation_solver_.solve(separation_problem_, warm, settings_.qp) == qp::QpStatus::kOptimal;
     report.qp_status = separation_solver_.status();
