@@ -51,7 +51,7 @@ std::string firmware_config_text(const Scenario& s, int vessel, bool article_var
        number(s.period_s) + "\nq_diagonal = ";
   for (int k = 0; k < kStateDim; ++k) t += (k ? ", " : "") + number(s.q_diagonal[k]);
   t += "\ntd_speed_factor_radps = " + number(s.td_speed_factor_radps) + "\ntd_trigger_m = " + number(s.td_trigger_m) +
-       "\nobserver = on\n";
+       "\nseparation_m = " + number(s.separation_m) + "\nobserver = on\n";
   t += "\n# CAN (static NMEA 2000 addresses, docs/can.md)\ncan.controller_address = " +
        std::to_string(controller_address(vessel)) + "\ncan.sensor_address = " + std::to_string(sensor_address(vessel)) +
        "\n";

@@ -20,6 +20,7 @@ ctl::VesselControllerSettings vessel_controller_settings(const Scenario& scenari
   s.control.leader_path = scenario.leader_path;
   s.control.td_speed_factor_radps = scenario.td_speed_factor_radps;
   s.control.td_trigger_m = scenario.td_trigger_m;
+  s.control.separation_m = scenario.separation_m;
   s.leader = vessel == 0;
   if (vessel > 0) {
     s.offset_body_m = scenario.offsets_body_m[static_cast<std::size_t>(vessel - 1)];
@@ -44,7 +45,15 @@ void NmpcMethod::reset(const Scenario& scenario) {
     stats_[k] = NmpcStats{};
   }
   last_step_s_ = 0.0;
+  beacons_ = {};
   reset_link(scenario);
+}
+
+const mpc::NeighbourSet* NmpcMethod::neighbours_of(int vessel, std::int64_t now_ns) {
+  const auto k = static_cast<std::size_t>(vessel);
+  fleet::neighbours_from_beacons(clients_[k] ? clients_[k]->neighbours() : beacons_, vessel_count_,
+                                 static_cast<std::uint8_t>(vessel), 0, now_ns, neighbours_);
+  return &neighbours_;
 }
 
 void NmpcMethod::reset_link(const Scenario& scenario) {
@@ -100,11 +109,12 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
   const std::int64_t t_ns = static_cast<std::int64_t>(std::llround(t_s * 1e9));
   const std::int64_t now_ns = plant::kGnssEpochNs + t_ns;
   if (network_) link_clock_.set_ns(t_ns);
+  std::array<fleet::NeighbourBeacon, link::kMaxVessels> next_beacons{};
   for (int i = 0; i < vessel_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     ctl::VesselController& c = *controllers_[k];
     const ctl::VesselStep& r =
-        !network_ ? c.step(t_s, states[k], dt_s, i == 0 ? nullptr : &controllers_[0]->broadcast())
+        !network_ ? c.step(t_s, states[k], dt_s, i == 0 ? nullptr : &controllers_[0]->broadcast(), neighbours_of(i, now_ns))
         : i == 0  ? leader_step_on_link(now_ns, states[k], dt_s)
                   : follower_step_on_link(i, now_ns, states[k], dt_s);
     if (network_) {
@@ -118,6 +128,11 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
                                              planned ? &c.predicted_path() : nullptr),
                          now_ns);
     }
+    if (!network_) {
+      // Kept for the next instant: the neighbours of this one are the beacons of the one before.
+      next_beacons[k] = fleet::NeighbourBeacon{
+          true, now_ns, fleet::state_beacon(states[k], link::VesselMode::kTracking, &c.predicted_path())};
+    }
     if (&r == &stopped_) {
       out[k].tau = Input::Zero();
       out[k].desired = states[k];
@@ -129,12 +144,13 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
     out[k].desired = r.desired;
     out[k].estimate = r.estimate;
   }
+  if (!network_) beacons_ = next_beacons;
 }
 
 const ctl::VesselStep& NmpcMethod::leader_step_on_link(std::int64_t now_ns, const State& chi, double dt_s) {
   // The leader drains the link as every vessel does (the beacons of its followers).
   clients_[0]->receive(now_ns);
-  return controllers_[0]->step(last_step_s_, chi, dt_s, nullptr);
+  return controllers_[0]->step(last_step_s_, chi, dt_s, nullptr, neighbours_of(0, now_ns));
 }
 
 const ctl::VesselStep& NmpcMethod::follower_step_on_link(int vessel, std::int64_t now_ns, const State& chi,
@@ -159,7 +175,7 @@ const ctl::VesselStep& NmpcMethod::follower_step_on_link(int vessel, std::int64_
     case fleet::FollowerAction::kTrack:
     default:
       if (restart) c.restart(chi);
-      return c.step(client.mission_time_s(now_ns), chi, dt_s, &client.trajectory());
+      return c.step(client.mission_time_s(now_ns), chi, dt_s, &client.trajectory(), neighbours_of(vessel, now_ns));
   }
 }
 

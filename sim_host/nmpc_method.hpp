@@ -7,6 +7,7 @@
 
 #include "controller/vessel_controller.hpp"
 #include "fleet_link_client.hpp"
+#include "neighbour_set.hpp"
 #include "formation_method.hpp"
 #include "hal/link_impairment.hpp"
 #include "hal/memory_fleet_link.hpp"
@@ -97,6 +98,12 @@ class NmpcMethod final : public FormationMethod {
   std::array<std::optional<fleet::FleetLinkClient>, kMaxVessels> clients_;
   std::array<fleet::FollowerAction, kMaxVessels> last_action_{};
   ctl::VesselStep stopped_{};
+  // Without a link: every vessel's beacon of the previous control instant (docs/separation.md,
+  // "Wiring"), unquantized; with one, each vessel's client holds what reached it.
+  std::array<fleet::NeighbourBeacon, link::kMaxVessels> beacons_{};
+  mpc::NeighbourSet neighbours_{};
+  /// The neighbours of vessel i at GNSS time now_ns, from the beacons it has.
+  const mpc::NeighbourSet* neighbours_of(int vessel, std::int64_t now_ns);
 };
 
 }  // namespace usv::sim

@@ -59,6 +59,7 @@ struct Scenario {
   double band_m = 0.5;               ///< eps of the convergence metrics
   double td_speed_factor_radps = 1.0;
   double td_trigger_m = 0.1;
+  double separation_m = 2.5;         ///< d_safe of the separation rows (0: off; docs/separation.md)
   DisturbanceModel disturbance;
   std::array<VesselParams, kMaxVessels> vessels{};               ///< each vessel's model (Table 1 unless overridden)
 

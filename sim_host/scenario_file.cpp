@@ -27,7 +27,7 @@ std::optional<std::string> run_length_error(double duration_s, double period_s) 
 std::optional<Scenario> parse_scenario(const std::string& text, const std::string& name, std::string& error) {
   std::set<std::string> keys = {"title",    "case_id", "followers", "initial.leader", "q_diagonal",
                                 "duration_s", "period_s", "band_m",  "disturbance_scale", "td_speed_factor_radps",
-                                "td_trigger_m", "reconfigure.at_s"};
+                                "td_trigger_m", "separation_m", "reconfigure.at_s"};
   keys.insert(cfg::leader_path_keys().begin(), cfg::leader_path_keys().end());
   for (int i = 0; i < kMaxVessels; ++i) {
     const std::set<std::string> model = cfg::vessel_param_keys(std::string(kVesselNames[i]) + ".");
@@ -99,7 +99,7 @@ std::optional<Scenario> parse_scenario(const std::string& text, const std::strin
     s.initial_states[i][kPsi] = v[2];
   }
   if (!f.failed()) {
-    cfg::read_controller_keys(f, s.q_diagonal, s.period_s, s.td_speed_factor_radps, s.td_trigger_m);
+    cfg::read_controller_keys(f, s.q_diagonal, s.period_s, s.td_speed_factor_radps, s.td_trigger_m, s.separation_m);
   }
   if (!f.failed()) f.number_in("duration_s", true, bounds::kDurationS, s.duration_s);
   if (!f.failed()) f.number_in("band_m", false, bounds::kBandM, s.band_m);

@@ -94,6 +94,9 @@ inline constexpr Range kQWeight{1e-3, 1e6};
 /// Tracking differentiator alpha and its switching distance beta.
 inline constexpr Range kTdSpeedFactorRadps{1e-3, 100.0};
 inline constexpr Range kTdTriggerM{0.0, 100.0};
+/// d_safe of the separation rows, centre to centre (0: off); beyond 50 m a formation's own slots
+/// (bounds::kOffsetM) could not all keep it.
+inline constexpr Range kSeparationM{0.0, 50.0};
 /// The differentiator takes explicit Euler steps of h: its double pole at 1 - alpha h
 /// overshoots above alpha h = 1 and diverges above 2.
 inline constexpr double kMaxTdSpeedTimesPeriod = 1.0;

@@ -22,6 +22,9 @@ struct FormationControlSettings {
   LeaderPath leader_path;             ///< the leader's mission; followers use it for the nominal velocity
   double td_speed_factor_radps = 1.0;
   double td_trigger_m = 0.1;
+  /// d_safe of the separation rows (docs/separation.md), centre to centre; they act only in a
+  /// step given neighbours (VesselController::step), and 0 turns them off.
+  double separation_m = 2.5;
 };
 
 /// Np = Nc of Table 2, used by the article's variant.
@@ -53,8 +56,12 @@ inline DesiredStateSettings desired_settings_of(const FormationControlSettings& 
   return d;
 }
 
-inline mpc::MpcSettings mpc_settings_of(const FormationControlSettings& s) {
+/// The MPC settings of a vessel: role says who yields in the separation rows.
+inline mpc::MpcSettings mpc_settings_of(const FormationControlSettings& s,
+                                        mpc::VesselRole role = mpc::VesselRole::kFollower) {
   mpc::MpcSettings m;
+  m.separation.role = role;
+  m.separation.separation_m = s.separation_m;
   m.q_diagonal = s.q_diagonal;
   m.period_s = s.period_s;
   m.linearization = s.variant == ControllerVariant::kOurs ? mpc::Linearization::kCurrentState

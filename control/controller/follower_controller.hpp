@@ -30,7 +30,7 @@ class FollowerController {
         offset_body_m_(offset_body_m),
         change_(change),
         generator_(settings.vessel, desired_settings_of(settings)),
-        mpc_(settings.vessel, mpc_settings_of(settings)) {}
+        mpc_(settings.vessel, mpc_settings_of(settings, mpc::VesselRole::kFollower)) {}
 
   /// Before the first step, and after a failsafe.
   void reset() {
@@ -39,9 +39,10 @@ class FollowerController {
     mpc_.reset();
   }
 
-  /// One control step at mission time t_s from a valid broadcast (broadcast_valid()).
+  /// One control step at mission time t_s from a valid broadcast (broadcast_valid()); neighbours:
+  /// the other vessels' predictions for the separation rows (nullptr: none).
   mpc::MpcStepReport step(double t_s, const State& chi, const Input& tau_prev, const Disturbance& d_hat,
-                          const LeaderBroadcast& leader) {
+                          const LeaderBroadcast& leader, const mpc::NeighbourSet* neighbours = nullptr) {
     const double h = settings_.period_s;
     std::array<PathKinematics, Np + 1> slot;
     // The slot over the horizon: after a formation change the changed one, so the plan sees it coming.
@@ -61,7 +62,8 @@ class FollowerController {
     }
     build_reference<Np>(generator_, first_, slot, d_hat, chi[kPsi], h, ref_);
     first_ = false;
-    return mpc_.step(chi, tau_prev, ref_, d_hat);
+    return neighbours != nullptr ? mpc_.step(chi, tau_prev, ref_, d_hat, *neighbours)
+                                 : mpc_.step(chi, tau_prev, ref_, d_hat);
   }
 
   const State& desired() const { return ref_.chi[0]; }

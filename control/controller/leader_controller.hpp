@@ -26,7 +26,7 @@ class LeaderController {
       : settings_(settings),
         generator_(settings.vessel, desired_settings_of(settings)),
         true_generator_(settings.vessel, desired_settings_of(settings)),
-        mpc_(settings.vessel, mpc_settings_of(settings)),
+        mpc_(settings.vessel, mpc_settings_of(settings, mpc::VesselRole::kLeader)),
         differentiator_(settings.td_speed_factor_radps, settings.period_s) {}
 
   /// Before the first step, and after a failsafe (no warm start, references restart from chi0).
@@ -39,7 +39,9 @@ class LeaderController {
   }
 
   /// One control step at mission time t_s; fills broadcast() for the followers.
-  mpc::MpcStepReport step(double t_s, const State& chi, const Input& tau_prev, const Disturbance& d_hat) {
+  /// neighbours: the other vessels' predictions for the separation rows (nullptr: none).
+  mpc::MpcStepReport step(double t_s, const State& chi, const Input& tau_prev, const Disturbance& d_hat,
+                          const mpc::NeighbourSet* neighbours = nullptr) {
     const bool ours = settings_.variant == ControllerVariant::kOurs;
     const double h = settings_.period_s;
     const VesselParams& params = settings_.vessel;
@@ -78,7 +80,8 @@ class LeaderController {
       }
     }
 
-    mpc::MpcStepReport report = mpc_.step(chi, tau_prev, ref_, d_hat);
+    mpc::MpcStepReport report =
+        neighbours != nullptr ? mpc_.step(chi, tau_prev, ref_, d_hat, *neighbours) : mpc_.step(chi, tau_prev, ref_, d_hat);
 
     // The assumed trajectory over the horizon (Eq. 5-6).
     std::array<State, Np + 1> assumed_states;

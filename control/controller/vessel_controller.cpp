@@ -50,7 +50,9 @@ void VesselController::restart(const State& chi) {
       controller_);
 }
 
-const VesselStep& VesselController::step(double t_s, const State& chi, double dt_s, const LeaderBroadcast* leader) {
+const VesselStep& VesselController::step(double t_s, const State& chi, double dt_s, const LeaderBroadcast* leader,
+                                         const mpc::NeighbourSet* neighbours) {
+  if (!(settings_.control.separation_m > 0.0)) neighbours = nullptr;
   if (!restarted_) observer_.update(chi, tau_prev_, dt_s);
   restarted_ = false;
   VesselStep& r = last_;
@@ -61,10 +63,10 @@ const VesselStep& VesselController::step(double t_s, const State& chi, double dt
         using C = std::decay_t<decltype(c)>;
         if constexpr (std::is_same_v<C, std::monostate>) {
         } else if constexpr (requires { c.broadcast(); }) {
-          r.mpc = c.step(t_s, chi, tau_prev_, r.estimate);
+          r.mpc = c.step(t_s, chi, tau_prev_, r.estimate, neighbours);
           r.desired = c.desired();
         } else if (leader != nullptr) {
-          r.mpc = c.step(t_s, chi, tau_prev_, r.estimate, *leader);
+          r.mpc = c.step(t_s, chi, tau_prev_, r.estimate, *leader, neighbours);
           r.desired = c.desired();
         }
       },

@@ -84,8 +84,11 @@ class VesselController {
 
   /// One control step at mission time t_s with the measurement chi, dt_s after the previous
   /// step (not used by the first step after restart()). Followers pass the leader's broadcast
-  /// (broadcast_valid()); the leader passes nullptr. No heap.
-  const VesselStep& step(double t_s, const State& chi, double dt_s, const LeaderBroadcast* leader);
+  /// (broadcast_valid()); the leader passes nullptr. neighbours: the other vessels' predictions
+  /// (their state beacons: fleet::neighbours_from_beacons), for the separation rows; nullptr or a
+  /// separation_m of 0: no rows. No heap.
+  const VesselStep& step(double t_s, const State& chi, double dt_s, const LeaderBroadcast* leader,
+                         const mpc::NeighbourSet* neighbours = nullptr);
 
   /// The degraded behaviour instead of a step (a follower whose leader's trajectory is too old,
   /// leader_link.hpp): HoldCourse from the heading at the first hold() since the last step() or

@@ -72,6 +72,7 @@ class FleetLinkClient {
   double mission_time_s(std::int64_t now_gnss_ns) const { return trajectory_.time_s + trajectory_age_s(now_gnss_ns); }
 
   const NeighbourBeacon& neighbour(int vessel) const { return beacons_[static_cast<std::size_t>(vessel)]; }
+  const std::array<NeighbourBeacon, link::kMaxVessels>& neighbours() const { return beacons_; }
   const link::ReceiverCounters& receiver_counters() const { return receiver_.counters(); }
   const FleetLinkCounters& counters() const { return counters_; }
   const FleetLinkSettings& settings() const { return settings_; }

@@ -24,6 +24,7 @@ std::set<std::string> known_keys() {
                                 "period_s",
                                 "td_speed_factor_radps",
                                 "td_trigger_m",
+                                "separation_m",
                                 "observer",
                                 "observer.gain_scale",
                                 "can.controller_address",
@@ -200,7 +201,7 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   c.control.variant = variant == "ours" ? ctl::ControllerVariant::kOurs : ctl::ControllerVariant::kArticle;
   if (!f.failed()) {
     cfg::read_controller_keys(f, c.control.q_diagonal, c.control.period_s, c.control.td_speed_factor_radps,
-                              c.control.td_trigger_m);
+                              c.control.td_trigger_m, c.control.separation_m);
   }
   if (!f.failed()) read_bool(f, "observer", c.use_observer);
   double gain_scale = ctl::default_observer_gain_scale(c.control.variant);

@@ -101,13 +101,14 @@ bool read_offset(KeyValueFile& f, const std::string& key, Eigen::Vector2d& out) 
 }
 
 bool read_controller_keys(KeyValueFile& f, Eigen::Matrix<double, kStateDim, 1>& q_diagonal, double& period_s,
-                          double& td_speed_factor_radps, double& td_trigger_m) {
+                          double& td_speed_factor_radps, double& td_trigger_m, double& separation_m) {
   std::vector<double> v;
   if (!f.numbers("q_diagonal", kStateDim, true, bounds::kQWeight, v)) return false;
   for (int k = 0; k < kStateDim; ++k) q_diagonal[k] = v[static_cast<std::size_t>(k)];
   if (!read_one(f, "period_s", false, bounds::kPeriodS, period_s) ||
       !read_one(f, "td_speed_factor_radps", false, bounds::kTdSpeedFactorRadps, td_speed_factor_radps) ||
-      !read_one(f, "td_trigger_m", false, bounds::kTdTriggerM, td_trigger_m)) {
+      !read_one(f, "td_trigger_m", false, bounds::kTdTriggerM, td_trigger_m) ||
+      !read_one(f, "separation_m", false, bounds::kSeparationM, separation_m)) {
     return false;
   }
   if (!bounds::td_step_ok(td_speed_factor_radps, period_s)) {

@@ -26,10 +26,10 @@ bool read_leader_path(KeyValueFile& file, LeaderPath& path);
 bool read_offset(KeyValueFile& file, const std::string& key, Eigen::Vector2d& out);
 
 /// q_diagonal (required, bounds::kQWeight each), then the optional period_s,
-/// td_speed_factor_radps and td_trigger_m (left as given when absent) and their combination
-/// (bounds::td_step_ok). False with the error recorded.
+/// td_speed_factor_radps, td_trigger_m and separation_m (left as given when absent) and the
+/// combination of the first two (bounds::td_step_ok). False with the error recorded.
 bool read_controller_keys(KeyValueFile& file, Eigen::Matrix<double, kStateDim, 1>& q_diagonal, double& period_s,
-                          double& td_speed_factor_radps, double& td_trigger_m);
+                          double& td_speed_factor_radps, double& td_trigger_m, double& separation_m);
 
 /// The names of a vessel model's parameters in files (Table 1; docs/scenarios.md): m_kg,
 /// x_udot_kg, ..., each with its bound. `prefix` + name is the key ("follower2." in scenario

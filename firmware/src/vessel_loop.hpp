@@ -15,6 +15,7 @@
 #include "failsafe_monitor.hpp"
 #include "firmware_config.hpp"
 #include "fleet_link_client.hpp"
+#include "neighbour_set.hpp"
 #include "gnss_clock.hpp"
 #include "hal/can_bus.hpp"
 #include "hal/clock.hpp"
@@ -106,10 +107,18 @@ class VesselLoop {
       r.degraded = action == fleet::FollowerAction::kHoldCourse;
       r.mission_time_s = controller_.is_leader() ? 1e-9 * static_cast<double>(start_ns - epoch_ns_)
                                                  : client_->mission_time_s(now_gnss_ns);
+      // The other vessels' beacons for the separation rows (docs/separation.md).
+      const mpc::NeighbourSet* neighbours = nullptr;
+      if (client_) {
+        const fleet::FleetLinkSettings& ls = client_->settings();
+        fleet::neighbours_from_beacons(client_->neighbours(), ls.vessel_count, ls.own_id, ls.leader_id, now_gnss_ns,
+                                       neighbours_);
+        neighbours = &neighbours_;
+      }
       const ctl::VesselStep& out =
           r.degraded ? controller_.hold(r.chi, dt_s)
                      : controller_.step(r.mission_time_s, r.chi, dt_s,
-                                        controller_.is_leader() ? nullptr : &client_->trajectory());
+                                        controller_.is_leader() ? nullptr : &client_->trajectory(), neighbours);
       counters_.degraded_cycles += r.degraded ? 1 : 0;
       r.estimate = out.estimate;
       r.mpc = out.mpc;
@@ -300,6 +309,7 @@ class VesselLoop {
   SensorInputs sensors_;
   FailsafeMonitor monitor_;
   ctl::VesselController controller_;
+  mpc::NeighbourSet neighbours_{};
   can::FastPacketReassembler reassembler_;
   bool started_ = false;
   std::int64_t epoch_ns_ = 0;
