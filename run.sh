@@ -147,17 +147,18 @@ case "$cmd" in
     cat results/tables.md
     ;;
   test)
-    # The suite: release (with the HIL virtual machine, label hil: docs/hil.md) and asan (with
-    # 10 s of each fuzz target, label fuzz: docs/quality.md). The cross builds, a third and fourth
+    # The suite: release, the programs as shipped with the integration tests and the HIL virtual
+    # machine (label hil: docs/hil.md), and asan, every test (unit and integration) with 10 s of
+    # each fuzz target (label fuzz: docs/quality.md). The cross builds, a third and fourth
     # tree to compile, are `test-aarch64` (CI runs it after this) and `test-cross` (docs/quality.md,
     # "Suite time"). Every stage runs even when an earlier one failed (a stage whose build failed
     # is not run); the summary at the end shows each, and the exit is non-zero when any failed.
     ensure_packages "${BUILD_PACKAGES[@]}" "${DEMO_PACKAGES[@]}" "${SANITIZER_PACKAGES[@]}"
     ensure_hil_packages
     release_built=0
-    build_preset release && release_built=1
+    build_preset release release-suite && release_built=1
     if [ $release_built = 1 ]; then
-      run_stage "release tests" ctest --preset release -j"$JOBS" -LE hil
+      run_stage "release tests" ctest --preset release-suite -j"$JOBS"
       install_decoder
     else
       skip_stage "release tests" "the release build failed"

@@ -12,6 +12,15 @@ endif()
 
 option(USV_UNITY_TESTS "Compile each test program as one translation unit" ON)
 
+# Every test program's label (its folder, or LABEL) says what kind it is. Unit tests (a part of
+# the code against an independent truth) build and run in `./run.sh test` under asan, and in CI
+# also under qemu-aarch64 (GCC -O2: ./run.sh test-aarch64); the release stage of `./run.sh test`
+# builds the programs, the integration tests (whole runs, the command-line programs, HIL) and
+# nothing else: the target usv-suite-release and the test preset release-suite (docs/quality.md,
+# "Suite time"). `ctest --preset release` after a full build runs both kinds.
+set(USV_UNIT_TEST_LABELS model formation observer controller qp mpc can link hal firmware pid)
+set(USV_INTEGRATION_TEST_LABELS sim lockstep cli qp_io)
+
 # usv_add_gtest(<target> [LABEL <label>] [UNITY_BATCH <n>] <sources>...): one GoogleTest
 # executable, registered with CTest, its tests labelled with the folder they come from (model, qp,
 # mpc, ...) or <label>. UNITY_BATCH: at most n files per translation unit, for a program whose
@@ -30,6 +39,14 @@ function(usv_add_gtest target)
   get_filename_component(part ${CMAKE_CURRENT_SOURCE_DIR} NAME)
   if(arg_LABEL)
     set(part ${arg_LABEL})
+  endif()
+  if(part IN_LIST USV_UNIT_TEST_LABELS)
+    set_property(GLOBAL APPEND PROPERTY USV_UNIT_TEST_PROGRAMS ${target})
+  elseif(part IN_LIST USV_INTEGRATION_TEST_LABELS)
+    set_property(GLOBAL APPEND PROPERTY USV_INTEGRATION_TEST_PROGRAMS ${target})
+  else()
+    message(FATAL_ERROR "test program ${target}: its label '${part}' is in neither USV_UNIT_TEST_LABELS nor "
+                        "USV_INTEGRATION_TEST_LABELS (tests/CMakeLists.txt; the test presets' filters follow them)")
   endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120
                        PROPERTIES TIMEOUT 600 LABELS ${part})
@@ -59,3 +76,15 @@ set(USV_UNIT_TEST_TARGETS usv-fw test_vessel_model test_formation test_observer 
     usv-trace-case3)
 add_custom_target(usv-unit-tests)
 add_dependencies(usv-unit-tests ${USV_UNIT_TEST_TARGETS})
+
+# usv-suite-release: what the release stage of `./run.sh test` builds (above): the programs (usv-fw
+# and usv-sim also go into the HIL VM), the integration test programs and the helpers of the
+# compare and HIL tests. One make goal, so that its targets build in parallel.
+get_property(usv_integration_programs GLOBAL PROPERTY USV_INTEGRATION_TEST_PROGRAMS)
+add_custom_target(usv-suite-release)
+add_dependencies(usv-suite-release usv-fw usv-sim usv-qp ${usv_integration_programs})
+foreach(helper usv-trace-case3 hil_can_sample)
+  if(TARGET ${helper})
+    add_dependencies(usv-suite-release ${helper})
+  endif()
+endforeach()
