@@ -40,7 +40,7 @@ void NmpcMethod::reset(const Scenario& scenario) {
   for (auto& c : controllers_) c.reset();
   for (int i = 0; i < vessel_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    controllers_[k].emplace(vessel_controller_settings(scenario, i, options_));
+    controllers_[k] = std::make_unique<ctl::VesselController>(vessel_controller_settings(scenario, i, options_));
     controllers_[k]->restart(scenario.initial_states[k]);
     stats_[k] = NmpcStats{};
   }
@@ -109,7 +109,6 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
   const std::int64_t t_ns = static_cast<std::int64_t>(std::llround(t_s * 1e9));
   const std::int64_t now_ns = plant::kGnssEpochNs + t_ns;
   if (network_) link_clock_.set_ns(t_ns);
-  std::array<fleet::NeighbourBeacon, link::kMaxVessels> next_beacons{};
   for (int i = 0; i < vessel_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     ctl::VesselController& c = *controllers_[k];
@@ -129,9 +128,10 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
                          now_ns);
     }
     if (!network_) {
-      // Kept for the next instant: the neighbours of this one are the beacons of the one before.
-      next_beacons[k] = fleet::NeighbourBeacon{
-          true, now_ns, fleet::state_beacon(states[k], link::VesselMode::kTracking, &c.predicted_path())};
+      // As through a link without delay: the vessels after this one in the order see this
+      // instant's beacon, those before it see it at the next instant (one period old).
+      beacons_[k] = fleet::NeighbourBeacon{true, now_ns,
+                                           fleet::state_beacon(states[k], link::VesselMode::kTracking, &c.predicted_path())};
     }
     if (&r == &stopped_) {
       out[k].tau = Input::Zero();
@@ -144,7 +144,6 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
     out[k].desired = r.desired;
     out[k].estimate = r.estimate;
   }
-  if (!network_) beacons_ = next_beacons;
 }
 
 const ctl::VesselStep& NmpcMethod::leader_step_on_link(std::int64_t now_ns, const State& chi, double dt_s) {

@@ -87,7 +87,9 @@ class NmpcMethod final : public FormationMethod {
   const ctl::VesselStep& follower_step_on_link(int vessel, std::int64_t now_ns, const State& chi, double dt_s);
 
   NmpcOptions options_;
-  std::array<std::optional<ctl::VesselController>, kMaxVessels> controllers_;
+  // On the heap, made at reset(): with its QPs with separation rows a controller is 1.6 MB, and a
+  // method object often lives on a stack (tests, benchmarks).
+  std::array<std::unique_ptr<ctl::VesselController>, kMaxVessels> controllers_;
   std::array<NmpcStats, kMaxVessels> stats_{};
   int vessel_count_ = 0;
   double last_step_s_ = 0.0;
@@ -98,8 +100,8 @@ class NmpcMethod final : public FormationMethod {
   std::array<std::optional<fleet::FleetLinkClient>, kMaxVessels> clients_;
   std::array<fleet::FollowerAction, kMaxVessels> last_action_{};
   ctl::VesselStep stopped_{};
-  // Without a link: every vessel's beacon of the previous control instant (docs/separation.md,
-  // "Wiring"), unquantized; with one, each vessel's client holds what reached it.
+  // Without a link: every vessel's latest beacon, unquantized, as a link without delay delivers
+  // them (docs/separation.md, "Wiring"); with one, each vessel's client holds what reached it.
   std::array<fleet::NeighbourBeacon, link::kMaxVessels> beacons_{};
   mpc::NeighbourSet neighbours_{};
   /// The neighbours of vessel i at GNSS time now_ns, from the beacons it has.
