@@ -1,6 +1,6 @@
 # The host simulator: plant integration, scenarios, disturbances, metrics, result files, usv-sim.
 add_library(usv_sim STATIC
-  scenario.cpp disturbance.cpp metrics.cpp simulation.cpp formation_method.cpp pid_method.cpp nmpc_method.cpp
+  scenario.cpp disturbance.cpp metrics.cpp separation_metrics.cpp simulation.cpp formation_method.cpp pid_method.cpp nmpc_method.cpp
 
   article_reference.cpp result_files.cpp plotting.cpp pid_tuning.cpp sweep.cpp scenario_file.cpp cli.cpp
   cli_common.cpp cli_lockstep.cpp firmware_configs.cpp lockstep_faults.cpp lockstep_method.cpp lockstep_soak.cpp

@@ -172,7 +172,7 @@ int command_run(int argc, char** argv) {
     if (auto err = parse_count("--sweep-index", opts.values.at("--sweep-index"), bounds::kSweepIndex, index)) {
       return value_error(*err);
     }
-    scenario = apply_variation(scenario, sweep_variation(static_cast<std::uint64_t>(seed), static_cast<int>(index)));
+    scenario = apply_variation(scenario, sweep_variation(scenario, static_cast<std::uint64_t>(seed), static_cast<int>(index)));
     if (auto err = combination_error(scenario)) return value_error("--sweep-index (its period): " + *err);
   }
   // Every value is good: only now is anything created on disk.
@@ -315,7 +315,8 @@ int command_sweep(int argc, char** argv) {
   const std::vector<SweepRun> results =
       run_sweep(base, method, static_cast<std::uint64_t>(seed), static_cast<int>(runs),
                 static_cast<int>(threads));
-  const std::string json = sweep_summary_json(case_id, method, static_cast<std::uint64_t>(seed), results);
+  const std::string json =
+      sweep_summary_json(case_id, method, static_cast<std::uint64_t>(seed), safe_distance_m(base), results);
   if (opts.has("--json")) {
     std::printf("%s\n", json.c_str());
   } else {

@@ -12,6 +12,7 @@ disturbances.png.
 """
 import csv
 import json
+import math
 import os
 import sys
 
@@ -52,9 +53,27 @@ def label(method):
     return LABELS.get(method, method)
 
 
+def closest_approach(d):
+    """(distance, k, a, b): the closest two vessels came at one sample, as metrics.json's min_separation_m."""
+    best = None
+    vessels = vessels_of(d)
+    for k in range(len(d["t_s"])):
+        for i, a in enumerate(vessels):
+            for b in vessels[i + 1:]:
+                dist = math.hypot(d[a + "_x_m"][k] - d[b + "_x_m"][k], d[a + "_y_m"][k] - d[b + "_y_m"][k])
+                if best is None or dist < best[0]:
+                    best = (dist, k, a, b)
+    return best
+
+
 def plot_trajectories(case, runs, out):
     fig, axes = plt.subplots(1, len(runs), figsize=(6.5 * len(runs), 6), squeeze=False)
     for ax, (method, d) in zip(axes[0], runs):
+        closest = closest_approach(d)
+        if closest is not None:
+            dist, k, a, b = closest
+            ax.plot([d[a + "_y_m"][k], d[b + "_y_m"][k]], [d[a + "_x_m"][k], d[b + "_x_m"][k]], "k-", lw=2.0,
+                    label=f"closest: {a}-{b} {dist:.2f} m at {d['t_s'][k]:.1f} s")
         for v in vessels_of(d):
             ax.plot(d[v + "_y_m"], d[v + "_x_m"], color=COLOURS[v], lw=1.4, label=v)
             ax.plot(d[v + "_ref_y_m"], d[v + "_ref_x_m"], color=COLOURS[v], lw=0.9, ls=":",

@@ -101,6 +101,21 @@ std::string timeseries_csv(const RunResult& run) {
   return out;
 }
 
+namespace {
+
+/// min_separation_m with its pair and time (null with one vessel), the safe distance, the time below it.
+std::string separation_json(const SeparationMetrics& s) {
+  std::string out = ", \"min_separation_m\": " + json_optional(s.min_m);
+  if (s.min_m) {
+    out += std::string(", \"min_separation_pair\": [\"") + kVesselNames[s.vessel_a] + "\", \"" + kVesselNames[s.vessel_b] +
+           "\"], \"min_separation_at_s\": " + json_number(s.at_s);
+  }
+  return out + ", \"separation_safe_m\": " + json_number(s.safe_distance_m) +
+         ", \"time_below_separation_s\": " + json_number(s.time_below_s);
+}
+
+}  // namespace
+
 std::string run_metrics_json(const RunResult& run, int indent) {
   const std::string pad(static_cast<std::size_t>(indent), ' ');
   std::string out = pad + "{\"case\": " + std::to_string(run.scenario.case_id) + ", \"method\": \"" + run.method +
@@ -110,7 +125,8 @@ std::string run_metrics_json(const RunResult& run, int indent) {
                     ", \"substeps_per_period\": " + std::to_string(run.substeps_per_period) +
                     ", \"diverged\": " + (run.diverged ? "true" : "false") +
                     ", \"diverged_at_s\": " + json_optional(run.diverged_at_s) + run.method_metrics_json +
-                    observer_error_json(run) + ", \"followers\": " + std::to_string(run.scenario.followers) +
+                    observer_error_json(run) + separation_json(run.separation) +
+                    ", \"followers\": " + std::to_string(run.scenario.followers) +
                     ", \"vessels\": [";
   for (int i = 0; i < run.scenario.vessel_count(); ++i) {
     const VesselMetrics& m = run.metrics[i];

@@ -77,6 +77,8 @@ RunResult RunRecorder::finish(std::string method_metrics_json,
     for (std::size_t k = 0; k < result_.records.size(); ++k) errors[k] = result_.records[k].error_m[static_cast<std::size_t>(i)];
     result_.metrics[static_cast<std::size_t>(i)] = compute_metrics(times, errors, result_.scenario.band_m);
   }
+  result_.separation = compute_separation(result_.records, result_.scenario.vessel_count(), result_.scenario.period_s,
+                                          safe_distance_m(result_.scenario));
   return std::move(result_);
 }
 

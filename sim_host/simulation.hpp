@@ -7,6 +7,7 @@
 #include "formation_method.hpp"
 #include "metrics.hpp"
 #include "scenario.hpp"
+#include "separation_metrics.hpp"
 
 namespace usv::sim {
 
@@ -31,6 +32,7 @@ struct RunResult {
   bool has_estimate = false;
   std::vector<StepRecord> records;
   std::array<VesselMetrics, kMaxVessels> metrics;
+  SeparationMetrics separation;          ///< the closest approach of any two vessels
   bool diverged = false;                 ///< a state became non-finite or an error exceeded 1 km
   std::optional<double> diverged_at_s;
   int substeps_per_period = 0;

@@ -12,7 +12,9 @@
 
 namespace usv::sim {
 
-SweepVariation sweep_variation(std::uint64_t seed, int index) {
+double separation_start_m(const Scenario& base) { return 2.0 * safe_distance_m(base); }
+
+SweepVariation sweep_variation(const Scenario& base, std::uint64_t seed, int index) {
   // One generator per run, seeded from (seed, index), so runs do not depend on each other.
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
                     static_cast<std::uint32_t>(index)};
@@ -32,6 +34,22 @@ SweepVariation sweep_variation(std::uint64_t seed, int index) {
   v.period_s = kPeriods[static_cast<std::size_t>(period(rng))];
   v.mirrored = coin(rng) == 1;
   for (std::size_t i = 3; i < v.start_offset.size(); ++i) v.start_offset[i] = draw_start();
+  // Starts too close to an earlier vessel are drawn again (bounded: the +-10 m square around a
+  // slot leaves room for nine vessels 5 m apart many times over; the last draw stands).
+  const double min_m = separation_start_m(base);
+  const auto start_of = [&](int i) {
+    return Eigen::Vector2d(base.initial_states[static_cast<std::size_t>(i)][kX] + v.start_offset[static_cast<std::size_t>(i)].x(),
+                           base.initial_states[static_cast<std::size_t>(i)][kY] + v.start_offset[static_cast<std::size_t>(i)].y());
+  };
+  for (int i = 1; i < base.vessel_count(); ++i) {
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+      bool clear = true;
+      for (int j = 0; j < i && clear; ++j) clear = (start_of(i) - start_of(j)).norm() >= min_m;
+      if (clear) break;
+      const double psi = v.start_offset[static_cast<std::size_t>(i)].z();
+      v.start_offset[static_cast<std::size_t>(i)] = Eigen::Vector3d(position(rng), position(rng), psi);
+    }
+  }
   return v;
 }
 
@@ -60,7 +78,7 @@ std::vector<SweepRun> run_sweep(const Scenario& base, const std::string& method,
   std::atomic<int> next{0};
   const auto work = [&]() {
     for (int i = next.fetch_add(1); i < runs; i = next.fetch_add(1)) {
-      const Scenario s = apply_variation(base, sweep_variation(seed, i));
+      const Scenario s = apply_variation(base, sweep_variation(base, seed, i));
       std::unique_ptr<FormationMethod> m = make_method(method);
       const RunResult r = run_simulation(s, *m);
       SweepRun& run = out[static_cast<std::size_t>(i)];
@@ -68,6 +86,7 @@ std::vector<SweepRun> run_sweep(const Scenario& base, const std::string& method,
       run.diverged = r.diverged;
       run.all_converged = !r.diverged;
       run.vessel_count = s.vessel_count();
+      run.min_separation_m = r.separation.min_m.value_or(std::nan(""));
       for (int v = 0; v < run.vessel_count; ++v) {
         run.msse_m[v] = r.metrics[v].msse_m;
         run.all_converged = run.all_converged && r.metrics[v].converged;
@@ -98,7 +117,7 @@ std::string num(double x) {
 }
 }  // namespace
 
-std::string sweep_summary_json(int case_id, const std::string& method, std::uint64_t seed,
+std::string sweep_summary_json(int case_id, const std::string& method, std::uint64_t seed, double safe_m,
                                const std::vector<SweepRun>& runs) {
   int converged = 0;
   std::string failures;
@@ -122,7 +141,18 @@ std::string sweep_summary_json(int case_id, const std::string& method, std::uint
            ", \"p90\": " + num(percentile(x, 0.9)) + ", \"p99\": " + num(percentile(x, 0.99)) +
            ", \"max\": " + num(percentile(x, 1.0)) + "}";
   }
-  return out + "}, \"failed_runs\": [" + failures + "]}";
+  // How close two vessels came, over the campaign (docs/sweep.md).
+  std::vector<double> closest;
+  int below = 0;
+  for (const SweepRun& r : runs) {
+    if (!std::isfinite(r.min_separation_m)) continue;
+    closest.push_back(r.min_separation_m);
+    below += r.min_separation_m < safe_m ? 1 : 0;
+  }
+  out += "}, \"separation\": {\"safe_distance_m\": " + num(safe_m) +
+         ", \"min_m\": " + num(percentile(closest, 0.0)) + ", \"p01_m\": " + num(percentile(closest, 0.01)) +
+         ", \"runs_below_safe\": " + std::to_string(below) + "}";
+  return out + ", \"failed_runs\": [" + failures + "]}";
 }
 
 }  // namespace usv::sim

@@ -18,9 +18,14 @@ struct SweepVariation {
   bool mirrored = false;
 };
 
-/// The variation number `index` of the campaign `seed`: deterministic, independent of the others
-/// (so a job list can recreate any single run).
-SweepVariation sweep_variation(std::uint64_t seed, int index);
+/// The variation number `index` of the campaign `seed` on `base`: deterministic, independent of
+/// the others (so a job list can recreate any single run). No two vessels start closer than
+/// twice the safe distance (separation_start_m): a vessel's start is drawn again, from the same
+/// stream, until it is that far from every vessel before it.
+SweepVariation sweep_variation(const Scenario& base, std::uint64_t seed, int index);
+
+/// Twice the scenario's safe distance (safe_distance_m).
+double separation_start_m(const Scenario& base);
 
 /// `scenario` with the variation applied.
 Scenario apply_variation(Scenario scenario, const SweepVariation& variation);
@@ -32,14 +37,16 @@ struct SweepRun {
   bool diverged = false;
   int vessel_count = 0;                  ///< the scenario's vessels (the same in every run)
   std::array<double, kMaxVessels> msse_m{};
+  double min_separation_m = 0.0;         ///< the closest approach of two vessels (metrics.json)
 };
 
 /// Runs `runs` variations of `base` with `method` on `threads` threads (0: all cores).
 std::vector<SweepRun> run_sweep(const Scenario& base, const std::string& method, std::uint64_t seed, int runs,
                                 int threads);
 
-/// The campaign summary as JSON: runs, converged_fraction, msse_m percentiles per vessel, failures.
-std::string sweep_summary_json(int case_id, const std::string& method, std::uint64_t seed,
+/// The campaign summary as JSON: runs, converged_fraction, msse_m percentiles per vessel, the
+/// closest approaches against safe_m (separation), failures.
+std::string sweep_summary_json(int case_id, const std::string& method, std::uint64_t seed, double safe_m,
                                const std::vector<SweepRun>& runs);
 
 }  // namespace usv::sim
