@@ -5,7 +5,6 @@
 #include <optional>
 #include <vector>
 
-#include "scenario.hpp"
 
 namespace usv::sim {
 
@@ -21,11 +20,8 @@ struct SeparationMetrics {
 };
 
 /// d_safe of ../shared/spec/fleet.md ("Separation"), centre to centre: vessels about 1.5 m long.
+/// What the metrics measure against (a scenario key once the controllers keep it themselves).
 inline constexpr double kSafeDistanceM = 2.5;
-
-/// The distance the metrics of a scenario measure against (kSafeDistanceM; the scenario's own
-/// separation_m once the separation rows are in the controllers).
-inline double safe_distance_m(const Scenario& /*scenario*/) { return kSafeDistanceM; }
 
 /// Over records[k].state[0 .. vessel_count - 1] (x, y), one record per period_s.
 SeparationMetrics compute_separation(const std::vector<StepRecord>& records, int vessel_count, double period_s,

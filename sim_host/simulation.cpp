@@ -78,7 +78,7 @@ RunResult RunRecorder::finish(std::string method_metrics_json,
     result_.metrics[static_cast<std::size_t>(i)] = compute_metrics(times, errors, result_.scenario.band_m);
   }
   result_.separation = compute_separation(result_.records, result_.scenario.vessel_count(), result_.scenario.period_s,
-                                          safe_distance_m(result_.scenario));
+                                          kSafeDistanceM);
   return std::move(result_);
 }
 

@@ -12,8 +12,6 @@
 
 namespace usv::sim {
 
-double separation_start_m(const Scenario& base) { return 2.0 * safe_distance_m(base); }
-
 SweepVariation sweep_variation(const Scenario& base, std::uint64_t seed, int index) {
   // One generator per run, seeded from (seed, index), so runs do not depend on each other.
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
@@ -36,7 +34,7 @@ SweepVariation sweep_variation(const Scenario& base, std::uint64_t seed, int ind
   for (std::size_t i = 3; i < v.start_offset.size(); ++i) v.start_offset[i] = draw_start();
   // Starts too close to an earlier vessel are drawn again (bounded: the +-10 m square around a
   // slot leaves room for nine vessels 5 m apart many times over; the last draw stands).
-  const double min_m = separation_start_m(base);
+  const double min_m = kMinStartSeparationM;
   const auto start_of = [&](int i) {
     return Eigen::Vector2d(base.initial_states[static_cast<std::size_t>(i)][kX] + v.start_offset[static_cast<std::size_t>(i)].x(),
                            base.initial_states[static_cast<std::size_t>(i)][kY] + v.start_offset[static_cast<std::size_t>(i)].y());

@@ -20,12 +20,12 @@ struct SweepVariation {
 
 /// The variation number `index` of the campaign `seed` on `base`: deterministic, independent of
 /// the others (so a job list can recreate any single run). No two vessels start closer than
-/// twice the safe distance (separation_start_m): a vessel's start is drawn again, from the same
+/// kMinStartSeparationM: a vessel's start is drawn again, from the same
 /// stream, until it is that far from every vessel before it.
 SweepVariation sweep_variation(const Scenario& base, std::uint64_t seed, int index);
 
-/// Twice the scenario's safe distance (safe_distance_m).
-double separation_start_m(const Scenario& base);
+/// Twice the safe distance: no two vessels of a sweep run start closer.
+inline constexpr double kMinStartSeparationM = 2.0 * kSafeDistanceM;
 
 /// `scenario` with the variation applied.
 Scenario apply_variation(Scenario scenario, const SweepVariation& variation);

@@ -103,7 +103,7 @@ TEST(SweepStarts, NoTwoVesselsStartCloserThanTwiceTheSafeDistance) {
         base.initial_states[static_cast<std::size_t>(j + 1)] = base.initial_states[static_cast<std::size_t>(j % 2 + 1)];
         base.initial_states[static_cast<std::size_t>(j + 1)][kX] -= 10.0 * (j / 2);
       }
-      const double min_m = separation_start_m(base);
+      const double min_m = kMinStartSeparationM;
       EXPECT_EQ(min_m, 5.0);
       for (std::uint64_t seed : {7u, 11u}) {
         for (int index = 0; index < 200; ++index) {
