@@ -107,14 +107,15 @@ void VesselController::finish(VesselStep& r) {
 
 void VesselController::record_path() {
   visit_mpc([this](const auto& mpc) {
-    const auto& x = mpc.predicted_states();
-    const int steps = static_cast<int>(x.size()) - 2;  // x(k) .. x(k + Np + 1): Np steps ahead
+    // The plan through the vessel model, not the LTV prediction: a neighbour keeps clear of it.
+    const auto& x = mpc.predicted_positions_m();
+    const int steps = static_cast<int>(x.size()) - 2;  // p(k) .. p(k + Np + 1): Np steps ahead
     const int stride = (steps + kPredictedPathPoints - 1) / kPredictedPathPoints;
     path_.stride_s = stride * settings_.control.period_s;
     path_.count = 0;
     for (int s = stride; s <= steps && path_.count < kPredictedPathPoints; s += stride) {
       path_.points_m[static_cast<std::size_t>(path_.count++)] =
-          Eigen::Vector2d(x[static_cast<std::size_t>(s)][kX], x[static_cast<std::size_t>(s)][kY]);
+          x[static_cast<std::size_t>(s)];
     }
   });
 }

@@ -116,6 +116,10 @@ class QihMpc {
     return step_impl(chi, tau_prev, ref_in, d_hat, &neighbours);
   }
 
+  /// Positions of the last step's plan (its inputs, the terminal law's last) rolled out through the
+  /// vessel model, s = 0 .. Np + 1: what this vessel's beacon sends its neighbours (the LTV
+  /// prediction below misplaces a turning vessel by metres).
+  const std::array<Eigen::Vector2d, Np + 2>& predicted_positions_m() const { return predicted_positions_m_; }
   /// Predicted states x(s|k), s = k .. k+Np+1 (the last by the terminal law), after step().
   const std::array<State, Np + 2>& predicted_states() const { return predicted_states_; }
   /// Predicted inputs tau(s|k), s = k .. k+Np (the last by the terminal law), after step().
@@ -161,12 +165,61 @@ class QihMpc {
   MpcStepReport step_impl(const State& chi, const Input& tau_prev, const Reference& ref_in, const Disturbance& d_hat,
                           const NeighbourSet* neighbours);
 
-  /// This vessel's predicted positions at s = 0 .. Np for the planes: the previous plan shifted
-  /// by one step, or the free response when there is none (after reset()).
-  void own_plan(std::array<Eigen::Vector2d, Np + 1>& plan) const {
+  /// Positions of a rollout of the vessel model (RK2 at h, d_hat held) from chi under the inputs
+  /// tau(s) = tau_prev + (dtau_0 + ... + dtau_min(s, Nc-1)): the plant the LTV prediction
+  /// approximates. The LTV model is linearized once, at the current state, and predicts a turning
+  /// vessel sliding along its initial heading: metres off over a 2 s horizon under full rudder.
+  void rollout_positions(const State& chi, const Input& tau_prev, const Decision& u, const Disturbance& d_hat,
+                         std::array<Eigen::Vector2d, Np + 2>& positions) const {
+    const double h = settings_.period_s;
+    State x = chi;
+    Input tau = tau_prev;
+    positions[0] = x.template head<2>();
     for (int s = 0; s <= Np; ++s) {
-      plan[at(s)] = has_plan_ ? predicted_states_[at(s + 1)].template head<2>() : free_[at(s)].template head<2>();
+      if (s < Nc) tau += u.template segment<kInputDim>(kInputDim * s);
+      const State k1 = vessel_dynamics(params_, x, tau, d_hat);
+      const State mid = x + 0.5 * h * k1;
+      x += h * vessel_dynamics(params_, mid, tau, d_hat);
+      positions[at(s + 1)] = x.template head<2>();
     }
+  }
+
+  /// This vessel's predicted positions at s = 0 .. Np for the planes (the previous plan's inputs
+  /// shifted by one step, rolled out through the vessel model from chi; inputs held after reset()),
+  /// and the correction model - LTV of the rows at that plan, so that a row constrains the model's
+  /// positions to first order around it: p(s) ~ free(s) + S U + correction(s).
+  void own_plan(const State& chi, const Input& tau_prev, const Disturbance& d_hat,
+                std::array<Eigen::Vector2d, Np + 1>& plan) {
+    Decision u = Decision::Zero();
+    if (has_plan_) {
+      // tau(s) of the shifted plan: the previous predicted_inputs_[s + 1]; increments from tau_prev.
+      Input before = tau_prev;
+      for (int i = 0; i < Nc; ++i) {
+        const Input& next = predicted_inputs_[at(i + 1 <= Np ? i + 1 : Np)];
+        u.template segment<kInputDim>(kInputDim * i) = next - before;
+        before = next;
+      }
+    }
+    std::array<Eigen::Vector2d, Np + 2> model;
+    rollout_positions(chi, tau_prev, u, d_hat, model);
+    const std::array<Eigen::Vector2d, Np + 1> ltv = ltv_positions(u);
+    for (int s = 0; s <= Np; ++s) {
+      plan[at(s)] = model[at(s)];
+      correction_m_[at(s)] = model[at(s)] - ltv[at(s)];
+    }
+  }
+
+  /// The LTV prediction's positions p(s) = free(s) + sum_i S_{s-i}[x, y] dtau_i, s = 0 .. Np.
+  std::array<Eigen::Vector2d, Np + 1> ltv_positions(const Decision& u) const {
+    std::array<Eigen::Vector2d, Np + 1> p;
+    for (int s = 0; s <= Np; ++s) {
+      Eigen::Vector2d x = free_[at(s)].template head<2>();
+      for (int i = 0; i < Nc && i < s; ++i) {
+        x.noalias() += step_[at(s - i)].template topRows<2>() * u.template segment<kInputDim>(kInputDim * i);
+      }
+      p[at(s)] = x;
+    }
+    return p;
   }
 
   /// separation_problem_ from today's QP (problem_) and separation_rows_: the position of step s
@@ -209,25 +262,19 @@ class QihMpc {
         for (int c = 0; c < kInputDim; ++c) qp.A(k, kInputDim * i + c) = a[c];
       }
       qp.A(k, kSlack) = -row.weight;
-      qp.ubA[k] = row.offset_m - row.normal.dot(free_[at(s)].template head<2>());
+      qp.ubA[k] = row.offset_m - row.normal.dot(free_[at(s)].template head<2>() + correction_m_[at(s)]);
     }
   }
 
   /// Every used separation row holds at U (sigma = 0) within the solver's primal tolerance:
   /// the positions p(s) = free(s) + sum_i S_{s-i} dtau_i (O(Np Nc)), then n' p(s) - offset per row.
   bool separation_rows_hold(const Decision& u) const {
-    std::array<Eigen::Vector2d, Np + 1> p;
-    for (int s = 0; s <= Np; ++s) {
-      Eigen::Vector2d x = free_[at(s)].template head<2>();
-      for (int i = 0; i < Nc && i < s; ++i) {
-        x.noalias() += step_[at(s - i)].template topRows<2>() * u.template segment<kInputDim>(kInputDim * i);
-      }
-      p[at(s)] = x;
-    }
+    const std::array<Eigen::Vector2d, Np + 1> p = ltv_positions(u);
     for (int r = 0; r < kSeparationRows; ++r) {
       const SeparationRow& row = separation_rows_[at(r)];
       if (row.neighbour < 0) continue;
-      if (!(row.normal.dot(p[at(row.step)]) - row.offset_m <= settings_.qp.primal_tol)) return false;
+      const Eigen::Vector2d at_step = p[at(row.step)] + correction_m_[at(row.step)];
+      if (!(row.normal.dot(at_step) - row.offset_m <= settings_.qp.primal_tol)) return false;
     }
     return true;
   }
@@ -437,6 +484,8 @@ class QihMpc {
   std::array<Input, Np + 1> predicted_inputs_{};
   Decision last_decision_ = Decision::Zero();                 ///< U of the last step
   bool has_plan_ = false;                                     ///< predicted_states_ hold a plan (not after reset())
+  std::array<Eigen::Vector2d, Np + 2> predicted_positions_m_{};  ///< the plan rolled out through the model
+  std::array<Eigen::Vector2d, Np + 1> correction_m_{};       ///< model - LTV positions at the shifted plan
   // Separation (docs/separation.md).
   SeparationRows separation_rows_{};
   std::array<bool, static_cast<std::size_t>(kSeparationRows)> row_used_{};  ///< A holds a separation row there
@@ -469,7 +518,7 @@ MpcStepReport QihMpc<Np, Nc>::step_impl(const State& chi, const Input& tau_prev,
   int rows = 0;
   if (neighbours != nullptr && neighbours->count > 0) {
     std::array<Eigen::Vector2d, Np + 1> plan;
-    own_plan(plan);
+    own_plan(chi, tau_prev, d_hat, plan);
     rows = build_separation_rows<Np>(settings_.separation, chi.template head<2>(), plan, settings_.period_s,
                                      *neighbours, separation_rows_, yielding_);
   }
@@ -543,6 +592,7 @@ MpcStepReport QihMpc<Np, Nc>::step_impl(const State& chi, const Input& tau_prev,
     u.template head<kInputDim>() = report.dtau;
   }
   predict(tau_prev, u, ref);
+  rollout_positions(chi, tau_prev, u, d_hat, predicted_positions_m_);
   last_decision_ = u;
   has_plan_ = true;
   const Eigen::Matrix<double, kXiDim, 1> xi_n = terminal_state(ref);

@@ -193,26 +193,27 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
     }
     if (!share.rows) continue;
     const double buffer = share.share * d_safe + growth;
+    // The plane's normal at a step where the previous plan keeps its row: from the plan toward the
+    // neighbour. Where it does not (the plan runs into or through the neighbour), that direction
+    // is meaningless (behind the neighbour it points back and the row would pull the vessel
+    // through); the last trusted normal is kept instead, starting from the line of sight now.
+    const Eigen::Vector2d sight = q_now - own_now;
+    Eigen::Vector2d trusted = sight.norm() > 1e-9 ? Eigen::Vector2d(sight / sight.norm()) : Eigen::Vector2d::UnitX();
+    const double kept_m = buffer / share.anchor;  // p_hat keeps the row at distances from here on
     for (int t = 0; t < Steps::kCount; ++t) {
       const int s = Steps::step(t);
       const Eigen::Vector2d& p = own_plan[static_cast<std::size_t>(s)];
       const Eigen::Vector2d q = neighbour_position_at(n, age + period_s * static_cast<double>(s));
       const Eigen::Vector2d dq = q - p;
       const double dist = dq.norm();
-      if (!std::isfinite(dist) || dist > d_safe + growth + settings.relevance_margin_m) continue;
+      if (!std::isfinite(dist)) continue;
+      if (dist >= kept_m && dist > 1e-9) trusted = dq / dist;
+      if (dist > d_safe + growth + settings.relevance_margin_m) continue;
       SeparationRow& row = rows[static_cast<std::size_t>(j * Steps::kCount + t)];
-      // Coincident predictions: the direction of the current positions, else north.
-      Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
-      if (dist > 1e-9) {
-        normal = dq / dist;
-      } else {
-        const Eigen::Vector2d now = q_now - own_now;
-        if (now.norm() > 1e-9) normal = now / now.norm();
-      }
       row.neighbour = j;
-      row.normal = normal;
+      row.normal = trusted;
       row.buffer_m = buffer;
-      row.offset_m = normal.dot(p) + share.anchor * dist - buffer;
+      row.offset_m = trusted.dot(p) + share.anchor * trusted.dot(dq) - buffer;
       row.weight = separation_slack_weight<Np>(s, settings.slack_weight_last);
       ++used;
     }
