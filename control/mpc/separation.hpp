@@ -53,6 +53,9 @@ struct NeighbourSet {
 struct SeparationSettings {
   VesselRole role = VesselRole::kFollower;  ///< this vessel's role
   double separation_m = 2.5;                ///< d_safe, centre to centre
+  /// The rows keep the pair d_safe plus this apart at the row steps: what the model's prediction,
+  /// the beacons' age and quantization and the motion between control instants take off it.
+  double planning_margin_m = 0.3;
   /// A neighbour's region grows by age_s times this: a bound on how fast it can leave the
   /// positions it broadcast (the vessel's top speed: 50 N against the surge damping, 2.25 m/s).
   double stale_speed_mps = 2.3;
@@ -192,7 +195,7 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
       yielding = share.rows ? (yielding | bit) : (yielding & ~bit);
     }
     if (!share.rows) continue;
-    const double buffer = share.share * d_safe + growth;
+    const double buffer = share.share * (d_safe + settings.planning_margin_m) + growth;
     // The plane's normal at a step where the previous plan keeps its row: from the plan toward the
     // neighbour. Where it does not (the plan runs into or through the neighbour), that direction
     // is meaningless (behind the neighbour it points back and the row would pull the vessel
