@@ -77,7 +77,7 @@ constexpr const char* kRunUsage =
 
 constexpr const char* kSweepUsage =
     "usage: usv-sim sweep {--case {1|2|3} | --scenario FILE} [--method {nmpc|pid}] [--runs N] [--seed S]\n"
-    "                     [--threads T] [--json] [--emit-jobs] [--out DIR]\n"
+    "                     [--threads T] [--json] [--emit-jobs] [--out DIR] [--link SPEC [--link-seed S]]\n"
     "\n"
     "  Runs N variations of a case or scenario (any fleet size): initial positions within +-10 m and\n"
     "  headings within +-pi of the nominal, disturbance scale 0 to 1.5, control period 0.05, 0.1 or\n"
@@ -89,7 +89,9 @@ constexpr const char* kSweepUsage =
     "  --threads T    worker threads (default: all cores)\n"
     "  --json         print the summary as one JSON object\n"
     "  --emit-jobs    print one 'usv-sim run' command a line instead of running (for GNU parallel, Slurm)\n"
-    "  --out DIR      with --emit-jobs: the folder the jobs write to (default results/sweep)\n";
+    "  --out DIR      with --emit-jobs: the folder the jobs write to (default results/sweep)\n"
+    "  --link SPEC    nmpc only: every run through the impaired fleet link, as 'run --link' (docs/link.md)\n"
+    "  --link-seed S  run I uses the link sequence S + I (default S = 1)\n";
 
 constexpr const char* kPaperUsage =
     "usage: usv-sim paper [--out DIR] [--period S] [--band M] [--no-plots]\n"
@@ -272,7 +274,9 @@ int command_paper(int argc, char** argv) {
 
 int command_sweep(int argc, char** argv) {
   Options opts;
-  if (auto err = parse_options(argc, argv, 2, {"--case", "--scenario", "--method", "--runs", "--seed", "--threads", "--out"},
+  if (auto err = parse_options(argc, argv, 2,
+                               {"--case", "--scenario", "--method", "--runs", "--seed", "--threads", "--out", "--link",
+                                "--link-seed"},
                                {"--help", "-h", "--json", "--emit-jobs"}, opts)) {
     return usage_error(*err, kSweepUsage);
   }
@@ -287,6 +291,14 @@ int command_sweep(int argc, char** argv) {
   const std::string method = opts.has("--method") ? opts.values.at("--method") : "nmpc";
   if (method != "nmpc" && method != "pid") {
     return value_error("unknown method " + cfg::quoted(method) + " (expected nmpc or pid)");
+  }
+  if (method == "pid" && (opts.has("--link") || opts.has("--link-seed"))) {
+    return usage_error("--link applies to --method nmpc only", kSweepUsage);
+  }
+  if (opts.has("--link-seed") && !opts.has("--link")) return usage_error("--link-seed needs --link", kSweepUsage);
+  MethodOptions method_options;
+  if (auto err = link_from_options(opts, method_options.link, method_options.link_spec, method_options.link_seed)) {
+    return value_error(*err);
   }
   long runs = 200;
   long seed = 1;
@@ -307,14 +319,18 @@ int command_sweep(int argc, char** argv) {
     for (long i = 0; i < runs; ++i) {
       const std::string what = opts.has("--scenario") ? "--scenario " + opts.values.at("--scenario")
                                                       : "--case " + std::to_string(case_id);
-      std::printf("usv-sim run %s --method %s --sweep-seed %ld --sweep-index %ld --quiet --out %s/run%06ld\n",
-                  what.c_str(), method.c_str(), seed, i, out.c_str(), i);
+      const std::string link =
+          method_options.link ? " --link " + method_options.link_spec + " --link-seed " +
+                                    std::to_string(sweep_link_seed(method_options.link_seed, static_cast<int>(i)))
+                              : "";
+      std::printf("usv-sim run %s --method %s --sweep-seed %ld --sweep-index %ld%s --quiet --out %s/run%06ld\n",
+                  what.c_str(), method.c_str(), seed, i, link.c_str(), out.c_str(), i);
     }
     return 0;
   }
   const std::vector<SweepRun> results =
       run_sweep(base, method, static_cast<std::uint64_t>(seed), static_cast<int>(runs),
-                static_cast<int>(threads));
+                static_cast<int>(threads), method_options);
   const std::string json =
       sweep_summary_json(case_id, method, static_cast<std::uint64_t>(seed), safe_distance_m(base), results);
   if (opts.has("--json")) {

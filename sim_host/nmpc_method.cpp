@@ -128,10 +128,10 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
                          now_ns);
     }
     if (!network_) {
-      // As through a link without delay: the vessels after this one in the order see this
-      // instant's beacon, those before it see it at the next instant (one period old).
-      beacons_[k] = fleet::NeighbourBeacon{true, now_ns,
-                                           fleet::state_beacon(states[k], link::VesselMode::kTracking, &c.predicted_path())};
+      // As through an ideal link: the vessels after this one in the order see this instant's
+      // beacon, those before it see it at the next instant (one period old); quantized as carried.
+      beacons_[k] = fleet::NeighbourBeacon{
+          true, now_ns, fleet::as_carried(fleet::state_beacon(states[k], link::VesselMode::kTracking, &c.predicted_path()))};
     }
     if (&r == &stopped_) {
       out[k].tau = Input::Zero();

@@ -71,7 +71,7 @@ Scenario apply_variation(Scenario s, const SweepVariation& v) {
 }
 
 std::vector<SweepRun> run_sweep(const Scenario& base, const std::string& method, std::uint64_t seed, int runs,
-                                int threads) {
+                                int threads, const MethodOptions& options) {
   std::vector<SweepRun> out(static_cast<std::size_t>(std::max(runs, 0)));
   int workers = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   workers = std::min(workers, std::max(runs, 1));
@@ -79,7 +79,9 @@ std::vector<SweepRun> run_sweep(const Scenario& base, const std::string& method,
   const auto work = [&]() {
     for (int i = next.fetch_add(1); i < runs; i = next.fetch_add(1)) {
       const Scenario s = apply_variation(base, sweep_variation(base, seed, i));
-      std::unique_ptr<FormationMethod> m = make_method(method);
+      MethodOptions run_options = options;
+      run_options.link_seed = sweep_link_seed(options.link_seed, i);
+      std::unique_ptr<FormationMethod> m = make_method(method, run_options);
       const RunResult r = run_simulation(s, *m);
       SweepRun& run = out[static_cast<std::size_t>(i)];
       run.index = i;

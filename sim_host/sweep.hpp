@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "formation_method.hpp"
 #include "scenario.hpp"
 #include "simulation.hpp"
 
@@ -42,7 +43,11 @@ struct SweepRun {
 
 /// Runs `runs` variations of `base` with `method` on `threads` threads (0: all cores).
 std::vector<SweepRun> run_sweep(const Scenario& base, const std::string& method, std::uint64_t seed, int runs,
-                                int threads);
+                                int threads, const MethodOptions& options = {});
+
+/// The link sequence of run `index` of a sweep with `--link-seed seed`: runs see independent
+/// impairments, and `sweep --emit-jobs` prints each run's.
+inline std::uint64_t sweep_link_seed(std::uint64_t seed, int index) { return seed + static_cast<std::uint64_t>(index); }
 
 /// The campaign summary as JSON: runs, converged_fraction, msse_m percentiles per vessel, the
 /// closest approaches against safe_distance_m (separation), failures.

@@ -42,6 +42,17 @@ link::StateBeacon state_beacon(const State& chi, link::VesselMode mode, const ct
   return b;
 }
 
+link::StateBeacon as_carried(const link::StateBeacon& beacon) {
+  std::array<std::uint8_t, link::kMaxDatagramBytes> bytes{};
+  std::size_t length = 0;
+  link::StateBeacon decoded;
+  if (link::encode_payload(beacon, bytes.data(), bytes.size(), length) != link::EncodeStatus::kOk ||
+      link::decode_payload(bytes.data(), length, decoded) != link::DecodeStatus::kOk) {
+    return beacon;
+  }
+  return decoded;
+}
+
 link::LeaderTrajectory to_link(const ctl::LeaderBroadcast& b) {
   link::LeaderTrajectory t;
   t.time_s = b.time_s;

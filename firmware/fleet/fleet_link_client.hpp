@@ -103,6 +103,11 @@ class FleetLinkClient {
 /// controller's predicted path; none when it did not plan this cycle, path == nullptr).
 link::StateBeacon state_beacon(const State& chi, link::VesselMode mode, const ctl::PredictedPath* path);
 
+/// The beacon as a receiver decodes it (the codec's quantization): what a run without a link
+/// hands the neighbours, so that it plans what a run through an ideal link plans. A beacon the
+/// codec refuses (not finite) comes back as it went in.
+link::StateBeacon as_carried(const link::StateBeacon& beacon);
+
 /// What a follower does with the leader's trajectory in each state of the link (docs/link.md,
 /// "Degradation"): track it, hold its course (degraded), or stop (failsafe, zero commands).
 enum class FollowerAction : std::uint8_t { kTrack, kHoldCourse, kStop };

@@ -38,7 +38,7 @@ Mpc::Reference line_reference(const Eigen::Vector2d& origin, const Eigen::Vector
 }
 
 /// The state beacon of a vessel after its step: its state now, its predicted positions at
-/// (i + 1) h (the link's StateBeacon), as the firmware will fill it.
+/// (i + 1) h (the link's StateBeacon: the plan through the vessel model), as the firmware fills it.
 NeighbourPrediction beacon_of(const Mpc& mpc, const State& chi, std::uint8_t id, VesselRole role, double age_s) {
   NeighbourPrediction n;
   n.id = id;
@@ -48,7 +48,7 @@ NeighbourPrediction beacon_of(const Mpc& mpc, const State& chi, std::uint8_t id,
   n.age_s = age_s;
   n.stride_s = kH;
   n.count = kNp < kNeighbourMaxPoints ? kNp : kNeighbourMaxPoints;
-  for (int i = 0; i < n.count; ++i) n.points[static_cast<std::size_t>(i)] = mpc.predicted_states()[static_cast<std::size_t>(i + 1)].head<2>();
+  for (int i = 0; i < n.count; ++i) n.points[static_cast<std::size_t>(i)] = mpc.predicted_positions_m()[static_cast<std::size_t>(i + 1)];
   return n;
 }
 
@@ -142,15 +142,18 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
   std::uint32_t yielding = 0;
   const int used = build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding);
   EXPECT_EQ(used, 2 * Steps::kCount);
-  EXPECT_NEAR(rows[0].buffer_m, 0.5 * d + 0.4 * s.stale_speed_mps, 1e-12);
-  EXPECT_NEAR(rows[Steps::kCount].buffer_m, d, 1e-12);
+  // Each follower keeps half of d_safe plus the planning margin, against the leader all of it.
+  const double m = s.planning_margin_m;
+  EXPECT_GT(m, 0.0);
+  EXPECT_NEAR(rows[0].buffer_m, 0.5 * (d + m) + 0.4 * s.stale_speed_mps, 1e-12);
+  EXPECT_NEAR(rows[Steps::kCount].buffer_m, d + m, 1e-12);
   EXPECT_EQ(rows[2 * Steps::kCount].neighbour, -1);
   // A lost neighbour (NaN or huge age) keeps the largest region, it never vanishes.
   for (const double age : {std::nan(""), 1e9}) {
     NeighbourSet lost = set;
     lost.items[0].age_s = age;
     EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, lost, rows, yielding), 2 * Steps::kCount);
-    EXPECT_NEAR(rows[0].buffer_m, 0.5 * d + kMaxNeighbourAgeS * s.stale_speed_mps, 1e-9);
+    EXPECT_NEAR(rows[0].buffer_m, 0.5 * (d + m) + kMaxNeighbourAgeS * s.stale_speed_mps, 1e-9);
   }
 
   // The leader: no rows against a follower 3 m away, rows once it is within d_safe.
@@ -174,58 +177,103 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
   EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), 0);
 }
 
-/// Signed distance of x beyond the shrunk bisector between p (own) and q (neighbour), computed
-/// from the positions alone: the bisector point moved toward p by the buffer (or, against the
-/// leader, q itself moved by d_safe), measured along (q - p) / |q - p|.
-double shrunk_bisector_distance(const Eigen::Vector2d& x, const Eigen::Vector2d& p, const Eigen::Vector2d& q,
-                                bool anchored_at_neighbour, double buffer) {
-  const Eigen::Vector2d u = (q - p) / (q - p).norm();
-  const Eigen::Vector2d plane = (anchored_at_neighbour ? q : 0.5 * (p + q)) - buffer * u;
-  return (x - plane).dot(u);
+/// Positions of an explicit midpoint (RK2) rollout of the vessel model at h from chi under the
+/// inputs tau[0 .. Np] (the truth the rows are corrected to), s = 0 .. Np.
+std::array<Eigen::Vector2d, kNp + 1> model_positions(const VesselParams& params, const State& chi,
+                                                     const std::array<Input, kNp>& tau, const Disturbance& d_hat) {
+  std::array<Eigen::Vector2d, kNp + 1> p;
+  State x = chi;
+  p[0] = x.head<2>();
+  for (int s = 0; s < kNp; ++s) {
+    const Input& t = tau[static_cast<std::size_t>(s)];
+    const State mid = x + 0.5 * kH * vessel_dynamics(params, x, t, d_hat);
+    x = x + kH * vessel_dynamics(params, mid, t, d_hat);
+    p[static_cast<std::size_t>(s + 1)] = x.head<2>();
+  }
+  return p;
 }
 
-TEST(Separation, EachQpRowIsTheSignedDistanceOfTheRolledOutPositionToTheShrunkBisector) {
+/// Positions of the prediction model x(s+1) = A x(s) + B tau(s) + c(s) under the inputs tau.
+std::array<Eigen::Vector2d, kNp + 1> ltv_positions(const Mpc& mpc, const State& chi, const std::array<Input, kNp>& tau) {
+  std::array<Eigen::Vector2d, kNp + 1> p;
+  State x = chi;
+  p[0] = x.head<2>();
+  for (int s = 0; s < kNp; ++s) {
+    x = mpc.model_a() * x + mpc.model_b() * tau[static_cast<std::size_t>(s)] + mpc.model_c()[static_cast<std::size_t>(s)];
+    p[static_cast<std::size_t>(s + 1)] = x.head<2>();
+  }
+  return p;
+}
+
+TEST(Separation, EachQpRowIsTheSignedDistanceOfTheModelsPositionToItsPlane) {
+  // Every row, from the primitives alone: the previous plan's inputs shifted by one step, rolled
+  // out through the vessel model (p_hat) and through the LTV model (their difference corrects the
+  // row); the neighbour's position (exact for a straight neighbour); the normal toward it, or the
+  // last one whose plan position kept the row (the line of sight first); the plane
+  // n' x <= n' (p_hat + anchor (q - p_hat)) - buffer. At a random U the QP row's value must be
+  // n' (LTV position under U + correction) - plane.
   const VesselParams params;
   auto mpc = std::make_unique<Mpc>(params, settings_for(VesselRole::kFollower));
+  const SeparationSettings sep = settings_for(VesselRole::kFollower).separation;
   std::mt19937_64 rng(19);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   int checked = 0;
+  int kept_normals = 0;
   for (int trial = 0; trial < 30; ++trial) {
     const Mpc::Reference ref = line_reference(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32), 3.0 + trial);
     const State chi = perturbed(ref.chi[0], rng);
     const Input tau_prev(12.0 + 5 * uni(rng), 0.3 * uni(rng), 2.0 * uni(rng));
     const Disturbance d_hat(uni(rng), uni(rng), 0.1 * uni(rng), 0.5 * uni(rng));
     const NeighbourSet set = random_neighbours(rng, chi, 1 + trial % kMaxNeighbours);
-    // The planes are built from the previous plan shifted: keep it to compute them independently.
-    std::array<Eigen::Vector2d, kNp + 1> plan;
-    for (int s = 0; s <= kNp; ++s) plan[static_cast<std::size_t>(s)] = mpc->predicted_states()[static_cast<std::size_t>(s + 1)].head<2>();
+    const std::array<Input, kNp + 1> previous = mpc->predicted_inputs();
     const bool had_plan = trial > 0;
     const MpcStepReport r = mpc->step(chi, tau_prev, ref, d_hat, set);
     if (!had_plan) continue;
+    std::array<Input, kNp> shifted;
+    for (int s = 0; s < kNp; ++s) shifted[static_cast<std::size_t>(s)] = previous[static_cast<std::size_t>(s + 1)];
+    const std::array<Eigen::Vector2d, kNp + 1> p_hat = model_positions(params, chi, shifted, d_hat);
+    const std::array<Eigen::Vector2d, kNp + 1> p_ltv = ltv_positions(*mpc, chi, shifted);
+    // A random U and the LTV positions under it.
+    Mpc::Decision u;
+    for (int i = 0; i < Mpc::kDecision; ++i) u[i] = 2.0 * uni(rng);
+    std::array<Input, kNp> tau_u;
+    Input tau = tau_prev;
+    for (int s = 0; s < kNp; ++s) {
+      tau += u.segment<kInputDim>(kInputDim * s);
+      tau_u[static_cast<std::size_t>(s)] = tau;
+    }
+    const std::array<Eigen::Vector2d, kNp + 1> x_u = ltv_positions(*mpc, chi, tau_u);
     const auto& qp = mpc->last_separation_problem();
-    for (int row = 0; row < Mpc::kSeparationRows; ++row) {
-      const SeparationRow& sr = mpc->separation_rows()[static_cast<std::size_t>(row)];
-      if (sr.neighbour < 0) continue;
-      const NeighbourPrediction& n = set.items[static_cast<std::size_t>(sr.neighbour)];
-      const Eigen::Vector2d p = plan[static_cast<std::size_t>(sr.step)];
-      const Eigen::Vector2d q = n.position_m + (n.age_s + kH * sr.step) * n.velocity_mps;  // exact for a straight neighbour
+    for (int j = 0; j < set.count; ++j) {
+      const NeighbourPrediction& n = set.items[static_cast<std::size_t>(j)];
       const bool leader = n.role == VesselRole::kLeader;
-      const double buffer = (leader ? 2.5 : 1.25) + n.age_s * 2.3;
-      // A random U, its positions by a direct rollout of the prediction model.
-      Mpc::Decision u;
-      for (int i = 0; i < Mpc::kDecision; ++i) u[i] = 2.0 * uni(rng);
-      State x = chi;
-      Input tau = tau_prev;
-      for (int s = 0; s < sr.step; ++s) {
-        if (s < kNp) tau += u.segment<kInputDim>(kInputDim * s);
-        x = mpc->model_a() * x + mpc->model_b() * tau + mpc->model_c()[static_cast<std::size_t>(s)];
+      const double anchor = leader ? 1.0 : 0.5;
+      const double buffer = anchor * (sep.separation_m + sep.planning_margin_m) + n.age_s * sep.stale_speed_mps;
+      const Eigen::Vector2d sight = n.position_m + n.age_s * n.velocity_mps - chi.head<2>();
+      Eigen::Vector2d normal = sight.normalized();
+      for (int t = 0; t < Steps::kCount; ++t) {
+        const int step = Steps::step(t);
+        const auto k_s = static_cast<std::size_t>(step);
+        const Eigen::Vector2d q = n.position_m + (n.age_s + kH * step) * n.velocity_mps;
+        const Eigen::Vector2d dq = q - p_hat[k_s];
+        if (dq.norm() * anchor >= buffer) {
+          normal = dq.normalized();
+        } else {
+          ++kept_normals;
+        }
+        const int row = j * Steps::kCount + t;
+        const SeparationRow& sr = mpc->separation_rows()[static_cast<std::size_t>(row)];
+        if (sr.neighbour < 0) continue;
+        EXPECT_EQ(sr.step, step);
+        const double plane = normal.dot(p_hat[k_s] + anchor * dq) - buffer;
+        const Eigen::Vector2d corrected = x_u[k_s] + (p_hat[k_s] - p_ltv[k_s]);
+        const double truth = normal.dot(corrected) - plane;
+        const int k = Mpc::kDecision + row;
+        const double value = qp.A.row(k).head<Mpc::kDecision>().dot(u) - qp.ubA[k];
+        EXPECT_NEAR(value, truth, 1e-9 * (1.0 + std::abs(truth))) << "trial " << trial << " row " << row;
+        EXPECT_DOUBLE_EQ(qp.A(k, Mpc::kSlack), -separation_slack_weight<kNp>(step, sep.slack_weight_last));
+        ++checked;
       }
-      const double truth = shrunk_bisector_distance(x.head<2>(), p, q, leader, buffer);
-      const int k = Mpc::kDecision + row;
-      const double value = qp.A.row(k).head<Mpc::kDecision>().dot(u) - qp.ubA[k];
-      EXPECT_NEAR(value, truth, 1e-9 * (1.0 + std::abs(truth))) << "trial " << trial << " row " << row;
-      EXPECT_DOUBLE_EQ(qp.A(k, Mpc::kSlack), -separation_slack_weight<kNp>(sr.step, SeparationSettings{}.slack_weight_last));
-      ++checked;
     }
     EXPECT_EQ(r.separation_rows > 0, r.separation_rows == [&] {
       int used = 0;
@@ -234,6 +282,30 @@ TEST(Separation, EachQpRowIsTheSignedDistanceOfTheRolledOutPositionToTheShrunkBi
     }());
   }
   EXPECT_GT(checked, 500);
+  EXPECT_GT(kept_normals, 0) << "no row kept its normal: that branch is untested";
+}
+
+/// The beacon points are the plan through the vessel model: the applied inputs (then held),
+/// rolled out at h from the state the step planned from.
+TEST(Separation, TheBeaconPathIsThePlanThroughTheVesselModel) {
+  const VesselParams params;
+  auto mpc = std::make_unique<Mpc>(params, settings_for(VesselRole::kFollower));
+  std::mt19937_64 rng(23);
+  const Mpc::Reference ref = line_reference(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32), 3.0);
+  const State chi = perturbed(ref.chi[0], rng);
+  const Input tau_prev(12.0, 0.1, 1.0);
+  const Disturbance d_hat(0.4, -0.2, 0.01, 0.1);
+  mpc->step(chi, tau_prev, ref, d_hat);
+  std::array<Input, kNp> tau;
+  for (int s = 0; s < kNp; ++s) tau[static_cast<std::size_t>(s)] = mpc->predicted_inputs()[static_cast<std::size_t>(s)];
+  const std::array<Eigen::Vector2d, kNp + 1> truth = model_positions(params, chi, tau, d_hat);
+  double ltv_off = 0.0;
+  for (int s = 0; s <= kNp; ++s) {
+    const auto k = static_cast<std::size_t>(s);
+    EXPECT_LT((mpc->predicted_positions_m()[k] - truth[k]).norm(), 1e-12) << "step " << s;
+    ltv_off = std::max(ltv_off, (mpc->predicted_states()[k].head<2>() - truth[k]).norm());
+  }
+  EXPECT_GT(ltv_off, 1e-3) << "the LTV prediction is not the model's: the test would not tell them apart";
 }
 
 /// KKT conditions of the QP with rows at the solver's answer, from the problem data alone.
