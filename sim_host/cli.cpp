@@ -50,7 +50,7 @@ constexpr const char* kMainUsage =
 
 constexpr const char* kRunUsage =
     "usage: usv-sim run {--case {1|2|3} | --scenario FILE} --method {nmpc|pid} [--duration S] [--period S] [--band M]\n"
-    "                   [--out DIR]\n"
+    "                   [--out DIR] [--disturbance-scale X] [--separation M] [--sweep-seed S --sweep-index I]\n"
     "                   [--variant {ours|article}] [--no-observer] [--observer-gain X] [--dump-qp FILE]\n"
     "                   [--link SPEC [--link-seed S]]\n"
     "\n"
@@ -61,6 +61,8 @@ constexpr const char* kRunUsage =
     "  --period S     control period h in [0.01, 1] s (default 0.1; the plant substep is <= 10 ms)\n"
     "  --band M       convergence band eps in (0, 1000) m (default 0.5)\n"
     "  --disturbance-scale X  multiply the disturbances of paper.md section 6 by X in [0, 10] (default 1)\n"
+    "  --separation M d_safe of the separation rows in [0, 50] m, centre to centre (scenario key separation_m,\n"
+    "                 default 2.5; 0: no rows, the article's method alone; docs/separation.md)\n"
     "  --out DIR      folder for timeseries.csv and metrics.json (default results/run)\n"
     "  --quiet        do not print the table\n"
     "  --variant V    nmpc only: ours (default) or article, the article's literal choices (docs/mpc.md)\n"
@@ -116,7 +118,7 @@ int command_run(int argc, char** argv) {
   if (auto err = parse_options(argc, argv, 2,
                                {"--case", "--scenario", "--method", "--duration", "--period", "--band", "--out", "--variant",
                                 "--observer-gain", "--dump-qp", "--disturbance-scale", "--sweep-seed", "--sweep-index",
-                                "--link", "--link-seed"},
+                                "--link", "--link-seed", "--separation"},
                                {"--help", "-h", "--quiet", "--no-observer"}, opts)) {
     return usage_error(*err, kRunUsage);
   }
@@ -162,6 +164,11 @@ int command_run(int argc, char** argv) {
   if (opts.has("--disturbance-scale")) {
     if (auto err = parse_real("--disturbance-scale", opts.values.at("--disturbance-scale"), bounds::kDisturbanceScale,
                               scenario.disturbance.scale)) {
+      return value_error(*err);
+    }
+  }
+  if (opts.has("--separation")) {
+    if (auto err = parse_real("--separation", opts.values.at("--separation"), bounds::kSeparationM, scenario.separation_m)) {
       return value_error(*err);
     }
   }

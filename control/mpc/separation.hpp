@@ -56,6 +56,9 @@ struct SeparationSettings {
   /// The rows keep the pair d_safe plus this apart at the row steps: what the model's prediction,
   /// the beacons' age and quantization and the motion between control instants take off it.
   double planning_margin_m = 0.3;
+  /// ... and at least this times the control period: how far a pair closes between two plans at
+  /// twice the cruise speed (at h = 0.2 s, 0.6 m; at h <= 0.1 s the 0.3 m above).
+  double margin_speed_mps = 3.0;
   /// A neighbour's region grows by age_s times this: a bound on how fast it can leave the
   /// positions it broadcast (the vessel's top speed: 50 N against the surge damping, 2.25 m/s).
   double stale_speed_mps = 2.3;
@@ -76,6 +79,9 @@ struct SeparationSettings {
   /// A leader that yields to a follower keeps yielding until it is this much farther than d_safe
   /// (no switching of the rows on and off from one step to the next).
   double leader_hysteresis_m = 1.0;
+  /// The last row step's buffer grows by this times the pair's closing speed there (times the
+  /// share): a vessel that cannot reverse coasts to a stop (Table 1: from 1 m/s in about 2.2 m).
+  double braking_time_s = 2.0;
 };
 
 /// Position of a neighbour tau_s after its beacon's send time: piecewise linear through its
@@ -129,11 +135,11 @@ struct SeparationShare {
 
 /// Who yields (fleet.md, Separation): a follower takes the whole buffer against the leader (plane
 /// at the leader's predicted position); the leader keeps its path (no rows) unless the follower
-/// is closer than d_safe (now, or at a predicted step: its plan could not keep clear), then both
-/// share; followers share equally. distance_m: the smallest of those distances.
-inline SeparationShare separation_share(VesselRole own, VesselRole other, double distance_m, double d_safe_m) {
+/// is closer than trigger_m (now, or at a predicted step: its plan could not keep clear), then
+/// both share; followers share equally. distance_m: the smallest of those distances.
+inline SeparationShare separation_share(VesselRole own, VesselRole other, double distance_m, double trigger_m) {
   if (own == VesselRole::kFollower && other == VesselRole::kLeader) return {true, 1.0, 1.0};
-  if (own == VesselRole::kLeader && other == VesselRole::kFollower) return {distance_m < d_safe_m, 0.5, 0.5};
+  if (own == VesselRole::kLeader && other == VesselRole::kFollower) return {distance_m < trigger_m, 0.5, 0.5};
   return {true, 0.5, 0.5};
 }
 
@@ -179,7 +185,7 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
     const double growth = age * settings.stale_speed_mps;
     const Eigen::Vector2d q_now = neighbour_position_at(n, age);
     if (!q_now.allFinite() || !std::isfinite(growth)) continue;
-    // The leader yields to a follower closer than d_safe now or at a predicted step.
+    // The smallest distance to the follower, now or at a predicted step.
     double closest = (q_now - own_now).norm();
     for (int t = 0; t < Steps::kCount; ++t) {
       const int s = Steps::step(t);
@@ -189,13 +195,18 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
     }
     const std::uint32_t bit = n.id < 32 ? (std::uint32_t{1} << n.id) : 0U;
     const bool was_yielding = (yielding & bit) != 0U;
-    const double trigger = d_safe + (was_yielding ? settings.leader_hysteresis_m : 0.0);
+    // The margin: planning_margin_m, or what the pair can close in one period, whichever is larger.
+    // The leader takes its share once the follower comes closer than d_safe plus the margin and
+    // the follower's growth (the trigger at d_safe alone came too late: docs/separation.md).
+    const double per_period = settings.margin_speed_mps * period_s;
+    const double margin = settings.planning_margin_m > per_period ? settings.planning_margin_m : per_period;
+    const double trigger = d_safe + margin + growth + (was_yielding ? settings.leader_hysteresis_m : 0.0);
     const SeparationShare share = separation_share(settings.role, n.role, closest, trigger);
     if (settings.role == VesselRole::kLeader && n.role == VesselRole::kFollower) {
       yielding = share.rows ? (yielding | bit) : (yielding & ~bit);
     }
     if (!share.rows) continue;
-    const double buffer = share.share * (d_safe + settings.planning_margin_m) + growth;
+    const double buffer = share.share * (d_safe + margin) + growth;
     // The plane's normal at a step where the previous plan keeps its row: from the plan toward the
     // neighbour. Where it does not (the plan runs into or through the neighbour), that direction
     // is meaningless (behind the neighbour it points back and the row would pull the vessel
@@ -211,12 +222,22 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
       const double dist = dq.norm();
       if (!std::isfinite(dist)) continue;
       if (dist >= kept_m && dist > 1e-9) trusted = dq / dist;
-      if (dist > d_safe + growth + settings.relevance_margin_m) continue;
+      // At the horizon's end the pair must also be able to stop: neither vessel can reverse, so
+      // its share of the distance its closing speed (previous plan, neighbour's prediction)
+      // covers while coasting is added to the last row's buffer.
+      double row_buffer = buffer;
+      if (t == Steps::kCount - 1 && settings.braking_time_s > 0.0) {
+        const Eigen::Vector2d own_v = (p - own_plan[static_cast<std::size_t>(s - 1)]) / period_s;
+        const Eigen::Vector2d q_v = (q - neighbour_position_at(n, age + period_s * static_cast<double>(s - 1))) / period_s;
+        const double closing = trusted.dot(own_v - q_v);
+        if (closing > 0.0 && std::isfinite(closing)) row_buffer += share.anchor * settings.braking_time_s * closing;
+      }
+      if (dist > d_safe + growth + (row_buffer - buffer) + settings.relevance_margin_m) continue;
       SeparationRow& row = rows[static_cast<std::size_t>(j * Steps::kCount + t)];
       row.neighbour = j;
       row.normal = trusted;
-      row.buffer_m = buffer;
-      row.offset_m = trusted.dot(p) + share.anchor * trusted.dot(dq) - buffer;
+      row.buffer_m = row_buffer;
+      row.offset_m = trusted.dot(p) + share.anchor * trusted.dot(dq) - row_buffer;
       row.weight = separation_slack_weight<Np>(s, settings.slack_weight_last);
       ++used;
     }

@@ -3,6 +3,9 @@
 // failsafe vessel has no plan and a vessel that is not tracking does not yield.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "fleet_link_client.hpp"
 #include "neighbour_set.hpp"
 
 namespace usv::fleet {
@@ -81,6 +84,33 @@ TEST(NeighbourSet, AFullFleetGivesEightNeighbours) {
   neighbours_from_beacons(beacons, link::kMaxVessels, 4, 0, kNowNs, set);
   ASSERT_EQ(set.count, mpc::kMaxNeighbours);
   for (int j = 0; j < set.count; ++j) EXPECT_EQ(set.items[static_cast<std::size_t>(j)].id, j < 4 ? j : j + 1);
+}
+
+// What a run without a link hands its neighbours: each field as the receiver decodes it, within
+// half its step (positions and velocities in mm and mm/s), points included; a beacon the codec
+// refuses comes back unchanged rather than silently altered.
+TEST(AsCarried, QuantizesEveryFieldAsTheLinkDoes) {
+  link::StateBeacon b = beacon_at(12.34567891, -7.65432109, 5);
+  b.heading_rad = 1.2345678;
+  const link::StateBeacon c = as_carried(b);
+  EXPECT_EQ(c.count, b.count);
+  EXPECT_EQ(c.mode, b.mode);
+  EXPECT_NEAR(c.x_m, b.x_m, 0.5e-3);
+  EXPECT_NEAR(c.y_m, b.y_m, 0.5e-3);
+  EXPECT_NE(c.x_m, b.x_m) << "not quantized: the test value is on the grid";
+  EXPECT_DOUBLE_EQ(c.x_m * 1e3, std::round(c.x_m * 1e3));
+  EXPECT_NEAR(c.vx_mps, b.vx_mps, 0.5e-3);
+  EXPECT_NEAR(c.heading_rad, b.heading_rad, 1e-3);
+  for (int p = 0; p < b.count; ++p) {
+    const auto k = static_cast<std::size_t>(p);
+    EXPECT_NEAR(c.points[k].x_m, b.points[k].x_m, 0.5e-3) << p;
+    EXPECT_NEAR(c.points[k].y_m, b.points[k].y_m, 0.5e-3) << p;
+  }
+  EXPECT_EQ(as_carried(c).x_m, c.x_m) << "a carried beacon is carried unchanged";
+  link::StateBeacon bad = b;
+  bad.x_m = std::nan("");
+  EXPECT_TRUE(std::isnan(as_carried(bad).x_m));
+  EXPECT_EQ(as_carried(bad).y_m, b.y_m);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // QP (exact penalty), closed loops with the vessel model, and today's MPC bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -145,6 +146,7 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
   // Each follower keeps half of d_safe plus the planning margin, against the leader all of it.
   const double m = s.planning_margin_m;
   EXPECT_GT(m, 0.0);
+  EXPECT_LE(s.margin_speed_mps * kH, m + 1e-12) << "at h = 0.1 s the margin is planning_margin_m";
   EXPECT_NEAR(rows[0].buffer_m, 0.5 * (d + m) + 0.4 * s.stale_speed_mps, 1e-12);
   EXPECT_NEAR(rows[Steps::kCount].buffer_m, d + m, 1e-12);
   EXPECT_EQ(rows[2 * Steps::kCount].neighbour, -1);
@@ -156,25 +158,85 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
     EXPECT_NEAR(rows[0].buffer_m, 0.5 * (d + m) + kMaxNeighbourAgeS * s.stale_speed_mps, 1e-9);
   }
 
-  // The leader: no rows against a follower 3 m away, rows once it is within d_safe.
+  // The leader: no rows against a fresh follower 3 m away, rows once it is within d_safe + margin
+  // + the follower's growth (2.8 m fresh).
   s.role = VesselRole::kLeader;
-  set.items[1].role = VesselRole::kFollower;
-  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), 0);
-  set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -2.0), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kFollower);
-  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), Steps::kCount);
+  NeighbourSet one;
+  one.count = 1;
+  const auto follower_at = [](double y_m, double age_s) {
+    return straight_neighbour(Eigen::Vector2d(0.0, y_m), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kFollower, age_s);
+  };
+  one.items[0] = follower_at(-3.0, 0.0);
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, one, rows, yielding), 0);
+  one.items[0] = follower_at(-2.0, 0.0);
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, one, rows, yielding), Steps::kCount);
   EXPECT_EQ(yielding, 1U << 2);
-  // Hysteresis: having yielded, the leader keeps its rows up to d_safe + 1 m.
-  set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -3.3), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kFollower);
-  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), Steps::kCount);
-  set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -3.6), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kFollower);
-  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), 0);
+  // Hysteresis: having yielded, the leader keeps its rows up to 2.8 + 1 m.
+  one.items[0] = follower_at(-3.7, 0.0);
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, one, rows, yielding), Steps::kCount);
+  one.items[0] = follower_at(-3.9, 0.0);
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, one, rows, yielding), 0);
   EXPECT_EQ(yielding, 0U);
+  // A stale follower triggers earlier: 0.4 s old (growth 0.92 m), the leader yields to it at 3 m.
+  one.items[0] = follower_at(-3.0, 0.4);
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, one, rows, yielding), Steps::kCount);
+  yielding = 0;
   // Out of the relevance range: no rows.
   set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -9.0), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kFollower);
   s.role = VesselRole::kFollower;
   set.count = 1;
   set.items[0] = set.items[1];
   EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), 0);
+}
+
+TEST(Separation, TheMarginCoversWhatAPairClosesInOnePeriod) {
+  // At h = 0.2 s the margin is margin_speed_mps x h (0.6 m), not planning_margin_m (0.3 m).
+  SeparationSettings s;
+  std::array<Eigen::Vector2d, kNp + 1> plan;
+  for (int k = 0; k <= kNp; ++k) plan[static_cast<std::size_t>(k)] = Eigen::Vector2d(0.8 * 0.2 * k, 0.0);
+  std::array<SeparationRow, static_cast<std::size_t>(kMaxNeighbours * Steps::kCount)> rows;
+  std::uint32_t yielding = 0;
+  NeighbourSet set;
+  set.count = 1;
+  set.items[0] = straight_neighbour(Eigen::Vector2d(0.0, 3.0), Eigen::Vector2d(0.8, 0.0), 1, VesselRole::kLeader);
+  for (int k = 0; k < kNeighbourMaxPoints; ++k) set.items[0].points[static_cast<std::size_t>(k)] = Eigen::Vector2d(0.8 * 0.2 * (k + 1), 3.0);
+  set.items[0].stride_s = 0.2;
+  ASSERT_GT(build_separation_rows<kNp>(s, plan[0], plan, 0.2, set, rows, yielding), 0);
+  EXPECT_NEAR(rows[0].buffer_m, s.separation_m + s.margin_speed_mps * 0.2, 1e-12);
+  EXPECT_GT(s.margin_speed_mps * 0.2, s.planning_margin_m);
+}
+
+TEST(Separation, TheLastRowKeepsTheCoastingDistanceOfAClosingPair) {
+  // Own plan along x at 0.8 m/s; a follower ahead on the same line, coming at 0.8 m/s (closing
+  // 1.6 m/s) or going away at 1.6 m/s (opening 0.8 m/s). Only the last row step's buffer grows, by
+  // braking_time_s times its share of the closing speed.
+  SeparationSettings s;
+  ASSERT_GT(s.braking_time_s, 0.0);
+  std::array<Eigen::Vector2d, kNp + 1> plan;
+  for (int k = 0; k <= kNp; ++k) plan[static_cast<std::size_t>(k)] = Eigen::Vector2d(0.8 * kH * k, 0.0);
+  std::array<SeparationRow, static_cast<std::size_t>(kMaxNeighbours * Steps::kCount)> rows;
+  std::uint32_t yielding = 0;
+  NeighbourSet set;
+  set.count = 1;
+  const double shared = 0.5 * (s.separation_m + std::max(s.planning_margin_m, s.margin_speed_mps * kH));
+  for (const double v : {-0.8, 1.6}) {
+    // Start so that the pair is 4 m apart at the last row step.
+    const double x0 = 0.8 * kH * kNp + 4.0 - v * kH * kNp;
+    set.items[0] = straight_neighbour(Eigen::Vector2d(x0, 0.0), Eigen::Vector2d(v, 0.0), 1, VesselRole::kFollower);
+    build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding);
+    const SeparationRow& last = rows[static_cast<std::size_t>(Steps::kCount - 1)];
+    ASSERT_EQ(last.neighbour, 0);
+    ASSERT_EQ(last.step, kNp);
+    const double closing = 0.8 - v;
+    const double expected = shared + (closing > 0.0 ? 0.5 * s.braking_time_s * closing : 0.0);
+    EXPECT_NEAR(last.buffer_m, expected, 1e-9) << "neighbour velocity " << v;
+    for (int t = 0; t + 1 < Steps::kCount; ++t) {
+      const SeparationRow& r = rows[static_cast<std::size_t>(t)];
+      if (r.neighbour >= 0) {
+        EXPECT_NEAR(r.buffer_m, shared, 1e-12) << t;
+      }
+    }
+  }
 }
 
 /// Positions of an explicit midpoint (RK2) rollout of the vessel model at h from chi under the
@@ -248,7 +310,8 @@ TEST(Separation, EachQpRowIsTheSignedDistanceOfTheModelsPositionToItsPlane) {
       const NeighbourPrediction& n = set.items[static_cast<std::size_t>(j)];
       const bool leader = n.role == VesselRole::kLeader;
       const double anchor = leader ? 1.0 : 0.5;
-      const double buffer = anchor * (sep.separation_m + sep.planning_margin_m) + n.age_s * sep.stale_speed_mps;
+      const double margin = std::max(sep.planning_margin_m, sep.margin_speed_mps * kH);
+      const double buffer = anchor * (sep.separation_m + margin) + n.age_s * sep.stale_speed_mps;
       const Eigen::Vector2d sight = n.position_m + n.age_s * n.velocity_mps - chi.head<2>();
       Eigen::Vector2d normal = sight.normalized();
       for (int t = 0; t < Steps::kCount; ++t) {
@@ -265,7 +328,14 @@ TEST(Separation, EachQpRowIsTheSignedDistanceOfTheModelsPositionToItsPlane) {
         const SeparationRow& sr = mpc->separation_rows()[static_cast<std::size_t>(row)];
         if (sr.neighbour < 0) continue;
         EXPECT_EQ(sr.step, step);
-        const double plane = normal.dot(p_hat[k_s] + anchor * dq) - buffer;
+        // The last row also keeps the pair's coasting distance (its share of the closing speed).
+        double row_buffer = buffer;
+        if (t == Steps::kCount - 1) {
+          const Eigen::Vector2d own_v = (p_hat[k_s] - p_hat[k_s - 1]) / kH;
+          const double closing = normal.dot(own_v - n.velocity_mps);
+          if (closing > 0.0) row_buffer += anchor * sep.braking_time_s * closing;
+        }
+        const double plane = normal.dot(p_hat[k_s] + anchor * dq) - row_buffer;
         const Eigen::Vector2d corrected = x_u[k_s] + (p_hat[k_s] - p_ltv[k_s]);
         const double truth = normal.dot(corrected) - plane;
         const int k = Mpc::kDecision + row;
@@ -351,7 +421,8 @@ TEST(Separation, RandomCasesSolveTheQpWithRowsToItsKktPointAndThePenaltyIsExact)
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   int with_rows = 0, active = 0, compared = 0, slack = 0, plain = 0;
   double worst_multiplier_sum = 0.0;
-  for (int trial = 0; trial < 200; ++trial) {
+  // 400 cases: the braking term of the last rows makes most random encounters infeasible held hard.
+  for (int trial = 0; trial < 400; ++trial) {
     const Mpc::Reference ref = line_reference(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32), 2.0 + 0.5 * trial);
     const State chi = perturbed(ref.chi[0], rng);
     const Input tau_prev(12.0 + 5 * uni(rng), 0.3 * uni(rng), 2.0 * uni(rng));

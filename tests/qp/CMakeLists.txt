@@ -29,8 +29,10 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_compile_definitions(usv_qp_dump_tests PRIVATE USV_QP_MPC_DUMP="${USV_QP_MPC_DUMP}"
                              USV_QP_DEFECT_FILE="${CMAKE_CURRENT_SOURCE_DIR}/data/case1_article_follower2_qp123_125.txt")
   add_dependencies(usv_qp_dump_tests usv-sim)
+  # Without the separation rows: the run whose Hessians reach the limit of double precision (the
+  # rows move the vessels off it; the test is of the QP solver, not of the rows).
   add_test(NAME QpMpcDumpGenerate
-           COMMAND usv-sim run --case 1 --method nmpc --variant article --dump-qp ${USV_QP_MPC_DUMP}
+           COMMAND usv-sim run --case 1 --method nmpc --variant article --separation 0 --dump-qp ${USV_QP_MPC_DUMP}
                    --out ${CMAKE_CURRENT_BINARY_DIR}/case1_article_run)
   set_tests_properties(QpMpcDumpGenerate PROPERTIES FIXTURES_SETUP qp_mpc_dump LABELS qp TIMEOUT 300)
   add_test(NAME QpMpcDump.CaseOneArticle COMMAND usv_qp_dump_tests)

@@ -88,5 +88,31 @@ TEST(FleetRuns, AfterAFormationChangeEveryFollowerIsBackInTheBandWithinThirtySec
   }
 }
 
+/// The followers' new slots lie across each other's path and the leader's wake: each crosses, and
+/// no pair comes closer than the safe distance (without the rows: 0.73 and 0.66 m).
+class CrossingScenario : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CrossingScenario, EveryFollowerReachesItsNewSlotAndNoPairComesBelowTheSafeDistance) {
+  const Scenario s = shipped(GetParam());
+  ASSERT_TRUE(s.reconfigure.has_value());
+  ASSERT_EQ(s.separation_m, 2.5);
+  const RunResult run = run_nmpc(s);
+  ASSERT_FALSE(run.diverged);
+  for (int i = 0; i < s.vessel_count(); ++i) {
+    EXPECT_TRUE(run.metrics[i].converged) << kVesselNames[i];
+    EXPECT_LT(run.metrics[i].final_error_m, s.band_m) << kVesselNames[i];
+  }
+  // The slots really swapped sides: the new offsets' lateral (y) parts have the other sign.
+  for (int j = 0; j < s.followers; ++j) {
+    EXPECT_LT(s.offsets_body_m[j].y() * (s.reconfigure->offsets_body_m[j].y()), 0.0) << j;
+  }
+  ASSERT_TRUE(run.separation.min_m.has_value());
+  EXPECT_GE(*run.separation.min_m, s.separation_m) << "closest at " << run.separation.at_s << " s";
+  EXPECT_EQ(run.separation.time_below_s, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Separation, CrossingScenario,
+                         ::testing::Values("swap_sides.scn", "abreast_to_column_crossed.scn"));
+
 }  // namespace
 }  // namespace usv::sim

@@ -286,7 +286,8 @@ TEST_P(ShippedFleetScenario, Loads) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Fleets, ShippedFleetScenario,
-                         ::testing::Values("wedge5.scn", "heavy_follower.scn", "reconfigure.scn"));
+                         ::testing::Values("wedge5.scn", "heavy_follower.scn", "reconfigure.scn", "swap_sides.scn",
+                                           "abreast_to_column_crossed.scn"));
 
 }  // namespace
 }  // namespace usv::sim
