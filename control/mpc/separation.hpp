@@ -62,6 +62,9 @@ struct SeparationSettings {
   /// A neighbour's region grows by age_s times this: a bound on how fast it can leave the
   /// positions it broadcast (the vessel's top speed: 50 N against the surge damping, 2.25 m/s).
   double stale_speed_mps = 2.3;
+  /// ... and by half this times the age squared, whichever is smaller: two admissible input
+  /// sequences from one state part at most this fast (50 N of surge on 33 kg, 1.5 m/s^2).
+  double stale_acceleration_mps2 = 1.6;
   /// A neighbour gets rows at the predicted steps where it is closer to this vessel's predicted
   /// position than its whole buffer plus this margin: a plan deviates from the previous one by
   /// far less than 3 m within one period, and the rows beyond it could not be active.
@@ -182,7 +185,12 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
     const NeighbourPrediction& n = neighbours.items[static_cast<std::size_t>(j)];
     // A NaN or huge age counts as kMaxNeighbourAgeS: the region stays large, it never vanishes.
     const double age = n.age_s <= 0.0 ? 0.0 : (n.age_s < kMaxNeighbourAgeS ? n.age_s : kMaxNeighbourAgeS);
-    const double growth = age * settings.stale_speed_mps;
+    // How far the neighbour can be from its prediction after `age`: no faster than its top speed,
+    // and, since its prediction starts from the same state, no more than half the largest
+    // acceleration difference times age squared (the smaller bound).
+    const double by_speed = age * settings.stale_speed_mps;
+    const double by_acceleration = 0.5 * settings.stale_acceleration_mps2 * age * age;
+    const double growth = by_acceleration < by_speed ? by_acceleration : by_speed;
     const Eigen::Vector2d q_now = neighbour_position_at(n, age);
     if (!q_now.allFinite() || !std::isfinite(growth)) continue;
     // The smallest distance to the follower, now or at a predicted step.

@@ -34,10 +34,21 @@ Scenario shipped(const char* file) {
 
 TEST(LockstepFleet, AtHalfThePeriodTheFirmwarePlansWhatTheSimulatorPlans) {
   // Below 0.075 s both plan 40 steps (ctl::horizon_for); when the firmware planned 20 the two
-  // were 0.004 m apart here.
+  // were 0.004 m apart here. Checked without the separation rows: with them, rows bind in this
+  // transient and the rudder's bang-bang choices part the runs by a few mm from the codec's
+  // quantization alone (docs/separation.md), which would hide a horizon mismatch.
   Scenario s = *paper_case(1);
   s.period_s = 0.05;
+  s.separation_m = 0.0;
   expect_lockstep_matches_offline(s, 0.001);
+}
+
+TEST(LockstepFleet, AtHalfThePeriodWithSeparationRowsTheFirmwareFollowsTheSimulator) {
+  // The same with the rows: within 0.01 m of MSSE, as the other fleets (measured: 3.3 mm).
+  Scenario s = *paper_case(1);
+  s.period_s = 0.05;
+  ASSERT_GT(s.separation_m, 0.0);
+  expect_lockstep_matches_offline(s, 0.01);
 }
 
 TEST(LockstepFleet, FiveFirmwareLoopsHoldTheWedgeAsOffline) { expect_lockstep_matches_offline(shipped("wedge5.scn"), 0.01); }

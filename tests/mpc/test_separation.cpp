@@ -147,7 +147,9 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
   const double m = s.planning_margin_m;
   EXPECT_GT(m, 0.0);
   EXPECT_LE(s.margin_speed_mps * kH, m + 1e-12) << "at h = 0.1 s the margin is planning_margin_m";
-  EXPECT_NEAR(rows[0].buffer_m, 0.5 * (d + m) + 0.4 * s.stale_speed_mps, 1e-12);
+  // 0.4 s old: the acceleration bound (0.128 m) is the smaller one.
+  EXPECT_NEAR(rows[0].buffer_m, 0.5 * (d + m) + 0.5 * s.stale_acceleration_mps2 * 0.4 * 0.4, 1e-12);
+  EXPECT_LT(0.5 * s.stale_acceleration_mps2 * 0.4 * 0.4, 0.4 * s.stale_speed_mps);
   EXPECT_NEAR(rows[Steps::kCount].buffer_m, d + m, 1e-12);
   EXPECT_EQ(rows[2 * Steps::kCount].neighbour, -1);
   // A lost neighbour (NaN or huge age) keeps the largest region, it never vanishes.
@@ -177,8 +179,8 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
   one.items[0] = follower_at(-3.9, 0.0);
   EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, one, rows, yielding), 0);
   EXPECT_EQ(yielding, 0U);
-  // A stale follower triggers earlier: 0.4 s old (growth 0.92 m), the leader yields to it at 3 m.
-  one.items[0] = follower_at(-3.0, 0.4);
+  // A stale follower triggers earlier: 2 s old (growth 3.2 m), the leader yields to it at 3 m.
+  one.items[0] = follower_at(-3.0, 2.0);
   EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, one, rows, yielding), Steps::kCount);
   yielding = 0;
   // Out of the relevance range: no rows.
@@ -187,6 +189,29 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
   set.count = 1;
   set.items[0] = set.items[1];
   EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), 0);
+}
+
+TEST(Separation, AStaleNeighboursRegionGrowsByTheSmallerOfItsSpeedAndAccelerationBounds) {
+  // growth(age) = min(v age, a age^2 / 2): quadratic for a beacon a few periods old, linear (top
+  // speed) for a long-lost one; never shrinking with age.
+  SeparationSettings s;
+  std::array<Eigen::Vector2d, kNp + 1> plan;
+  for (int k = 0; k <= kNp; ++k) plan[static_cast<std::size_t>(k)] = Eigen::Vector2d(0.8 * kH * k, 0.0);
+  std::array<SeparationRow, static_cast<std::size_t>(kMaxNeighbours * Steps::kCount)> rows;
+  std::uint32_t yielding = 0;
+  NeighbourSet set;
+  set.count = 1;
+  double previous = -1.0;
+  const double crossover_s = 2.0 * s.stale_speed_mps / s.stale_acceleration_mps2;
+  for (const double age : {0.0, 0.1, 0.3, 1.0, 2.0, crossover_s, 4.0, 10.0}) {
+    set.items[0] = straight_neighbour(Eigen::Vector2d(0.0, 2.0), Eigen::Vector2d(0.8, 0.0), 1, VesselRole::kLeader, age);
+    ASSERT_GT(build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding), 0) << age;
+    const double growth = rows[0].buffer_m - (s.separation_m + s.planning_margin_m);
+    const double expected = age < crossover_s ? 0.5 * s.stale_acceleration_mps2 * age * age : s.stale_speed_mps * age;
+    EXPECT_NEAR(growth, expected, 1e-9) << age;
+    EXPECT_GE(growth, previous) << age;
+    previous = growth;
+  }
 }
 
 TEST(Separation, TheMarginCoversWhatAPairClosesInOnePeriod) {
@@ -311,7 +336,8 @@ TEST(Separation, EachQpRowIsTheSignedDistanceOfTheModelsPositionToItsPlane) {
       const bool leader = n.role == VesselRole::kLeader;
       const double anchor = leader ? 1.0 : 0.5;
       const double margin = std::max(sep.planning_margin_m, sep.margin_speed_mps * kH);
-      const double buffer = anchor * (sep.separation_m + margin) + n.age_s * sep.stale_speed_mps;
+      const double growth = std::min(n.age_s * sep.stale_speed_mps, 0.5 * sep.stale_acceleration_mps2 * n.age_s * n.age_s);
+      const double buffer = anchor * (sep.separation_m + margin) + growth;
       const Eigen::Vector2d sight = n.position_m + n.age_s * n.velocity_mps - chi.head<2>();
       Eigen::Vector2d normal = sight.normalized();
       for (int t = 0; t < Steps::kCount; ++t) {
