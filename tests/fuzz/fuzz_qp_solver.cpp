@@ -312,6 +312,7 @@ QpStatus solve_checked(QpSolver<N, M>& solver, const QpProblem<N, M>& qp, const 
       const double tol = settings.primal_tol + 1e-14 * N * qp.A.row(r).cwiseAbs().dot(solver.x().cwiseAbs());
       feasible = feasible && ax(r) - qp.ubA(r) <= tol && qp.lbA(r) - ax(r) <= tol;
     }
+    if (!feasible) dump(qp, solver, "optimal but infeasible");
     FUZZ_CHECK(feasible, "optimal: every constraint within primal_tol at x");
   }
   const long cap = std::clamp(settings.max_iterations, 0, QpSolver<N, M>::kIterationHardCap);
