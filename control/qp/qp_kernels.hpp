@@ -84,6 +84,18 @@ inline void axpy2x2(double* __restrict y0, double* __restrict y1, const double* 
   }
 }
 
+/// Largest magnitude a QP's data may have: products of two such values (H x, A x, g'x) stay far
+/// from overflow (1e300 < 1.8e308), so a finite problem keeps a finite objective and residuals.
+inline constexpr double kMaxDataMagnitude = 1e150;
+
+/// True when every p[i], i < n, is at most kMaxDataMagnitude in magnitude (NaN fails).
+inline bool all_within_magnitude(const double* p, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!(p[i] <= kMaxDataMagnitude && p[i] >= -kMaxDataMagnitude)) return false;
+  }
+  return true;
+}
+
 /// True when every p[i], i < n, is finite: 0 x is (+-)0 for finite x and NaN otherwise.
 inline bool all_finite(const double* p, int n) {
   Double2 s0 = {0.0, 0.0};

@@ -223,17 +223,24 @@ class QpSolver {
   /// Finite H, g; no NaN bound; lower <= upper; no bound at the wrong infinity (A: RowStructure).
   bool validate(const Problem& qp) {
     if (!detail::all_finite(qp.H.data(), N * N) || !detail::all_finite(qp.g.data(), N)) return false;
+    // Finite data beyond kMaxDataMagnitude overflow in products (the objective became inf and a
+    // solve reported optimal at an infeasible x: tests/fuzz/corpus/fuzz_qp_solver/overflow-4x3).
+    if (!detail::all_within_magnitude(qp.H.data(), N * N) || !detail::all_within_magnitude(qp.g.data(), N) ||
+        !detail::all_within_magnitude(qp.A.data(), M * N)) {
+      return false;
+    }
+    const auto bound_ok = [](double v) { return !std::isfinite(v) || std::fabs(v) <= detail::kMaxDataMagnitude; };
     for (int i = 0; i < N; ++i) {
       const double lo = qp.lb(i);
       const double hi = qp.ub(i);
-      if (!(lo <= hi) || lo == Problem::kInf() || hi == -Problem::kInf()) return false;
+      if (!(lo <= hi) || lo == Problem::kInf() || hi == -Problem::kInf() || !bound_ok(lo) || !bound_ok(hi)) return false;
       lo_[at(i)] = lo;
       hi_[at(i)] = hi;
     }
     for (int r = 0; r < M; ++r) {
       const double lo = qp.lbA(r);
       const double hi = qp.ubA(r);
-      if (!(lo <= hi) || lo == Problem::kInf() || hi == -Problem::kInf()) return false;
+      if (!(lo <= hi) || lo == Problem::kInf() || hi == -Problem::kInf() || !bound_ok(lo) || !bound_ok(hi)) return false;
       lo_[at(N + r)] = lo;
       hi_[at(N + r)] = hi;
     }

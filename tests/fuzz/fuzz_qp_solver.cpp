@@ -151,7 +151,18 @@ template <int N, int M>
 bool valid(const QpProblem<N, M>& qp) {
   if (!finite_all(qp.H.data(), N * N) || !finite_all(qp.g.data(), N)) return false;
   if (M > 0 && !finite_all(qp.A.data(), M * N)) return false;
-  auto pair_ok = [](double lo, double hi) { return lo <= hi && lo != kInf && hi != -kInf; };
+  // Finite data beyond 1e150 in magnitude (products overflow) are refused too.
+  auto small = [](double v) { return std::fabs(v) <= 1e150; };
+  for (int i = 0; i < N * N; ++i)
+    if (!small(qp.H.data()[i])) return false;
+  for (int i = 0; i < N; ++i)
+    if (!small(qp.g(i))) return false;
+  for (int i = 0; i < M * N; ++i)
+    if (!small(qp.A.data()[i])) return false;
+  auto pair_ok = [](double lo, double hi) {
+    return lo <= hi && lo != kInf && hi != -kInf && (!std::isfinite(lo) || std::fabs(lo) <= 1e150) &&
+           (!std::isfinite(hi) || std::fabs(hi) <= 1e150);
+  };
   for (int i = 0; i < N; ++i)
     if (!pair_ok(qp.lb(i), qp.ub(i))) return false;
   for (int r = 0; r < M; ++r)
