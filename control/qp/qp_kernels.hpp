@@ -2,6 +2,7 @@
 /// Small dense kernels of the QP solver (control/qp): dot products and axpys on raw double
 /// arrays, two lanes wide. Every kernel takes its length at run time and reads or writes exactly
 /// that many elements (no padding assumed), so callers may pass any length >= 0.
+#include <cmath>
 #include <cstring>
 
 namespace usv::qp::detail {
@@ -88,27 +89,12 @@ inline void axpy2x2(double* __restrict y0, double* __restrict y1, const double* 
 /// from overflow (1e300 < 1.8e308), so a finite problem keeps a finite objective and residuals.
 inline constexpr double kMaxDataMagnitude = 1e150;
 
-/// True when every p[i], i < n, is at most kMaxDataMagnitude in magnitude (NaN fails).
+/// True when every p[i], i < n, is at most kMaxDataMagnitude in magnitude: finite and small
+/// enough in one pass (a NaN compares false). Branch-free, so the loop vectorizes.
 inline bool all_within_magnitude(const double* p, int n) {
-  for (int i = 0; i < n; ++i) {
-    if (!(p[i] <= kMaxDataMagnitude && p[i] >= -kMaxDataMagnitude)) return false;
-  }
-  return true;
-}
-
-/// True when every p[i], i < n, is finite: 0 x is (+-)0 for finite x and NaN otherwise.
-inline bool all_finite(const double* p, int n) {
-  Double2 s0 = {0.0, 0.0};
-  Double2 s1 = {0.0, 0.0};
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += load2(p + i) * 0.0;
-    s1 += load2(p + i + 2) * 0.0;
-  }
-  s0 += s1;
-  double s = s0[0] + s0[1];
-  for (; i < n; ++i) s += p[i] * 0.0;
-  return s == 0.0;
+  bool ok = true;
+  for (int i = 0; i < n; ++i) ok &= std::fabs(p[i]) <= kMaxDataMagnitude;
+  return ok;
 }
 
 }  // namespace usv::qp::detail

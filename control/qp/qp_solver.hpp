@@ -220,13 +220,13 @@ class QpSolver {
     return status_;
   }
 
-  /// Finite H, g; no NaN bound; lower <= upper; no bound at the wrong infinity (A: RowStructure).
+  /// H, g finite and within kMaxDataMagnitude, so are finite bounds; no NaN bound; lower <= upper;
+  /// no bound at the wrong infinity (A: RowStructure).
   bool validate(const Problem& qp) {
-    if (!detail::all_finite(qp.H.data(), N * N) || !detail::all_finite(qp.g.data(), N)) return false;
-    // Finite data beyond kMaxDataMagnitude overflow in products (the objective became inf and a
-    // solve reported optimal at an infeasible x: tests/fuzz/corpus/fuzz_qp_solver/overflow-4x3).
-    if (!detail::all_within_magnitude(qp.H.data(), N * N) || !detail::all_within_magnitude(qp.g.data(), N) ||
-        !detail::all_within_magnitude(qp.A.data(), M * N)) {
+    // Finite and at most kMaxDataMagnitude: larger data overflow in products (the objective became
+    // inf and a solve reported optimal at an infeasible x: tests/fuzz/corpus/fuzz_qp_solver/
+    // overflow-4x3). A is checked by rows_.update, once per change of A.
+    if (!detail::all_within_magnitude(qp.H.data(), N * N) || !detail::all_within_magnitude(qp.g.data(), N)) {
       return false;
     }
     const auto bound_ok = [](double v) { return !std::isfinite(v) || std::fabs(v) <= detail::kMaxDataMagnitude; };

@@ -21,16 +21,16 @@ class RowStructure {
   static constexpr int kConstraints = N + M;  ///< bounds + rows; also the Gram column of a root's "parent"
 
   /// Re-derives the structure when `a` differs bitwise from the cached copy (so -0.0 against 0.0
-  /// counts as a change), else O(1) beyond the comparison. False when A changed and has a
-  /// non-finite entry (the cached copy was checked when it was taken); the structure is then
-  /// invalid until the next successful update.
+  /// counts as a change), else O(1) beyond the comparison. False when A changed and has an
+  /// entry that is not finite or beyond kMaxDataMagnitude (the cached copy was checked when it
+  /// was taken); the structure is then invalid until the next successful update.
   bool update(const Eigen::Matrix<double, M, N>& a) {
     if constexpr (M > 0) {
       // Bitwise (libc's vectorized memcmp: 0.2 us at 60 x 60 against 1 us for an element loop).
       // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c): the bits are the test
       if (valid_ && std::memcmp(cache_.data(), a.data(), sizeof(double) * kM * kN) == 0) return true;
       valid_ = false;
-      if (!detail::all_finite(a.data(), M * N)) return false;
+      if (!detail::all_within_magnitude(a.data(), M * N)) return false;
       cache_ = a;
       for (int r = 0; r < M; ++r) {
         for (int j = 0; j < N; ++j) rows_[at(r) * kN + at(j)] = a(r, j);

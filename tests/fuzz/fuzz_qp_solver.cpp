@@ -152,7 +152,9 @@ bool valid(const QpProblem<N, M>& qp) {
   if (!finite_all(qp.H.data(), N * N) || !finite_all(qp.g.data(), N)) return false;
   if (M > 0 && !finite_all(qp.A.data(), M * N)) return false;
   // Finite data beyond 1e150 in magnitude (products overflow) are refused too.
-  auto small = [](double v) { return std::fabs(v) <= 1e150; };
+  constexpr double kMax = usv::qp::detail::kMaxDataMagnitude;
+  static_assert(kMax == 1e150, "docs/qp.md, step 1");
+  auto small = [](double v) { return std::fabs(v) <= kMax; };
   for (int i = 0; i < N * N; ++i)
     if (!small(qp.H.data()[i])) return false;
   for (int i = 0; i < N; ++i)
@@ -160,8 +162,8 @@ bool valid(const QpProblem<N, M>& qp) {
   for (int i = 0; i < M * N; ++i)
     if (!small(qp.A.data()[i])) return false;
   auto pair_ok = [](double lo, double hi) {
-    return lo <= hi && lo != kInf && hi != -kInf && (!std::isfinite(lo) || std::fabs(lo) <= 1e150) &&
-           (!std::isfinite(hi) || std::fabs(hi) <= 1e150);
+    return lo <= hi && lo != kInf && hi != -kInf && (!std::isfinite(lo) || std::fabs(lo) <= kMax) &&
+           (!std::isfinite(hi) || std::fabs(hi) <= kMax);
   };
   for (int i = 0; i < N; ++i)
     if (!pair_ok(qp.lb(i), qp.ub(i))) return false;

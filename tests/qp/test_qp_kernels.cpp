@@ -87,26 +87,28 @@ TEST(QpKernels, AxpysEqualTheElementLoopAndStopAtTheirLength) {
   }
 }
 
-TEST(QpKernels, AllFiniteFindsANonFiniteEntryAtEveryPositionAndIgnoresThePastTheEnd) {
+TEST(QpKernels, AllWithinMagnitudeFindsABadEntryAtEveryPositionAndIgnoresThePastTheEnd) {
   std::mt19937_64 rng(303);
+  const double too_big = std::nextafter(kMaxDataMagnitude, std::numeric_limits<double>::infinity());
   const double bad[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-                        -std::numeric_limits<double>::infinity()};
+                        -std::numeric_limits<double>::infinity(), too_big, -too_big,
+                        std::numeric_limits<double>::max()};
   for (int n = 0; n <= kMaxLength; ++n) {
     Buffer p = random_buffer(rng);
-    p[n] = bad[n % 3];  // past the end: never read
-    EXPECT_TRUE(all_finite(p.data(), n)) << "n " << n;
+    p[n] = bad[n % 6];  // past the end: never read
+    EXPECT_TRUE(all_within_magnitude(p.data(), n)) << "n " << n;
     for (int i = 0; i < n; ++i) {
       for (const double b : bad) {
         Buffer q = p;
         q[i] = b;
-        EXPECT_FALSE(all_finite(q.data(), n)) << "n " << n << " i " << i;
+        EXPECT_FALSE(all_within_magnitude(q.data(), n)) << "n " << n << " i " << i << " value " << b;
       }
     }
   }
-  // Huge finite values stay finite (0 x 1e308 is 0).
-  Buffer big{};
-  big.fill(std::numeric_limits<double>::max());
-  EXPECT_TRUE(all_finite(big.data(), kMaxLength));
+  // The bound itself is accepted, with either sign.
+  Buffer edge{};
+  for (std::size_t i = 0; i < edge.size(); ++i) edge[i] = (i % 2 == 0 ? 1.0 : -1.0) * kMaxDataMagnitude;
+  EXPECT_TRUE(all_within_magnitude(edge.data(), kMaxLength));
 }
 
 }  // namespace
