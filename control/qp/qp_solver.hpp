@@ -115,9 +115,12 @@ class QpSolver {
 
   /// How much of a Gram row this solve has formed.
   enum class RowState : std::uint8_t {
-    kEmpty,  ///< nothing: columns 0..N-1 come from the Cholesky factor when first needed
-    kHead,   ///< columns 0..N-1 (the sweep forms them for every row up front)
-    kFull,   ///< every column
+    kEmpty,  ///< nothing: columns 0..N-1 come from the Cholesky factor (or, for a dense row
+             ///< after a sweep, from the bound rows) when first needed
+    kHead,   ///< columns 0..N-1 (the sweep forms them up front for bounds and cumulative rows)
+    kFull,   ///< columns 0..N-1, the cumulative rows' columns and, for a dense row, its own
+             ///< diagonal; the other dense rows' columns are 0 (full_row() forms those of the
+             ///< dense rows in W when the row is a candidate, constraint_values() needs none)
   };
 
   static std::size_t at(int i) { return static_cast<std::size_t>(i); }
@@ -149,7 +152,7 @@ class QpSolver {
     swept_ = true;
     build_gram();
     unconstrained(qp, sweep_);
-    row_state_.fill(RowState::kHead);
+    mark_swept_heads();
     return dual_solve(qp, settings, warm, sweep_);
   }
 
@@ -284,9 +287,8 @@ class QpSolver {
     status_ = QpStatus::kOptimal;
   }
 
-  /// Fills the first N columns of every Gram row from the sweep's -H^-1: the bound block is
-  /// H^-1, a cumulative row's G(N + r, 0:N) = G(parent) + H^-1(unit) (O(N)), a dense row's
-  /// a_r' H^-1 (O(N^2)).
+  /// Fills the first N columns of the bound and cumulative Gram rows from the sweep's -H^-1: the
+  /// bound block is H^-1, a cumulative row's G(N + r, 0:N) = G(parent) + H^-1(unit) (O(N)).
   void build_gram() {
     for (int i = 0; i < N; ++i) {
       double* gi = gram_row(i);
@@ -306,43 +308,69 @@ class QpSolver {
           } else {
             for (int j = 0; j < N; ++j) dst[j] = hu[j];
           }
-        } else {
-          const double* a = rows_.row(r);
-          for (int j = 0; j < N; ++j) dst[j] = 0.0;
-          for (int c = 0; c < N; ++c) {
-            if (a[c] != 0.0) detail::axpy(dst, a[c], gram_row(c), N);
-          }
         }
+        // A dense row's a_r' H^-1 (O(N^2)) is formed by full_row() when the row is first needed:
+        // most dense rows of a solve never enter the working set.
       }
     }
   }
 
-  /// Row i of G, completed the first time it is needed in a solve: columns 0..N-1 as
-  /// H^-1 abar_i from the Cholesky factor unless the sweep formed them (O(N^2)); then columns
-  /// N..N+M-1, G(i, N + s) = G(i, 0:N) a_s (O(M) for cumulative rows, O(N) per dense row).
+  /// Columns 0..N-1 of dense row r's Gram row from the sweep's bound rows: a_r' H^-1 (O(N^2)).
+  void swept_dense_head(int r, double* dst) {
+    const double* a = rows_.row(r);
+    for (int j = 0; j < N; ++j) dst[j] = 0.0;
+    for (int c = 0; c < N; ++c) {
+      if (a[c] != 0.0) detail::axpy(dst, a[c], gram_row(c), N);
+    }
+  }
+
+  /// Row states after build_gram(): every head formed but the dense rows'.
+  void mark_swept_heads() {
+    row_state_.fill(RowState::kHead);
+    for (int t = 0; t < rows_.dense_count(); ++t) row_state_[at(N + rows_.dense_row(t))] = RowState::kEmpty;
+  }
+
+  /// Row i of G as a candidate for W needs it: G(i, j) for every constraint j of W and G(i, i).
+  /// The first time in a solve: columns 0..N-1 as H^-1 abar_i from the Cholesky factor or the
+  /// swept bound rows unless the sweep formed them (O(N^2)), the cumulative rows' columns
+  /// G(i, N + s) = G(i, source) + G(i, unit) (O(M)), and a dense row's own diagonal (O(N)).
+  /// Then at every call, the columns of the dense rows in W, G(i, N + s) = G(i, 0:N) a_s (O(N)
+  /// each): only those, since a dense row's column of a row is read only when that row is a
+  /// candidate and the dense row is in W (constraint_values() takes dense values from x).
   const double* full_row(int i) {
     double* gi = gram_row(i);
     const RowState state = row_state_[at(i)];
-    if (state == RowState::kFull) return gi;
-    row_state_[at(i)] = RowState::kFull;
-    if (state == RowState::kEmpty) {
-      if (i < N) {
-        cholesky_.solve_unit(i, gi);
-      } else if constexpr (M > 0) {
-        const double* a = rows_.row(i - N);
-        for (int j = 0; j < N; ++j) gi[j] = a[j];
-        cholesky_.solve(gi);
+    if (state != RowState::kFull) {
+      row_state_[at(i)] = RowState::kFull;
+      if (state == RowState::kEmpty) {
+        if (i < N) {
+          cholesky_.solve_unit(i, gi);
+        } else if constexpr (M > 0) {
+          if (swept_) {
+            swept_dense_head(i - N, gi);
+          } else {
+            const double* a = rows_.row(i - N);
+            for (int j = 0; j < N; ++j) gi[j] = a[j];
+            cholesky_.solve(gi);
+          }
+        }
+      }
+      if constexpr (M > 0) {
+        // Cumulative rows in increasing order (a parent precedes its children), branch-free.
+        for (int t = 0; t < rows_.chain_count(); ++t) {
+          const int s = rows_.chain_row(t);
+          gi[N + s] = gi[rows_.source(s)] + gi[rows_.unit(s)];
+        }
+        for (int t = 0; t < rows_.dense_count(); ++t) gi[N + rows_.dense_row(t)] = 0.0;
+        if (i >= N && rows_.unit(i - N) < 0) gi[i] = detail::dot(gi, rows_.row(i - N), N);
       }
     }
     if constexpr (M > 0) {
-      // Cumulative rows in increasing order (a parent precedes its children), branch-free.
-      for (int t = 0; t < rows_.chain_count(); ++t) {
-        const int s = rows_.chain_row(t);
-        gi[N + s] = gi[rows_.source(s)] + gi[rows_.unit(s)];
-      }
-      for (int t = 0; t < rows_.dense_count(); ++t) {
-        const int s = rows_.dense_row(t);
-        gi[N + s] = detail::dot(gi, rows_.row(s), N);
+      if (rows_.dense_count() > 0) {
+        for (int q = 0; q < ws_.size(); ++q) {
+          const int j = ws_.index(q);
+          if (j >= N && j != i && rows_.unit(j - N) < 0) gi[j] = detail::dot(gi, rows_.row(j - N), N);
+        }
       }
     }
     return gi;
@@ -382,13 +410,17 @@ class QpSolver {
     }
   }
 
-  /// Constraint values v = Abar x(lambda) for all constraints, O((N + M) k).
+  /// Constraint values v = Abar x(lambda) for all constraints, O((N + M) k + N M_dense): the
+  /// bounds and cumulative rows from the Gram rows of W, whose first N entries make
+  /// x(lambda) = v(0:N); a dense row's value is then a_s' x(lambda) (its Gram columns of the rows
+  /// of W are not formed).
   void constraint_values() {
     for (int i = 0; i < C; ++i) v_[at(i)] = v_unc_[at(i)];
     for (int q = 0; q < ws_.size(); ++q) {
       const double coef = -ws_.sign(q) * ws_.lambda(q);
       if (coef != 0.0) detail::axpy(v_.data(), coef, gram_row(ws_.index(q)), C);
     }
+    if constexpr (M > 0) rows_.dense_values(v_.data(), v_.data());
   }
 
   /// The DAQP-form dual active-set loop. Every pass either stops or changes the working set.

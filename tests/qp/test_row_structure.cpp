@@ -132,6 +132,46 @@ TEST(RowStructure, CumulativeRowsMatchTheDefinitionAndValuesAreAbarX) {
   EXPECT_GT(dense, 1000);
 }
 
+/// The classes an update of a changed A derives row by row (only rows whose entries, or whose
+/// earlier rows, changed) against those of a structure that sees the same A first: identical,
+/// over chains of edits of one to three rows each (LTV QPs change a few dense rows per solve).
+TEST(RowStructure, AnUpdateOfSomeRowsClassifiesAsAFreshStructureDoes) {
+  std::mt19937_64 rng(77);
+  std::uniform_int_distribution<int> which(0, kRowsM - 1);
+  std::uniform_int_distribution<int> edits(1, 3);
+  Rows incremental;
+  MatrixA a = random_rows(rng);
+  ASSERT_TRUE(incremental.update(a));
+  int changed_classes = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int before = incremental.structured_rows();
+    // Replace one to three rows by rows of another random A (any kind, anywhere in the chain).
+    const MatrixA donor = random_rows(rng);
+    for (int e = edits(rng); e > 0; --e) {
+      const int r = which(rng);
+      a.row(r) = donor.row(which(rng));
+    }
+    ASSERT_TRUE(incremental.update(a));
+    Rows fresh;
+    ASSERT_TRUE(fresh.update(a));
+    for (int r = 0; r < kRowsM; ++r) {
+      ASSERT_EQ(incremental.unit(r), fresh.unit(r)) << "trial " << trial << " row " << r;
+      ASSERT_EQ(incremental.parent(r), fresh.parent(r)) << "trial " << trial << " row " << r;
+      if (incremental.unit(r) >= 0) {
+        ASSERT_EQ(incremental.source(r), fresh.source(r));
+      }
+    }
+    ASSERT_EQ(incremental.structured_rows(), fresh.structured_rows());
+    ASSERT_EQ(incremental.chain_count(), fresh.chain_count());
+    ASSERT_EQ(incremental.dense_count(), fresh.dense_count());
+    for (int t = 0; t < fresh.chain_count(); ++t) ASSERT_EQ(incremental.chain_row(t), fresh.chain_row(t));
+    for (int t = 0; t < fresh.dense_count(); ++t) ASSERT_EQ(incremental.dense_row(t), fresh.dense_row(t));
+    changed_classes += incremental.structured_rows() != before ? 1 : 0;
+    if (trial % 100 == 0) check_structure(incremental, a);
+  }
+  EXPECT_GT(changed_classes, 500);  // the edits did move rows between classes
+}
+
 TEST(RowStructure, TheCacheFollowsEveryBitwiseChangeAndRejectsNonFiniteRows) {
   MatrixA a = MatrixA::Zero();
   for (int r = 0; r < kRowsM; ++r) {
