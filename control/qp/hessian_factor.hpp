@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "qp/qp_kernels.hpp"
@@ -41,10 +42,10 @@ class CholeskyFactor {
     if (!(max_diag > 0.0)) return false;
     const double pivot_floor = convexity_tol * (max_diag + diagonal_shift);
     for (int j = 0; j < N; ++j) {
-      const double* hj = h.data() + at(j) * kN;  // column j of h (its lower part is used)
-      double* c = col(j);
-      for (int i = j; i < N; ++i) c[i] = hj[i];
-      if (diagonal_shift != 0.0) c[j] += diagonal_shift;
+      // Column j of h from the diagonal down (its lower part is used); libc's memcpy, where the
+      // element loop stayed scalar.
+      std::memcpy(col(j) + j, h.data() + at(j) * kN + at(j), sizeof(double) * at(N - j));
+      if (diagonal_shift != 0.0) col(j)[j] += diagonal_shift;
     }
     for (int j = 0; j < N; j += 2) {
       double* c0 = col(j);
@@ -116,8 +117,9 @@ class CholeskyFactor {
     c[j] = std::sqrt(pivot);
     const double inv = 1.0 / c[j];
     inv_diag_[at(j)] = inv;
-    for (int i = j + 1; i < N; ++i) c[i] *= inv;
-    for (int i = j; i < N; ++i) rows_[at(i) * kN + at(j)] = c[i];
+    detail::scale(c + j + 1, inv, N - j - 1);
+    double* r = &rows_[at(j) * kN + at(j)];  // L(j, j), then down column j of the row-major copy
+    for (int i = j; i < N; ++i, r += kN) *r = c[i];
     return true;
   }
 

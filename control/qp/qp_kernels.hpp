@@ -86,6 +86,14 @@ inline void axpy(double* __restrict y, double alpha, const double* __restrict x,
   if (i < n) y[i] += alpha * x[i];
 }
 
+/// y[i] *= alpha for i < n, two lanes at a time (each element rounds as y[i] * alpha).
+inline void scale(double* y, double alpha, int n) {
+  const Double2 va = {alpha, alpha};
+  int i = 0;
+  for (; i + 2 <= n; i += 2) store2(y + i, load2(y + i) * va);
+  if (i < n) y[i] *= alpha;
+}
+
 /// y0[i] += a0 x[i] and y1[i] += a1 x[i] for i < n: one load of x for two columns.
 inline void axpy2(double* __restrict y0, double a0, double* __restrict y1, double a1, const double* __restrict x,
                   int n) {
