@@ -165,6 +165,38 @@ constexpr double separation_slack_weight(int s, double last) {
 /// follower) get neighbour = -1. yielding: bit i set when this vessel (a leader) yields to the
 /// neighbour of id i (i < 32), kept across steps by the caller for the hysteresis. Returns the
 /// number of used rows.
+/// How far a neighbour can be from its prediction after age_s: no faster than its top speed,
+/// and, since its prediction starts from the same state, no more than half the largest
+/// acceleration difference times age squared (the smaller bound).
+inline double stale_growth_m(const SeparationSettings& settings, double age_s) {
+  const double by_speed = age_s * settings.stale_speed_mps;
+  const double by_acceleration = 0.5 * settings.stale_acceleration_mps2 * age_s * age_s;
+  return by_acceleration < by_speed ? by_acceleration : by_speed;
+}
+
+/// Slot of row (neighbour j, row step t) in the rows array.
+template <int Np>
+constexpr std::size_t separation_row_slot(int j, int t) {
+  return static_cast<std::size_t>(j) * static_cast<std::size_t>(SeparationSteps<Np>::kCount) +
+         static_cast<std::size_t>(t);
+}
+
+/// At the horizon's end the pair must also be able to stop: neither vessel can reverse, so this
+/// vessel's share (anchor) of the distance their closing speed along `normal` covers in
+/// braking_time_s, from the plan's last step s and the neighbour's prediction (0 when opening).
+template <int Np>
+double braking_buffer_m(const SeparationSettings& settings, const std::array<Eigen::Vector2d, Np + 1>& own_plan,
+                        const NeighbourPrediction& n, double age, double period_s, int s, double anchor,
+                        const Eigen::Vector2d& normal) {
+  if (!(settings.braking_time_s > 0.0)) return 0.0;
+  const Eigen::Vector2d& p = own_plan[static_cast<std::size_t>(s)];
+  const Eigen::Vector2d q = neighbour_position_at(n, age + period_s * static_cast<double>(s));
+  const Eigen::Vector2d own_v = (p - own_plan[static_cast<std::size_t>(s - 1)]) / period_s;
+  const Eigen::Vector2d q_v = (q - neighbour_position_at(n, age + period_s * static_cast<double>(s - 1))) / period_s;
+  const double closing = normal.dot(own_v - q_v);
+  return closing > 0.0 && std::isfinite(closing) ? anchor * settings.braking_time_s * closing : 0.0;
+}
+
 template <int Np>
 int build_separation_rows(const SeparationSettings& settings, const Eigen::Vector2d& own_now,
                           const std::array<Eigen::Vector2d, Np + 1>& own_plan, double period_s,
@@ -177,7 +209,7 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
   int used = 0;
   for (int j = 0; j < kMaxNeighbours; ++j) {
     for (int t = 0; t < Steps::kCount; ++t) {
-      SeparationRow& row = rows[static_cast<std::size_t>(j * Steps::kCount + t)];
+      SeparationRow& row = rows[separation_row_slot<Np>(j, t)];
       row = SeparationRow{};
       row.step = Steps::step(t);
     }
@@ -185,12 +217,7 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
     const NeighbourPrediction& n = neighbours.items[static_cast<std::size_t>(j)];
     // A NaN or huge age counts as kMaxNeighbourAgeS: the region stays large, it never vanishes.
     const double age = n.age_s <= 0.0 ? 0.0 : (n.age_s < kMaxNeighbourAgeS ? n.age_s : kMaxNeighbourAgeS);
-    // How far the neighbour can be from its prediction after `age`: no faster than its top speed,
-    // and, since its prediction starts from the same state, no more than half the largest
-    // acceleration difference times age squared (the smaller bound).
-    const double by_speed = age * settings.stale_speed_mps;
-    const double by_acceleration = 0.5 * settings.stale_acceleration_mps2 * age * age;
-    const double growth = by_acceleration < by_speed ? by_acceleration : by_speed;
+    const double growth = stale_growth_m(settings, age);
     const Eigen::Vector2d q_now = neighbour_position_at(n, age);
     if (!q_now.allFinite() || !std::isfinite(growth)) continue;
     // The smallest distance to the follower, now or at a predicted step.
@@ -230,18 +257,13 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
       const double dist = dq.norm();
       if (!std::isfinite(dist)) continue;
       if (dist >= kept_m && dist > 1e-9) trusted = dq / dist;
-      // At the horizon's end the pair must also be able to stop: neither vessel can reverse, so
-      // its share of the distance its closing speed (previous plan, neighbour's prediction)
-      // covers while coasting is added to the last row's buffer.
+      // The last row's buffer also holds the pair's braking distance.
       double row_buffer = buffer;
-      if (t == Steps::kCount - 1 && settings.braking_time_s > 0.0) {
-        const Eigen::Vector2d own_v = (p - own_plan[static_cast<std::size_t>(s - 1)]) / period_s;
-        const Eigen::Vector2d q_v = (q - neighbour_position_at(n, age + period_s * static_cast<double>(s - 1))) / period_s;
-        const double closing = trusted.dot(own_v - q_v);
-        if (closing > 0.0 && std::isfinite(closing)) row_buffer += share.anchor * settings.braking_time_s * closing;
+      if (t == Steps::kCount - 1) {
+        row_buffer += braking_buffer_m<Np>(settings, own_plan, n, age, period_s, s, share.anchor, trusted);
       }
       if (dist > d_safe + growth + (row_buffer - buffer) + settings.relevance_margin_m) continue;
-      SeparationRow& row = rows[static_cast<std::size_t>(j * Steps::kCount + t)];
+      SeparationRow& row = rows[separation_row_slot<Np>(j, t)];
       row.neighbour = j;
       row.normal = trusted;
       row.buffer_m = row_buffer;
