@@ -140,7 +140,7 @@ class QpSolver {
       unconstrained(qp, cholesky_);
       if (shortcut && unconstrained_feasible(settings)) {
         finish_unconstrained(qp);
-        if (primal_feasible(settings)) return status_;
+        if (primal_feasible(settings)) return representable();
         // Refinement moved x past a bound (rounding of an ill-conditioned H): the dual method.
       }
     }
@@ -169,10 +169,21 @@ class QpSolver {
     for (int round = 0; round <= kReanchors; ++round) {
       iterate(settings);
       finish(qp, h_inv);
-      if (status_ != QpStatus::kOptimal || primal_feasible(settings)) return status_;
+      if (status_ != QpStatus::kOptimal) return status_;
+      if (primal_feasible(settings)) return representable();
       reanchor();
     }
     return fail(QpStatus::kIllConditioned);
+  }
+
+  /// An optimal result stays optimal only when its objective and multipliers are finite: rows of
+  /// tiny entries (1e-152, within the data bound) can put the minimizer at |x| ~ 1e152, whose
+  /// objective overflows (tests/fuzz/corpus/fuzz_qp_solver/overflow-tiny-row); that problem needs
+  /// rescaling: ill_conditioned. A finite objective implies a finite x. O(|W|).
+  QpStatus representable() {
+    bool finite = std::isfinite(objective_);
+    for (int q = 0; q < ws_.size(); ++q) finite = finite && std::isfinite(ws_.lambda(q));
+    return finite ? status_ : fail(QpStatus::kIllConditioned);
   }
 
   /// True when x_ satisfies every bound within primal_tol and every row within primal_tol plus the

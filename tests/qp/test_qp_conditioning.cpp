@@ -156,5 +156,29 @@ TEST(QpConditioning, RowsOfLargeEntriesAreOptimalWithinTheirRounding) {
   EXPECT_LE((violation<4, 3>(qp, s.x())), 1e-9 + 8 * 4 * 2.3e-16 * 1e6 * x_exact.cwiseAbs().sum());
 }
 
+// A row of tiny entries (within the data bound) whose bounds put the minimizer at |x| ~ 7.5e152:
+// the objective overflows, so the point cannot be reported (the fuzzer's input, corpus
+// overflow-tiny-row). Scaled up by 1e140 the same row is an ordinary problem: optimal.
+TEST(QpConditioning, AMinimizerWhoseObjectiveOverflowsIsIllConditionedNotOptimal) {
+  QpProblem<4, 3> qp;
+  qp.H << 83.015625, 74.390625, 74.390625, 74.390625, 74.390625, 157.40625, 148.78125, 73.3125, 74.390625, 148.78125,
+      231.796875, 78.703125, 74.390625, 73.3125, 78.703125, 315.984375;
+  qp.g.setZero();
+  const double inf = QpProblem<4, 3>::kInf();
+  qp.lb << 0.0, -15.5, -inf, -inf;
+  qp.ub << 0.0, inf, inf, inf;
+  qp.A << 0.0, 0.0, 0.0, 1.0143335825372196e-152, 0.0, 0.0, 0.0, 0.0, 0.0, 5.375, 5.375, 5.375;
+  qp.lbA << 7.625, 0.0, 5.375;
+  qp.ubA << 8.0, 0.0, 5.375;
+  QpSolver<4, 3> s;
+  EXPECT_EQ(s.solve(qp), QpStatus::kIllConditioned);
+  EXPECT_TRUE(std::isnan(s.objective()));
+  EXPECT_EQ(s.x(), (Eigen::Vector4d::Zero()));
+  qp.A(0, 3) *= 1e140;
+  ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
+  EXPECT_TRUE(std::isfinite(s.objective()));
+  EXPECT_LE((violation<4, 3>(qp, s.x())), 1e-9);
+}
+
 }  // namespace
 }  // namespace usv::qp::test
