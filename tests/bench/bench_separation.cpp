@@ -168,26 +168,18 @@ void BM_Separation_Step(benchmark::State& state) {
   state.counters["not_optimal"] = static_cast<double>(not_optimal);
 }
 
+/// The neighbour sets of both registrations: 0, 2 and 8 in range, 2 and 8 inside the buffer.
+void neighbour_sets(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"neighbours", "close"})->Args({0, 0})->Args({2, 0})->Args({8, 0})->Args({2, 1})->Args({8, 1});
+}
+
 }  // namespace
 
-BENCHMARK(BM_Separation_Step)
-    ->ArgNames({"neighbours", "close"})
-    ->Args({0, 0})
-    ->Args({2, 0})
-    ->Args({8, 0})
-    ->Args({2, 1})
-    ->Args({8, 1})
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Separation_Step)->Apply(neighbour_sets)->UseManualTime()->Unit(benchmark::kMicrosecond);
 // The same, exactly once over the 1000 recorded calls: the instruction counts under callgrind.
 BENCHMARK(BM_Separation_Step)
     ->Name("BM_Separation_Replay1000")
-    ->ArgNames({"neighbours", "close"})
-    ->Args({0, 0})
-    ->Args({2, 0})
-    ->Args({8, 0})
-    ->Args({2, 1})
-    ->Args({8, 1})
+    ->Apply(neighbour_sets)
     ->Iterations(1000)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);

@@ -53,6 +53,17 @@ NeighbourPrediction beacon_of(const Mpc& mpc, const State& chi, std::uint8_t id,
   return n;
 }
 
+/// This vessel's plan in the row tests: along x at 0.8 m/s from the origin.
+using Plan = std::array<Eigen::Vector2d, kNp + 1>;
+Plan straight_plan() {
+  Plan plan;
+  for (int k = 0; k <= kNp; ++k) plan[static_cast<std::size_t>(k)] = Eigen::Vector2d(0.8 * kH * k, 0.0);
+  return plan;
+}
+
+/// The rows of build_separation_rows, all slots.
+using Rows = std::array<SeparationRow, static_cast<std::size_t>(kMaxNeighbours * Steps::kCount)>;
+
 /// A neighbour moving at constant velocity from p0 (its beacon predicts exactly that).
 NeighbourPrediction straight_neighbour(const Eigen::Vector2d& p0, const Eigen::Vector2d& v, std::uint8_t id, VesselRole role,
                                        double age_s = 0.0) {
@@ -133,13 +144,12 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
   EXPECT_TRUE(separation_share(VesselRole::kLeader, VesselRole::kFollower, 2.4, d).rows);
 
   SeparationSettings s;
-  std::array<Eigen::Vector2d, kNp + 1> plan;
-  for (int k = 0; k <= kNp; ++k) plan[static_cast<std::size_t>(k)] = Eigen::Vector2d(0.8 * kH * k, 0.0);
+  const Plan plan = straight_plan();
   NeighbourSet set;
   set.count = 2;
   set.items[0] = straight_neighbour(Eigen::Vector2d(0.0, 3.0), Eigen::Vector2d(0.8, 0.0), 1, VesselRole::kFollower, 0.4);
   set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -3.0), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kLeader, 0.0);
-  std::array<SeparationRow, static_cast<std::size_t>(kMaxNeighbours * Steps::kCount)> rows;
+  Rows rows;
   std::uint32_t yielding = 0;
   const int used = build_separation_rows<kNp>(s, plan[0], plan, kH, set, rows, yielding);
   EXPECT_EQ(used, 2 * Steps::kCount);
@@ -195,9 +205,8 @@ TEST(Separation, AStaleNeighboursRegionGrowsByTheSmallerOfItsSpeedAndAcceleratio
   // growth(age) = min(v age, a age^2 / 2): quadratic for a beacon a few periods old, linear (top
   // speed) for a long-lost one; never shrinking with age.
   SeparationSettings s;
-  std::array<Eigen::Vector2d, kNp + 1> plan;
-  for (int k = 0; k <= kNp; ++k) plan[static_cast<std::size_t>(k)] = Eigen::Vector2d(0.8 * kH * k, 0.0);
-  std::array<SeparationRow, static_cast<std::size_t>(kMaxNeighbours * Steps::kCount)> rows;
+  const Plan plan = straight_plan();
+  Rows rows;
   std::uint32_t yielding = 0;
   NeighbourSet set;
   set.count = 1;
@@ -219,7 +228,7 @@ TEST(Separation, TheMarginCoversWhatAPairClosesInOnePeriod) {
   SeparationSettings s;
   std::array<Eigen::Vector2d, kNp + 1> plan;
   for (int k = 0; k <= kNp; ++k) plan[static_cast<std::size_t>(k)] = Eigen::Vector2d(0.8 * 0.2 * k, 0.0);
-  std::array<SeparationRow, static_cast<std::size_t>(kMaxNeighbours * Steps::kCount)> rows;
+  Rows rows;
   std::uint32_t yielding = 0;
   NeighbourSet set;
   set.count = 1;
@@ -237,9 +246,8 @@ TEST(Separation, TheLastRowKeepsTheCoastingDistanceOfAClosingPair) {
   // braking_time_s times its share of the closing speed.
   SeparationSettings s;
   ASSERT_GT(s.braking_time_s, 0.0);
-  std::array<Eigen::Vector2d, kNp + 1> plan;
-  for (int k = 0; k <= kNp; ++k) plan[static_cast<std::size_t>(k)] = Eigen::Vector2d(0.8 * kH * k, 0.0);
-  std::array<SeparationRow, static_cast<std::size_t>(kMaxNeighbours * Steps::kCount)> rows;
+  const Plan plan = straight_plan();
+  Rows rows;
   std::uint32_t yielding = 0;
   NeighbourSet set;
   set.count = 1;
