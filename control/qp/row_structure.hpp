@@ -50,10 +50,11 @@ class RowStructure {
         }
         const bool depends_on_earlier = kind_[at(r)] == RowKind::kChained || kind_[at(r)] == RowKind::kUnmatched;
         if (changed || (earlier_changed && depends_on_earlier)) {
-          const RowKind kind = kind_[at(r)];
-          const int parent = parent_[at(r)];
+          const RowKind kind_before = kind_[at(r)];
+          const int parent_before = parent_[at(r)];
           classify_row(r);
-          earlier_changed = earlier_changed || changed || kind != kind_[at(r)] || parent != parent_[at(r)];
+          earlier_changed =
+              earlier_changed || changed || kind_before != kind_[at(r)] || parent_before != parent_[at(r)];
         }
         structured_rows_ += unit_[at(r)] >= 0 ? 1 : 0;
       }
