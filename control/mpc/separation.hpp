@@ -3,7 +3,7 @@
 /// Schwager, IEEE RA-L 2017) on the neighbours' predicted positions, as linear rows of the
 /// condensed QP of QihMpc (docs/separation.md). This header holds the data a vessel receives about
 /// its neighbours and the geometry of the rows; QihMpc turns each row into a QP row on U.
-/// Fixed-size, no heap, no throw, every loop bounded by a compile-time constant.
+/// Fixed-size: no heap, no exceptions, every loop bounded by a compile-time constant.
 #include <Eigen/Core>
 
 #include <array>
