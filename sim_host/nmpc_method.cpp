@@ -94,6 +94,7 @@ void NmpcMethod::record(int vessel, double t_s, const ctl::VesselStep& step) {
   ++st.steps;
   st.terminal_inside += report.terminal_inside ? 1 : 0;
   st.terminal_recomputed += report.terminal_recomputed ? 1 : 0;
+  st.model_held += report.model_held ? 1 : 0;
   st.not_optimal += report.qp_status == qp::QpStatus::kOptimal ? 0 : 1;
   st.fallbacks += report.fallback ? 1 : 0;
   st.fallbacks_after_5s += (report.fallback && t_s > 5.0) ? 1 : 0;
@@ -182,6 +183,7 @@ std::string NmpcMethod::extra_metrics_json(const std::array<std::string, kMaxVes
   std::string terminal = ", \"terminal_region_fraction\": {";
   std::string qp = ", \"qp\": {";
   std::string recomputed = ", \"terminal_recomputed_fraction\": {";
+  std::string held = ", \"model_held_fraction\": {";
   char buf[320];
   for (int i = 0; i < vessel_count_; ++i) {
     const NmpcStats& st = stats_[static_cast<std::size_t>(i)];
@@ -191,6 +193,8 @@ std::string NmpcMethod::extra_metrics_json(const std::array<std::string, kMaxVes
     terminal += buf;
     std::snprintf(buf, sizeof buf, "%s\"%s\": %.6g", i == 0 ? "" : ", ", name, st.terminal_recomputed / steps);
     recomputed += buf;
+    std::snprintf(buf, sizeof buf, "%s\"%s\": %.6g", i == 0 ? "" : ", ", name, st.model_held / steps);
+    held += buf;
     std::snprintf(buf, sizeof buf,
                   "%s\"%s\": {\"solves\": %ld, \"not_optimal\": %ld, \"fallbacks\": %ld, \"fallbacks_after_5s\": %ld, "
                   "\"max_iterations\": %d, \"mean_iterations\": %.6g}",
@@ -217,7 +221,7 @@ std::string NmpcMethod::extra_metrics_json(const std::array<std::string, kMaxVes
     }
     link += follow + "}";
   }
-  return terminal + "}" + recomputed + "}" + qp + "}" + settings + link;
+  return terminal + "}" + recomputed + "}" + held + "}" + qp + "}" + settings + link;
 }
 
 }  // namespace usv::sim

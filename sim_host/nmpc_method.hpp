@@ -44,6 +44,7 @@ using ctl::kOursHorizon;
 struct NmpcStats {
   long steps = 0;
   long terminal_inside = 0, terminal_recomputed = 0;  ///< steps inside the terminal set; DARE solved
+  long model_held = 0;                                 ///< steps that held the prediction model (and H)
   long not_optimal = 0, fallbacks = 0, fallbacks_after_5s = 0;
   long iterations_total = 0;
   int iterations_max = 0;

@@ -50,6 +50,10 @@ inline constexpr double kOursMaxDriftRad = 0.5;
 /// this close to where they were computed (docs/mpc.md, terminal ingredients).
 inline constexpr mpc::TerminalReuse kOursTerminalReuse{true, 0.05, 0.01, 0.01, 0.0};
 
+/// ... and holds the prediction model's Jacobian, with the condensed Hessian and its factor, while
+/// the current state stays this close to where it was formed (docs/mpc.md, prediction reuse).
+inline constexpr mpc::PredictionReuse kOursPredictionReuse{true, 0.05, 0.01, 0.01, 0.01};
+
 inline DesiredStateSettings desired_settings_of(const FormationControlSettings& s) {
   DesiredStateSettings d;
   if (s.variant == ControllerVariant::kOurs) d.max_drift_rad = kOursMaxDriftRad;
@@ -66,7 +70,10 @@ inline mpc::MpcSettings mpc_settings_of(const FormationControlSettings& s,
   m.period_s = s.period_s;
   m.linearization = s.variant == ControllerVariant::kOurs ? mpc::Linearization::kCurrentState
                                                           : mpc::Linearization::kDesired;
-  if (s.variant == ControllerVariant::kOurs) m.terminal_reuse = kOursTerminalReuse;
+  if (s.variant == ControllerVariant::kOurs) {
+    m.terminal_reuse = kOursTerminalReuse;
+    m.prediction_reuse = kOursPredictionReuse;
+  }
   return m;
 }
 

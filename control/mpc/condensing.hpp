@@ -30,12 +30,12 @@ void step_responses(const StateJacobian& a, const InputJacobian& b, std::array<I
 ///   sum_{s=1}^{Np-1} e(s)' Q e(s) + xi(Np)' P xi(Np) + sum_i dtau_i' R dtau_i,
 /// with e(s) = free(s) + sum_i S_{s-i} dtau_i - chi_d(s) and xi(Np) = [e(Np); tau(Np-1) - tau_d(Np-1)],
 /// as 1/2 U' H U + g' U + const (H = 2 (...), g = 2 (...), the QpProblem convention).
-/// free_error(s) = free(s) - chi_d(s) for s = 0 .. Np; tau_error = tau(k-1) - tau_d(Np-1).
+/// The Hessian H depends on the model (S), Q, R and P only; condensed_gradient below adds the
+/// errors. A step that holds its model (QihMpc, PredictionReuse) keeps H and forms only g.
 template <int Np, int Nc>
-void condensed_cost(const std::array<InputJacobian, Np + 1>& s, const State& q_diagonal, const Input& r_diagonal,
-                    const Eigen::Matrix<double, kXiDim, kXiDim>& p, const std::array<State, Np + 1>& free_error,
-                    const Input& tau_error, Eigen::Matrix<double, kInputDim * Nc, kInputDim * Nc>& h,
-                    Eigen::Matrix<double, kInputDim * Nc, 1>& g) {
+void condensed_hessian(const std::array<InputJacobian, Np + 1>& s, const State& q_diagonal, const Input& r_diagonal,
+                       const Eigen::Matrix<double, kXiDim, kXiDim>& p,
+                       Eigen::Matrix<double, kInputDim * Nc, kInputDim * Nc>& h) {
   static_assert(Nc >= 1 && Nc <= Np, "control horizon must be within the prediction horizon");
   const auto at = [](int n) { return static_cast<std::size_t>(n); };
   std::array<InputJacobian, Np> qs;  // Q S_m, m = 1 .. Np-1 (index 0 unused)
@@ -82,7 +82,15 @@ void condensed_cost(const std::array<InputJacobian, Np + 1>& s, const State& q_d
     }
     h(c, c) *= 2.0;
   }
-  // Gradient: g_i = 2 (sum_{t>i} S_{t-i}' Q e(t) + [S_{Np-i}; I]' P xi_free).
+}
+
+/// The gradient of the cost above: g_i = 2 (sum_{t>i} S_{t-i}' Q e(t) + [S_{Np-i}; I]' P xi_free).
+/// free_error(s) = free(s) - chi_d(s) for s = 0 .. Np; tau_error = tau(k-1) - tau_d(Np-1).
+template <int Np, int Nc>
+void condensed_gradient(const std::array<InputJacobian, Np + 1>& s, const State& q_diagonal,
+                        const Eigen::Matrix<double, kXiDim, kXiDim>& p, const std::array<State, Np + 1>& free_error,
+                        const Input& tau_error, Eigen::Matrix<double, kInputDim * Nc, 1>& g) {
+  const auto at = [](int n) { return static_cast<std::size_t>(n); };
   std::array<State, Np> qe;
   for (int t = 1; t < Np; ++t) qe[at(t)] = q_diagonal.cwiseProduct(free_error[at(t)]);
   Eigen::Matrix<double, kXiDim, 1> xi_free;
@@ -93,6 +101,16 @@ void condensed_cost(const std::array<InputJacobian, Np + 1>& s, const State& q_d
     for (int t = i + 1; t < Np; ++t) gi += s[at(t - i)].transpose().lazyProduct(qe[at(t)]);
     g.template segment<kInputDim>(kInputDim * i) = 2.0 * gi;
   }
+}
+
+/// Both: H and g of the condensed cost.
+template <int Np, int Nc>
+void condensed_cost(const std::array<InputJacobian, Np + 1>& s, const State& q_diagonal, const Input& r_diagonal,
+                    const Eigen::Matrix<double, kXiDim, kXiDim>& p, const std::array<State, Np + 1>& free_error,
+                    const Input& tau_error, Eigen::Matrix<double, kInputDim * Nc, kInputDim * Nc>& h,
+                    Eigen::Matrix<double, kInputDim * Nc, 1>& g) {
+  condensed_hessian<Np, Nc>(s, q_diagonal, r_diagonal, p, h);
+  condensed_gradient<Np, Nc>(s, q_diagonal, p, free_error, tau_error, g);
 }
 
 }  // namespace usv::mpc

@@ -26,6 +26,23 @@ struct TerminalReuse {
   double heading_rad = 0.0;  ///< largest change of psi, only when x and y are weighed differently
 };
 
+/// When the prediction model's state Jacobian of an earlier step is held (docs/mpc.md, prediction
+/// reuse): while the current-state linearization point has moved less than these since the
+/// Jacobian was formed, and the terminal ingredients were not recomputed, A is the held one turned
+/// to the current heading and the affine term c stays exact at the current state (so x(k+1|k) is
+/// exact for tau(k-1)). The condensed Hessian is then bitwise the held step's, and the QP reuses its
+/// factor (qp_solver.hpp). Only when x and y weigh alike (the Hessian is then heading-invariant)
+/// and with Linearization::kCurrentState.
+struct PredictionReuse {
+  bool enabled = false;      ///< false: the Jacobian at the current state at every step
+  double speed_mps = 0.0;    ///< largest change of u and of v
+  double rate_radps = 0.0;   ///< largest change of p and of r
+  double roll_rad = 0.0;     ///< largest change of the (clamped) roll
+  /// Largest change of the heading of the terminal point relative to the vessel's: the terminal
+  /// weight is turned by the first, the prediction by the second, so the Hessian depends on it.
+  double heading_rad = 0.0;
+};
+
 /// Settings of the controller (Table 2 and our choices; docs/mpc.md).
 struct MpcSettings {
   Eigen::Matrix<double, kStateDim, 1> q_diagonal = Eigen::Matrix<double, kStateDim, 1>::Ones();  ///< Q
@@ -37,6 +54,7 @@ struct MpcSettings {
   double min_terminal_speed_mps = 0.2;        ///< surge floor of the terminal linearization point
   double max_linearization_roll_rad = 0.0;    ///< roll used in Jacobians is clamped to this
   TerminalReuse terminal_reuse;
+  PredictionReuse prediction_reuse;
   qp::QpSettings qp;
   SeparationSettings separation;              ///< rows against neighbours (step() with a NeighbourSet)
 };

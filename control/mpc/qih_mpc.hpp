@@ -38,6 +38,7 @@ struct MpcStepReport {
   MatrixEquationStatus dare_status = MatrixEquationStatus::kNotConverged;
   MatrixEquationStatus lyapunov_status = MatrixEquationStatus::kNotConverged;
   bool terminal_recomputed = false;        ///< DARE and Lyapunov were solved at this step (not reused)
+  bool model_held = false;                 ///< the prediction model and Hessian of an earlier step were held
   // Separation (docs/separation.md): only steps given neighbours with rows in range solve the QP
   // with the rows; every other step solves today's QP.
   int separation_rows = 0;                 ///< separation rows of this step's QP (0: today's QP)
@@ -100,6 +101,7 @@ class QihMpc {
     has_plan_ = false;
     yielding_ = 0;
     terminal_cached_ = false;
+    held_valid_ = false;
   }
 
   /// One control step from the measured state chi, the input applied until now and the desired
@@ -384,12 +386,21 @@ class QihMpc {
            d[kPhi] <= tol.roll_rad && d[kPsi] <= tol.heading_rad;
   }
 
-  void prediction_model(const State& chi, const Input& tau_prev, const Reference& ref, const Disturbance& d_hat) {
+  /// The prediction model A, B, c and its step responses; true when A (and so the condensed
+  /// Hessian) is held from an earlier step (PredictionReuse).
+  bool prediction_model(const State& chi, const Input& tau_prev, const Reference& ref, const Disturbance& d_hat,
+                        bool terminal_recomputed) {
     const double h = settings_.period_s;
     b_ = h * input_jacobian_;
+    bool held = false;
     if (settings_.linearization == Linearization::kCurrentState) {
       const State lin = linearization_point(chi);
-      a_ = StateMatrix::Identity() + h * vessel_state_jacobian(params_, lin);
+      if (prediction_reuse_applies()) {
+        held = held_prediction_model(lin, ref.chi[0][kPsi], terminal_recomputed);
+      } else {
+        a_ = StateMatrix::Identity() + h * vessel_state_jacobian(params_, lin);
+        ::usv::mpc::step_responses<Np>(a_, b_, step_);
+      }
       const State c = lin + h * vessel_dynamics(params_, lin, tau_prev, d_hat) - a_ * lin - b_ * tau_prev;
       c_.fill(c);
     } else {
@@ -398,17 +409,61 @@ class QihMpc {
         const State& xd = ref.chi[s];
         c_[s] = xd + h * vessel_dynamics(params_, xd, ref.tau[s], d_hat) - a_ * xd - b_ * ref.tau[s];
       }
+      ::usv::mpc::step_responses<Np>(a_, b_, step_);
     }
+    return held;
   }
 
-  void condense(const State& chi, const Input& tau_prev, const Reference& ref) {
-    ::usv::mpc::step_responses<Np>(a_, b_, step_);
+  bool prediction_reuse_applies() const {
+    return settings_.prediction_reuse.enabled && settings_.q_diagonal[kX] == settings_.q_diagonal[kY];
+  }
+
+  /// A = T A_held T' and S_n = T S_held_n at the current heading (heading_rotation.hpp), A_held the
+  /// Jacobian at the held point with psi = 0, formed again when the point has moved beyond the
+  /// tolerances or the terminal ingredients (in H) were recomputed. True when held.
+  bool held_prediction_model(const State& lin, double terminal_psi_rad, bool terminal_recomputed) {
+    State key = lin;
+    key[kX] = 0.0;
+    key[kY] = 0.0;
+    key[kPsi] = 0.0;
+    const double relative_rad = terminal_psi_rad - lin[kPsi];
+    const bool held = held_valid_ && !terminal_recomputed && held_key_close(key, relative_rad);
+    if (!held) {
+      held_a_ = StateMatrix::Identity() + settings_.period_s * vessel_state_jacobian(params_, key);
+      ::usv::mpc::step_responses<Np>(held_a_, b_, held_step_);
+      held_key_ = key;
+      held_relative_heading_rad_ = relative_rad;
+      held_valid_ = true;
+    }
+    const HeadingRotation t = HeadingRotation::of(lin[kPsi]);
+    a_ = held_a_;
+    rotate_rows_xy(a_, t);
+    rotate_cols_xy(a_, t);
+    for (int n = 0; n <= Np; ++n) {
+      step_[at(n)] = held_step_[at(n)];
+      rotate_rows_xy(step_[at(n)], t);
+    }
+    return held;
+  }
+
+  bool held_key_close(const State& key, double relative_rad) const {
+    const PredictionReuse& tol = settings_.prediction_reuse;
+    const State d = (key - held_key_).cwiseAbs();
+    return d[kU] <= tol.speed_mps && d[kV] <= tol.speed_mps && d[kP] <= tol.rate_radps && d[kR] <= tol.rate_radps &&
+           d[kPhi] <= tol.roll_rad && std::fabs(relative_rad - held_relative_heading_rad_) <= tol.heading_rad;
+  }
+
+  /// H (unless held, then it is the last step's, bit for bit), g and the bounds of today's QP.
+  void condense(const State& chi, const Input& tau_prev, const Reference& ref, bool hessian_held) {
     free_[0] = chi;
     for (int s = 0; s < Np; ++s) free_[at(s + 1)] = a_ * free_[at(s)] + b_ * tau_prev + c_[at(s)];
     std::array<State, Np + 1> free_error;
     for (int s = 0; s <= Np; ++s) free_error[at(s)] = free_[at(s)] - ref.chi[at(s)];
-    condensed_cost<Np, Nc>(step_, settings_.q_diagonal, settings_.r_diagonal, terminal_weight_, free_error,
-                           tau_prev - ref.tau[Np - 1], problem_.H, problem_.g);
+    if (!hessian_held) {
+      condensed_hessian<Np, Nc>(step_, settings_.q_diagonal, settings_.r_diagonal, terminal_weight_, problem_.H);
+    }
+    condensed_gradient<Np, Nc>(step_, settings_.q_diagonal, terminal_weight_, free_error, tau_prev - ref.tau[Np - 1],
+                               problem_.g);
     const InputLimits& lim = settings_.limits;
     for (int i = 0; i < Nc; ++i) {
       problem_.lb.template segment<kInputDim>(kInputDim * i) = -lim.dtau_max;
@@ -477,6 +532,12 @@ class QihMpc {
   bool terminal_cached_ = false;
   State cached_key_ = State::Zero();
   TerminalIngredients terminal_;
+  // The held prediction model (PredictionReuse): its point (x, y, psi = 0), A and step responses at it.
+  bool held_valid_ = false;
+  State held_key_ = State::Zero();
+  double held_relative_heading_rad_ = 0.0;                    ///< terminal heading - heading at the point
+  StateMatrix held_a_ = StateMatrix::Identity();              ///< A at held_key_, 8 x 8
+  StepResponses held_step_{};                                 ///< S_n of held_a_, 8 x 3 each
   Problem problem_;
   Solver solver_;
   typename Solver::WorkingSet working_set_;
@@ -512,8 +573,8 @@ MpcStepReport QihMpc<Np, Nc>::step_impl(const State& chi, const Input& tau_prev,
   for (State& x : ref.chi) x[kPsi] += 2.0 * kPi * turns;
 
   terminal_ingredients(ref, report);
-  prediction_model(chi, tau_prev, ref, d_hat);
-  condense(chi, tau_prev, ref);
+  report.model_held = prediction_model(chi, tau_prev, ref, d_hat, report.terminal_recomputed);
+  condense(chi, tau_prev, ref, report.model_held);
 
   int rows = 0;
   if (neighbours != nullptr && neighbours->count > 0) {

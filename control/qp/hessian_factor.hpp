@@ -136,6 +136,34 @@ class CholeskyFactor {
   std::array<double, kN> inv_diag_{};               ///< 1 / L(i, i), N
 };
 
+/// The H of the last factors, so that a solve of the same H reuses them (an MPC that holds its
+/// prediction model between steps poses the same H again: control/mpc/mpc_settings.hpp,
+/// PredictionReuse). Bitwise: -0.0 differs from 0.0, so a reused factor is exactly the one a fresh
+/// factor would give. A compare is one pass over N^2 doubles, against N^3 / 6 for a factor.
+template <int N>
+class HessianRecord {
+ public:
+  using MatrixN = Eigen::Matrix<double, N, N>;
+
+  /// True when h and convexity_tol are bitwise those of the last record().
+  bool matches(const MatrixN& h, double convexity_tol) const {
+    return valid_ && std::memcmp(&convexity_tol, &convexity_tol_, sizeof(double)) == 0 &&
+           std::memcmp(h.data(), h_.data(), sizeof(double) * kN * kN) == 0;
+  }
+  void record(const MatrixN& h, double convexity_tol) {
+    std::memcpy(h_.data(), h.data(), sizeof(double) * kN * kN);
+    convexity_tol_ = convexity_tol;
+    valid_ = true;
+  }
+  void forget() { valid_ = false; }
+
+ private:
+  static constexpr std::size_t kN = static_cast<std::size_t>(N);
+  MatrixN h_ = MatrixN::Zero();  ///< the recorded H, N x N
+  double convexity_tol_ = 0.0;
+  bool valid_ = false;
+};
+
 /// Why H could not be factored. A pivot of an SPD matrix carries a rounding error of about
 /// N eps max diag(H), so a small pivot alone cannot tell a singular or very ill-conditioned H from
 /// an indefinite one; H + delta I can: it is positive definite for every H whose eigenvalues are

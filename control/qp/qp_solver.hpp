@@ -92,6 +92,10 @@ class QpSolver {
   /// entries), false when it took Gram rows from the Cholesky factor or stopped at the
   /// unconstrained shortcut. A result for tests and benchmarks: the solver never reads it.
   bool inverted_hessian() const { return swept_; }
+  /// True when the last solve's H was bitwise the previous solve's (and the same convexity_tol):
+  /// it reused that solve's validation and whichever factors it had formed. For tests and
+  /// benchmarks: the result is the same bit for bit as that of a fresh solver.
+  bool reused_hessian() const { return reused_hessian_; }
 
   /// Gram rows from the Cholesky factor at all (else always from the sweep): one row costs N^2
   /// in short solves whose loop overhead dominates at small N. Measured on the shared QP
@@ -132,11 +136,22 @@ class QpSolver {
     cycle_detected_ = false;
     ws_.clear();
     swept_ = false;
-    if (!validate(qp) || !rows_.update(qp.A)) return fail(QpStatus::kInvalid);
+    // The H of the last solve (bitwise, and validated then): its factors are reused.
+    reused_hessian_ = hessian_.matches(qp.H, settings.convexity_tol);
+    if (!reused_hessian_) {
+      hessian_.forget();
+      cholesky_current_ = false;
+      sweep_current_ = false;
+    }
+    if (!validate(qp, !reused_hessian_) || !rows_.update(qp.A)) return fail(QpStatus::kInvalid);
+    if (!reused_hessian_) hessian_.record(qp.H, settings.convexity_tol);
     const bool shortcut = warm && warm_.size() == 0;
     const bool from_factor = kRowsFromFactor && !(warm && warm_.size() > kLazyGramLimit);
     if (shortcut || from_factor) {
-      if (!cholesky_.factor(qp.H, settings.convexity_tol)) return fail(hessian_failure(qp, settings));
+      if (!cholesky_current_) {
+        if (!cholesky_.factor(qp.H, settings.convexity_tol)) return fail(hessian_failure(qp, settings));
+        cholesky_current_ = true;
+      }
       unconstrained(qp, cholesky_);
       if (shortcut && unconstrained_feasible(settings)) {
         finish_unconstrained(qp);
@@ -148,7 +163,10 @@ class QpSolver {
       row_state_.fill(RowState::kEmpty);
       return dual_solve(qp, settings, warm, cholesky_);
     }
-    if (!sweep_.factor(qp.H, settings.convexity_tol)) return fail(hessian_failure(qp, settings));
+    if (!sweep_current_) {
+      if (!sweep_.factor(qp.H, settings.convexity_tol)) return fail(hessian_failure(qp, settings));
+      sweep_current_ = true;
+    }
     swept_ = true;
     build_gram();
     unconstrained(qp, sweep_);
@@ -219,6 +237,7 @@ class QpSolver {
 
   /// The status of a Hessian that a factor refused: not_convex or ill_conditioned.
   QpStatus hessian_failure(const Problem& qp, const QpSettings& settings) {
+    cholesky_current_ = false;  // classify_failure factors a shifted H into it
     return classify_failure<N>(qp.H, settings.convexity_tol, cholesky_) == HessianFailure::kIllConditioned
                ? QpStatus::kIllConditioned
                : QpStatus::kNotConvex;
@@ -236,13 +255,12 @@ class QpSolver {
 
   /// H, g finite and within kMaxDataMagnitude, so are finite bounds; no NaN bound; lower <= upper;
   /// no bound at the wrong infinity (A: RowStructure).
-  bool validate(const Problem& qp) {
+  bool validate(const Problem& qp, bool check_h) {
     // Finite and at most kMaxDataMagnitude: larger data overflow in products (the objective became
     // inf and a solve reported optimal at an infeasible x: tests/fuzz/corpus/fuzz_qp_solver/
-    // overflow-4x3). A is checked by rows_.update, once per change of A.
-    if (!detail::all_within_magnitude(qp.H.data(), N * N) || !detail::all_within_magnitude(qp.g.data(), N)) {
-      return false;
-    }
+    // overflow-4x3). A is checked by rows_.update, once per change of A; H once per change of H.
+    if (check_h && !detail::all_within_magnitude(qp.H.data(), N * N)) return false;
+    if (!detail::all_within_magnitude(qp.g.data(), N)) return false;
     const auto bound_ok = [](double v) { return !std::isfinite(v) || std::fabs(v) <= detail::kMaxDataMagnitude; };
     for (int i = 0; i < N; ++i) {
       const double lo = qp.lb(i);
@@ -679,6 +697,9 @@ class QpSolver {
   // ---- parts (hessian_factor.hpp, row_structure.hpp, working_set_factor.hpp) ----
   CholeskyFactor<N> cholesky_;           ///< H = L L' (shortcut and Gram rows from the factor)
   SweptInverse<N> sweep_;                ///< -H^-1 (Gram rows from the sweep)
+  HessianRecord<N> hessian_;             ///< the H the factors below belong to
+  bool cholesky_current_ = false;        ///< cholesky_ holds the factor of hessian_'s H
+  bool sweep_current_ = false;           ///< sweep_ holds -H^-1 of hessian_'s H
   RowStructure<N, M> rows_;              ///< cumulative-row structure of A, cached while A is unchanged
   WorkingSetFactor<N, C> ws_;            ///< W, its orientations, multipliers and the factor of G_WW
   // ---- per solve (padded vectors: only their first N entries are ever written, the rest stay 0) ----
@@ -709,6 +730,7 @@ class QpSolver {
   double objective_ = 0.0;                   ///< objective at x_
   bool cycle_detected_ = false;              ///< iteration_limit came from the cycle guard
   bool swept_ = false;                       ///< the last solve swept H (inverted_hessian())
+  bool reused_hessian_ = false;              ///< the last solve's H was the one before (reused_hessian())
 };
 
 // Out of the class body, so that a translation unit that sees an `extern template` below does

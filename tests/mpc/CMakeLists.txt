@@ -1,5 +1,5 @@
 usv_add_gtest(test_mpc test_riccati.cpp test_qih_mpc.cpp test_condensing.cpp test_terminal_weight.cpp
-              test_mpc_paths.cpp)
+              test_mpc_paths.cpp test_prediction_reuse.cpp)
 target_link_libraries(test_mpc PRIVATE usv_control usv_alloc_counter usv_test_linalg)
 # Eigen asserts on any heap use inside the instantiated MPC while set_is_malloc_allowed(false).
 target_compile_definitions(test_mpc PRIVATE EIGEN_RUNTIME_NO_MALLOC)

@@ -3,7 +3,7 @@ set(USV_QP_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/qp")
 
 usv_add_gtest(usv_qp_tests UNITY_BATCH 3 test_qp_kkt.cpp test_qp_brute_force.cpp test_qp_edge_cases.cpp test_qp_paths.cpp
               test_qp_kernels.cpp test_hessian_factor.cpp test_row_structure.cpp test_working_set_factor.cpp
-              test_qp_conditioning.cpp)
+              test_qp_conditioning.cpp test_qp_hessian_reuse.cpp)
 target_link_libraries(usv_qp_tests PRIVATE usv_control usv_alloc_counter usv_test_linalg)
 
 # Zero-allocation proof: Eigen's runtime malloc guard plus the counting new/malloc hooks.
