@@ -19,6 +19,10 @@ set(USV_BENCH_SOURCES
 )
 
 add_executable(usv-bench EXCLUDE_FROM_ALL ${USV_BENCH_SOURCES})
+# QihMpc<30, 30>'s QP with separation rows has a 210 x 91 row matrix (153 KB): above Eigen's
+# 128 KB check for fixed-size objects, which is for objects on the stack; the benchmark keeps the
+# controller on the heap (make_unique), as the product keeps it static.
+set_source_files_properties(bench_horizon.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_STACK_ALLOCATION_LIMIT=262144)
 target_link_libraries(usv-bench PRIVATE benchmark::benchmark_main usv_qp_io usv_control usv_bench_harness usv_fw_rig
                                         usv_can usv_warnings)
 target_compile_definitions(usv-bench PRIVATE USV_QP_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data/qp")

@@ -35,11 +35,12 @@ struct QihMpcStageAccess<QihMpc<Np, Nc>> {
     for (State& x : ref.chi) x[kPsi] += 2.0 * kPi * turns;
   }
   static void terminal(Mpc& m, const Reference& ref, MpcStepReport& r) { m.terminal_ingredients(ref, r); }
-  static void linearize(Mpc& m, const State& chi, const Input& tau_prev, const Reference& ref, const Disturbance& d) {
-    m.prediction_model(chi, tau_prev, ref, d);
+  static void linearize(Mpc& m, const State& chi, const Input& tau_prev, const Reference& ref, const Disturbance& d,
+                        MpcStepReport& r) {
+    r.model_held = m.prediction_model(chi, tau_prev, ref, d, r.terminal_recomputed);
   }
-  static void condense(Mpc& m, const State& chi, const Input& tau_prev, const Reference& ref) {
-    m.condense(chi, tau_prev, ref);
+  static void condense(Mpc& m, const State& chi, const Input& tau_prev, const Reference& ref, const MpcStepReport& r) {
+    m.condense(chi, tau_prev, ref, r.model_held);
   }
   static WorkingSet shift(const Mpc& m) { return m.shifted_working_set(); }
   static bool solve(Mpc& m, const WorkingSet& ws) {
@@ -187,9 +188,9 @@ void BM_MPC_Stages(benchmark::State& state) {
     const std::int64_t t1 = now_ns();
     Stages::terminal(*mpc, ref, report);
     const std::int64_t t2 = now_ns();
-    Stages::linearize(*mpc, c.chi, c.tau_prev, ref, c.d_hat);
+    Stages::linearize(*mpc, c.chi, c.tau_prev, ref, c.d_hat, report);
     const std::int64_t t3 = now_ns();
-    Stages::condense(*mpc, c.chi, c.tau_prev, ref);
+    Stages::condense(*mpc, c.chi, c.tau_prev, ref, report);
     const std::int64_t t4 = now_ns();
     const Stages::WorkingSet ws = Stages::shift(*mpc);
     const std::int64_t t5 = now_ns();

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "bench_timing.hpp"
+#include "controller/controller_settings.hpp"
 #include "formation/desired_state.hpp"
 #include "formation/leader_path.hpp"
 #include "model/vessel_model.hpp"
@@ -58,7 +59,9 @@ struct Call {
 usv::mpc::MpcSettings settings() {
   usv::mpc::MpcSettings s;
   s.q_diagonal << 1000, 1000, 1000, 1000, 100, 100, 100, 100;
-  s.terminal_reuse = usv::mpc::TerminalReuse{true, 0.05, 0.01, 0.01, 0.0};
+  // The product's reuse of the terminal ingredients and of the prediction model (docs/mpc.md).
+  s.terminal_reuse = usv::ctl::kOursTerminalReuse;
+  s.prediction_reuse = usv::ctl::kOursPredictionReuse;
   return s;
 }
 

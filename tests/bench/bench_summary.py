@@ -42,6 +42,11 @@ def to_us(entry, key):
     return v * {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[unit]
 
 
+# Issue 19: the MPC step with two neighbours' rows may cost at most what the step without rows did
+# when the rows came (408 299 instructions, mpc_step_instructions then).
+SEPARATION_BUDGET_INSTRUCTIONS = 408299
+
+
 def callgrind_total(path):
     with open(path) as f:
         for line in f:
@@ -113,7 +118,7 @@ def main():
         cpu += 1
 
     instr = {}
-    for what in ("mpc", "formation", "firmware", "fleet2", "fleet8"):
+    for what in ("mpc", "formation", "firmware", "fleet2", "fleet8", "sep0", "sep2", "sep8"):
         if not os.path.exists(os.path.join(out, f"callgrind_{what}.json")):
             continue
         calls = load(os.path.join(out, f"callgrind_{what}.json"))["calls"]
@@ -139,6 +144,11 @@ def main():
         # The formation step of 2 and 8 followers, per vessel (flat when only the count grows).
         "fleet_instructions_per_vessel": {n: round(instr[f"fleet{n}"]["per_call"] / (int(n) + 1))
                                           for n in ("2", "8") if f"fleet{n}" in instr},
+        # One follower's MPC step given 0, 2 and 8 neighbours with separation rows (issue 19: the
+        # step with two neighbours' rows within the budget of the step without rows before them).
+        "separation_step_instructions": {n: round(instr[f"sep{n}"]["per_call"])
+                                         for n in ("0", "2", "8") if f"sep{n}" in instr},
+        "separation_step_budget_instructions": SEPARATION_BUDGET_INSTRUCTIONS,
         "loop_wakeup_p99_us": loop["wakeup_latency"]["p99_us"],
         "heap_bytes_after_init": max(memory[w]["heap_bytes_after_init"] for w in ("mpc", "formation", "firmware")),
         "heap_allocations_after_init": max(memory[w]["heap_allocations_after_init"] for w in ("mpc", "formation", "firmware")),
@@ -186,6 +196,10 @@ def main():
     print("  horizon Np=Nc, p50 us:      " + ", ".join(f"{k}: {v['p50_us']:.1f}" for k, v in horizon.items()))
     print(f"  instructions per MPC step {instr['mpc']['per_call']:.0f}, per formation step "
           f"{instr['formation']['per_call']:.0f}, per firmware cycle {instr['firmware']['per_call']:.0f} (callgrind)")
+    if "sep2" in instr:
+        print(f"  instructions per MPC step with separation rows: 0 neighbours {instr['sep0']['per_call']:.0f}, "
+              f"2 {instr['sep2']['per_call']:.0f} (budget {SEPARATION_BUDGET_INSTRUCTIONS}), "
+              f"8 {instr['sep8']['per_call']:.0f}")
     if "fleet8" in instr:
         print(f"  instructions per vessel of a formation step: 2 followers {instr['fleet2']['per_call'] / 3:.0f}, "
               f"8 followers {instr['fleet8']['per_call'] / 9:.0f}")
