@@ -44,6 +44,9 @@ struct MpcStepReport {
   int separation_rows = 0;                 ///< separation rows of this step's QP (0: today's QP)
   int separation_active = 0;               ///< of them, active at the solution
   double separation_slack = 0.0;           ///< the slack sigma at the solution (0: every row holds)
+  /// Neighbours whose rows were held at their least violation before the others' were solved
+  /// again (docs/separation.md: one neighbour's rows that cannot hold do not loosen the others').
+  int separation_relaxed_neighbours = 0;
   /// The QP with rows was solved (false with rows: today's QP's solution already kept every row,
   /// so it is the solution of the QP with rows too, with sigma = 0).
   bool separation_qp_solved = false;
@@ -77,6 +80,9 @@ class QihMpc {
   static constexpr int kSlack = kDecision;
   static constexpr int kSeparationDecision = kDecision + 1;
   static constexpr int kSeparationQpRows = kDecision + kSeparationRows;
+  /// A row held at its least violation gets this much more (1 mm): the first solution then lies
+  /// inside it, not on a boundary the next solve could find degenerate.
+  static constexpr double kRelaxationMarginM = 1e-3;
   using SeparationSolver = qp::QpSolver<kSeparationDecision, kSeparationQpRows>;
   using SeparationProblem = qp::QpProblem<kSeparationDecision, kSeparationQpRows>;
   using SeparationRows = std::array<SeparationRow, static_cast<std::size_t>(kSeparationRows)>;
@@ -265,6 +271,51 @@ class QihMpc {
       }
       qp.A(k, kSlack) = -row.weight;
       qp.ubA[k] = row.offset_m - row.normal.dot(free_[at(s)].template head<2>() + correction_m_[at(s)]);
+    }
+  }
+
+  /// After a solve with rows whose slack sigma is positive: the rows of every neighbour with an
+  /// active row (those that set sigma) are held hard at the violation they reached, ubA + w sigma
+  /// without the slack (the first solution keeps them, so the next QP is feasible), and the next
+  /// solve's slack answers only for the other neighbours' rows. Without this, one
+  /// neighbour the vessel cannot keep clear of (a leader coming head-on) loosened every other
+  /// neighbour's rows by w sigma too: 20 m at h = 0.2 s, and two followers collided (docs/separation.md).
+  /// Returns how many neighbours were held so (0: no active row found, nothing changed).
+  int relax_binding_neighbours(double sigma) {
+    std::array<bool, static_cast<std::size_t>(kMaxNeighbours)> binding{};
+    std::array<bool, static_cast<std::size_t>(kMaxNeighbours)> with_rows{};
+    const typename SeparationSolver::WorkingSet& ws = separation_solver_.working_set();
+    for (int r = 0; r < kSeparationRows; ++r) {
+      const SeparationRow& row = separation_rows_[at(r)];
+      if (row.neighbour < 0) continue;
+      with_rows[at(row.neighbour)] = true;
+      if (ws.side[at(kSeparationDecision + kDecision + r)] != qp::QpActive::kInactive) binding[at(row.neighbour)] = true;
+    }
+    int count = 0;
+    int others = 0;
+    for (int j = 0; j < kMaxNeighbours; ++j) {
+      count += binding[at(j)] ? 1 : 0;
+      others += with_rows[at(j)] && !binding[at(j)] ? 1 : 0;
+    }
+    if (count == 0 || others == 0) return 0;  // nothing else the slack loosens
+    for (int r = 0; r < kSeparationRows; ++r) {
+      SeparationRow& row = separation_rows_[at(r)];
+      if (row.neighbour < 0 || !binding[at(row.neighbour)]) continue;
+      row.relaxed_m = row.weight * sigma + kRelaxationMarginM;
+      separation_problem_.ubA[kDecision + r] += row.relaxed_m;
+      separation_problem_.A(kDecision + r, kSlack) = 0.0;  // held hard there: the first solution keeps it
+    }
+    return count;
+  }
+
+  /// The relaxation of relax_binding_neighbours() undone: the first QP with rows again.
+  void undo_relaxation() {
+    for (int r = 0; r < kSeparationRows; ++r) {
+      SeparationRow& row = separation_rows_[at(r)];
+      if (!(row.relaxed_m > 0.0)) continue;
+      separation_problem_.ubA[kDecision + r] -= row.relaxed_m;
+      separation_problem_.A(kDecision + r, kSlack) = -row.weight;
+      row.relaxed_m = 0.0;
     }
   }
 
@@ -620,10 +671,26 @@ MpcStepReport QihMpc<Np, Nc>::step_impl(const State& chi, const Input& tau_prev,
     report.qp_status = separation_solver_.status();
     report.qp_iterations += separation_solver_.iterations();
     remember_neighbours(*neighbours);
+    if (solved) report.separation_slack = separation_solver_.x()[kSlack];
+    if (solved && report.separation_slack > settings_.qp.primal_tol) {
+      report.separation_relaxed_neighbours = relax_binding_neighbours(report.separation_slack);
+      if (report.separation_relaxed_neighbours > 0) {
+        const typename SeparationSolver::WorkingSet first = separation_solver_.working_set();
+        solved = separation_solver_.solve(separation_problem_, first, settings_.qp) == qp::QpStatus::kOptimal;
+        report.qp_iterations += separation_solver_.iterations();
+        if (!solved) {
+          // Not solved (the held rows' boundary can be degenerate): the first solution, again.
+          undo_relaxation();
+          report.separation_relaxed_neighbours = 0;
+          solved = separation_solver_.solve(separation_problem_, first, settings_.qp) == qp::QpStatus::kOptimal;
+          report.qp_iterations += separation_solver_.iterations();
+        }
+        report.qp_status = separation_solver_.status();
+      }
+    }
     if (solved) {
       const typename SeparationSolver::VectorN& x = separation_solver_.x();
       u = x.template head<kDecision>();
-      report.separation_slack = x[kSlack];
       separation_working_set_ = separation_solver_.working_set();
       for (int r = 0; r < kSeparationRows; ++r) {
         const int i = kSeparationDecision + kDecision + r;

@@ -126,6 +126,10 @@ struct SeparationRow {
   double offset_m = 0.0;                               ///< n' p_s <= offset_m (shrunk plane)
   double buffer_m = 0.0;                               ///< this vessel's share of the buffer at this row
   double weight = 1.0;                                 ///< coefficient of the slack
+  /// The QP holds the row at n' p_s <= offset + relaxed_m - weight * sigma: positive when this
+  /// neighbour's rows could not hold and were held at their least violation (QihMpc) so that
+  /// they do not loosen the other neighbours' rows.
+  double relaxed_m = 0.0;
 };
 
 /// Share of d_safe this vessel keeps against a neighbour and where the plane is anchored:

@@ -314,6 +314,7 @@ TEST(Separation, EachQpRowIsTheSignedDistanceOfTheModelsPositionToItsPlane) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   int checked = 0;
   int kept_normals = 0;
+  int relaxed = 0;
   for (int trial = 0; trial < 30; ++trial) {
     const Mpc::Reference ref = line_reference(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32), 3.0 + trial);
     const State chi = perturbed(ref.chi[0], rng);
@@ -373,9 +374,12 @@ TEST(Separation, EachQpRowIsTheSignedDistanceOfTheModelsPositionToItsPlane) {
         const Eigen::Vector2d corrected = x_u[k_s] + (p_hat[k_s] - p_ltv[k_s]);
         const double truth = normal.dot(corrected) - plane;
         const int k = Mpc::kDecision + row;
-        const double value = qp.A.row(k).head<Mpc::kDecision>().dot(u) - qp.ubA[k];
+        // A row held at its least violation (its neighbour's rows set the slack) is that much looser.
+        const double value = qp.A.row(k).head<Mpc::kDecision>().dot(u) - qp.ubA[k] + sr.relaxed_m;
         EXPECT_NEAR(value, truth, 1e-9 * (1.0 + std::abs(truth))) << "trial " << trial << " row " << row;
-        EXPECT_DOUBLE_EQ(qp.A(k, Mpc::kSlack), -separation_slack_weight<kNp>(step, sep.slack_weight_last));
+        if (sr.relaxed_m > 0.0) ++relaxed;
+        EXPECT_DOUBLE_EQ(qp.A(k, Mpc::kSlack),
+                         sr.relaxed_m > 0.0 ? 0.0 : -separation_slack_weight<kNp>(step, sep.slack_weight_last));
         ++checked;
       }
     }
@@ -387,6 +391,7 @@ TEST(Separation, EachQpRowIsTheSignedDistanceOfTheModelsPositionToItsPlane) {
   }
   EXPECT_GT(checked, 500);
   EXPECT_GT(kept_normals, 0) << "no row kept its normal: that branch is untested";
+  RecordProperty("relaxed_rows", std::to_string(relaxed));
 }
 
 /// The beacon points are the plan through the vessel model: the applied inputs (then held),
@@ -453,7 +458,7 @@ TEST(Separation, RandomCasesSolveTheQpWithRowsToItsKktPointAndThePenaltyIsExact)
   auto hard_qp = std::make_unique<Mpc::SeparationProblem>();
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  int with_rows = 0, active = 0, compared = 0, slack = 0, plain = 0;
+  int with_rows = 0, active = 0, compared = 0, slack = 0, plain = 0, relaxed = 0;
   double worst_multiplier_sum = 0.0;
   // 400 cases: the braking term of the last rows makes most random encounters infeasible held hard.
   for (int trial = 0; trial < 400; ++trial) {
@@ -490,15 +495,19 @@ TEST(Separation, RandomCasesSolveTheQpWithRowsToItsKktPointAndThePenaltyIsExact)
       ++slack;
       continue;
     }
+    // (Weighted by each row's slack coefficient: 0 for a row held at its least violation.)
     double sum = 0.0;
     for (int row = 0; row < Mpc::kSeparationRows; ++row) {
       sum += std::abs(hard->row_multipliers()[Mpc::kDecision + row]) *
-             separation_slack_weight<kNp>(mpc->separation_rows()[static_cast<std::size_t>(row)].step,
-                                                settings.separation.slack_weight_last);
+             std::abs(hard_qp->A(Mpc::kDecision + row, Mpc::kSlack));
     }
     worst_multiplier_sum = std::max(worst_multiplier_sum, sum);
     ASSERT_LT(sum, settings.separation.slack_penalty);
-    EXPECT_LE(r.separation_slack, 1e-9);
+    EXPECT_LE(mpc->separation_solver().x()[Mpc::kSlack] * (r.separation_qp_solved ? 1.0 : 0.0), 1e-9);
+    if (r.separation_relaxed_neighbours == 0) {
+      EXPECT_LE(r.separation_slack, 1e-9);
+    }
+    relaxed += r.separation_relaxed_neighbours > 0 ? 1 : 0;
     EXPECT_LT((mpc->last_decision() - hard->x().head<Mpc::kDecision>()).template lpNorm<Eigen::Infinity>(), 1e-6);
     ++compared;
   }
@@ -507,8 +516,10 @@ TEST(Separation, RandomCasesSolveTheQpWithRowsToItsKktPointAndThePenaltyIsExact)
   EXPECT_GT(compared, 50);
   RecordProperty("worst_multiplier_sum", std::to_string(worst_multiplier_sum));
   RecordProperty("infeasible_hard", std::to_string(slack));
-  std::printf("with rows %d (today's QP kept them %d), active %d, compared %d, infeasible hard %d, largest weighted "
-              "multiplier sum %.3g\n", with_rows, plain, active, compared, slack, worst_multiplier_sum);
+  RecordProperty("relaxed_then_feasible", std::to_string(relaxed));
+  std::printf("with rows %d (today's QP kept them %d), active %d, compared %d (of them relaxed first %d), infeasible "
+              "hard %d, largest weighted multiplier sum %.3g\n", with_rows, plain, active, compared, relaxed, slack,
+              worst_multiplier_sum);
 }
 
 TEST(Separation, WithoutNeighboursInRangeTheStepIsTodaysBitForBit) {
