@@ -145,10 +145,13 @@ class HessianRecord {
  public:
   using MatrixN = Eigen::Matrix<double, N, N>;
 
-  /// True when h and convexity_tol are bitwise those of the last record().
+  /// True when h is bitwise the last record()'s and convexity_tol equal to its.
   bool matches(const MatrixN& h, double convexity_tol) const {
-    return valid_ && std::memcmp(&convexity_tol, &convexity_tol_, sizeof(double)) == 0 &&
-           std::memcmp(h.data(), h_.data(), sizeof(double) * kN * kN) == 0;
+    if (!valid_ || !(convexity_tol == convexity_tol_)) return false;
+    // Bitwise on purpose: equal values with other bits (-0.0 and 0.0) count as a change, so a
+    // reused factor is exactly a fresh one's; libc's memcmp is a fifth of an element loop's cost.
+    // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+    return std::memcmp(h.data(), h_.data(), sizeof(double) * kN * kN) == 0;
   }
   void record(const MatrixN& h, double convexity_tol) {
     std::memcpy(h_.data(), h.data(), sizeof(double) * kN * kN);
