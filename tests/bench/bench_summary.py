@@ -92,6 +92,14 @@ def main():
             fleet[str(n)] = {k: counter_stat(name, k)["median"]
                              for k in ("p50_us", "p99_us", "per_vessel_p50_us", "per_vessel_p99_us")}
     figures["formation_fleet"] = fleet
+    # Follower 1's MPC step of the case 3 replay given 0, 2, 8 neighbours' separation rows
+    # (BM_MPC_Separation; usv-bench-separation has the same inside the neighbours' buffers).
+    separation = {}
+    for n in ("0", "2", "8"):
+        name = f"BM_MPC_Separation/neighbours:{n}/manual_time"
+        if name in runs:
+            separation[n] = {k: counter_stat(name, k)["median"] for k in ("p50_us", "p99_us") if k in runs[name][0]}
+    figures["separation_step"] = separation
     figures["firmware_cycle_p50_us"] = counter_stat("BM_Formation_FirmwareCycle/manual_time", "p50_us")
     figures["firmware_cycle_p99_us"] = counter_stat("BM_Formation_FirmwareCycle/manual_time", "p99_us")
     stages = {}
@@ -149,6 +157,7 @@ def main():
         "separation_step_instructions": {n: round(instr[f"sep{n}"]["per_call"])
                                          for n in ("0", "2", "8") if f"sep{n}" in instr},
         "separation_step_budget_instructions": SEPARATION_BUDGET_INSTRUCTIONS,
+        "separation_step_us": figures["separation_step"],
         "loop_wakeup_p99_us": loop["wakeup_latency"]["p99_us"],
         "heap_bytes_after_init": max(memory[w]["heap_bytes_after_init"] for w in ("mpc", "formation", "firmware")),
         "heap_allocations_after_init": max(memory[w]["heap_allocations_after_init"] for w in ("mpc", "formation", "firmware")),
@@ -196,6 +205,10 @@ def main():
     print("  horizon Np=Nc, p50 us:      " + ", ".join(f"{k}: {v['p50_us']:.1f}" for k, v in horizon.items()))
     print(f"  instructions per MPC step {instr['mpc']['per_call']:.0f}, per formation step "
           f"{instr['formation']['per_call']:.0f}, per firmware cycle {instr['firmware']['per_call']:.0f} (callgrind)")
+    if figures["separation_step"]:
+        print("  MPC step with N neighbours' separation rows, p50 / p99 us: " +
+              "; ".join(f"{k}: {v.get('p50_us', 0):.1f} / {v.get('p99_us', 0):.1f}"
+                        for k, v in figures["separation_step"].items()))
     if "sep2" in instr:
         print(f"  instructions per MPC step with separation rows: 0 neighbours {instr['sep0']['per_call']:.0f}, "
               f"2 {instr['sep2']['per_call']:.0f} (budget {SEPARATION_BUDGET_INSTRUCTIONS}), "
