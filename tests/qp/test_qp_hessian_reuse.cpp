@@ -58,11 +58,15 @@ TEST(QpHessianReuse, TheSameHessianWithNewDataSolvesAsAFreshSolverDoes) {
   same_h_new_data_gives_a_fresh_solvers_bits<10, 20>(72);
 }
 
-TEST(QpHessianReuse, AHessianThatDiffersInOneBitIsFactoredAgain) {
-  std::mt19937_64 rng(73);
-  RandomOptions opt;
+QpProblem<10, 20> random_problem(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
   QpProblem<10, 20> qp;
-  random_qp<10, 20>(rng, opt, qp);
+  random_qp<10, 20>(rng, RandomOptions{}, qp);
+  return qp;
+}
+
+TEST(QpHessianReuse, AHessianThatDiffersInOneBitIsFactoredAgain) {
+  const QpProblem<10, 20> qp = random_problem(73);
   QpSolver<10, 20> s;
   ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
   // The smallest change there is: the last bit of one off-diagonal pair (H stays symmetric).
@@ -82,10 +86,7 @@ TEST(QpHessianReuse, AHessianThatDiffersInOneBitIsFactoredAgain) {
 }
 
 TEST(QpHessianReuse, AnInvalidOrIndefiniteHessianAfterAGoodOneNeverMeetsTheOldFactor) {
-  std::mt19937_64 rng(74);
-  RandomOptions opt;
-  QpProblem<10, 20> qp;
-  random_qp<10, 20>(rng, opt, qp);
+  const QpProblem<10, 20> qp = random_problem(74);
   QpSolver<10, 20> s;
   ASSERT_EQ(s.solve(qp), QpStatus::kOptimal);
   QpProblem<10, 20> bad = qp;
