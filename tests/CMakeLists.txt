@@ -31,7 +31,7 @@ function(usv_add_gtest target)
 endfunction()
 
 # Google Benchmark is not built for the target: usv-bench is host-only (docs/cross.md).
-set(USV_TEST_PARTS support model formation pid sim qp mpc observer controller hal can firmware bench cross hil)
+set(USV_TEST_PARTS support model formation pid sim qp mpc observer estimation controller hal can firmware bench cross hil)
 # The sanitizer preset skips them too: timings under ASan mean nothing, and they are heavy to compile.
 option(USV_BUILD_BENCH "Build usv-bench and its drivers" ON)
 if(CMAKE_CROSSCOMPILING OR NOT USV_BUILD_BENCH)

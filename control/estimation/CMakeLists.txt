@@ -1,0 +1,2 @@
+# The onboard estimator (docs/estimation.md): EKF on the 4-DOF model, delayed scalar fusion.
+target_sources(usv_control PRIVATE measurement_model.cpp process_model.cpp)
