@@ -24,6 +24,17 @@ void DisturbanceObserver::reset(const State& chi) {
   d_hat_.setZero();
 }
 
+void DisturbanceObserver::hold(const State& chi) {
+  if (!chi.allFinite()) {
+    ++rejected_;
+    return;
+  }
+  nu_hat_ = chi.segment<4>(kU);
+  previous_ = chi;
+  integral_ = d_hat_;
+  integral_rate_.setZero();
+}
+
 const Disturbance& DisturbanceObserver::update(const State& chi, const Input& tau, double dt_s) {
   if (!chi.allFinite() || !tau.allFinite() || !(dt_s > 0.0)) {
     ++rejected_;

@@ -30,6 +30,13 @@ class DisturbanceObserver {
   /// Returns the updated estimate.
   const Disturbance& update(const State& chi, const Input& tau, double dt_s);
 
+  /// Holds the estimate through an interval without velocity measurements (e.g. while the onboard
+  /// estimator dead-reckons, docs/estimation.md): re-anchors the observer at chi (nu_hat = its
+  /// velocities, so w = 0, and z = d_hat) without changing d_hat. Updating on velocities that are
+  /// only the model's prediction would integrate a frozen w into a ramp. The next update()
+  /// closes a step that starts at chi. Non-finite chi is rejected and counted.
+  void hold(const State& chi);
+
   /// Current estimate d_hat (N, N, N m, N m).
   const Disturbance& estimate() const { return d_hat_; }
 

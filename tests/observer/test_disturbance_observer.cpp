@@ -97,3 +97,51 @@ TEST(DisturbanceObserver, RejectsNonFiniteInputsAndNonPositiveSteps) {
 
 }  // namespace
 }  // namespace usv
+
+namespace usv {
+namespace {
+
+TEST(DisturbanceObserver, HoldKeepsTheEstimateAndResumesWithoutAJump) {
+  // Converged on a constant disturbance, held for 5 s while the "velocities" are the model's
+  // prediction under d_hat with a wrong starting value (what a dead-reckoning estimator hands
+  // over), then updated on the truth again: d_hat is exactly held, and the first update after
+  // the hold moves it no more than an update of the converged observer does.
+  const VesselParams params;
+  ConstantDisturbance truth{Disturbance(3.0, -2.0, 0.4, 1.5)};
+  DisturbanceSource source;
+  source.context = &truth;
+  source.evaluate = [](const void* c, double) { return static_cast<const ConstantDisturbance*>(c)->d; };
+  State chi = State::Zero();
+  chi[kU] = 1.0;
+  chi[kPhi] = std::asin(truth.d[kDp] / -params.roll_restoring_nm());
+  const Input tau(20.0, 0.0, 0.5);
+  DisturbanceObserver observer(params, ObserverGains{});
+  observer.reset(chi);
+  const double dt = 0.01;
+  for (int k = 0; k < 6000; ++k) {
+    chi = rk4_step(params, chi, tau, source, k * dt, dt);
+    observer.update(chi, tau, dt);
+  }
+  const Disturbance held = observer.estimate();
+  ASSERT_LT((held - truth.d).cwiseAbs().maxCoeff(), 1e-5);
+  State predicted = chi;
+  predicted[kV] += 0.05;  // the dead-reckoned velocity is off
+  for (int k = 0; k < 500; ++k) {
+    chi = rk4_step(params, chi, tau, source, 60.0 + k * dt, dt);
+    predicted = rk4_step(params, predicted, tau, DisturbanceSource{}, 0.0, dt);
+    observer.hold(predicted);
+    ASSERT_EQ(observer.estimate(), held) << k;
+  }
+  observer.hold(chi);  // the velocities are measured again
+  chi = rk4_step(params, chi, tau, source, 65.0, dt);
+  observer.update(chi, tau, dt);
+  EXPECT_LT((observer.estimate() - truth.d).cwiseAbs().maxCoeff(), 1e-4) << observer.estimate().transpose();
+  State bad = chi;
+  bad[kU] = std::numeric_limits<double>::quiet_NaN();
+  const int rejected = observer.rejected_updates();
+  observer.hold(bad);
+  EXPECT_EQ(observer.rejected_updates(), rejected + 1);
+}
+
+}  // namespace
+}  // namespace usv
