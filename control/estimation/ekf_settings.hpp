@@ -21,6 +21,8 @@ struct ProcessNoise {
 };
 
 /// 1-sigma of the initial covariance (diagonal) at initialization from the first fixes.
+/// The rates' sigmas apply when no gyro has been seen; a rate taken from its gyro gets the gyro
+/// bias's and the sample's variance instead, correlated with the bias (docs/estimation.md).
 struct InitialSigmas {
   double position_m = 0.5;
   double roll_rad = 0.05;
@@ -93,6 +95,9 @@ struct EkfSettings {
   double sog_min_speed_mps = 0.1;
   /// Health: unhealthy when the position 1-sigma (semi-major axis) exceeds this (m).
   double position_sigma_limit_m = 0.5;
+  /// Health: dead reckoning once no position or velocity measurement has been fused for this
+  /// long (s): five GNSS fixes at 10 Hz.
+  double dead_reckoning_after_s = 0.5;
   ProcessNoise process_noise{};
   InitialSigmas initial{};
   std::array<SensorSettings, kMeasurementKindCount> sensors = default_sensor_settings();

@@ -1,0 +1,182 @@
+#pragma once
+/// The onboard estimator: an extended Kalman filter on the 4-DOF vessel model that fuses
+/// asynchronous, delayed scalar measurements into the 8 states the MPC uses plus the roll- and
+/// yaw-rate gyro biases (docs/estimation.md).
+///
+/// The split with the disturbance observer: the filter does NOT estimate the current or any
+/// force disturbance. The disturbance observer (control/observer/) keeps running, on the
+/// velocities this filter estimates, and its estimate d_hat (N, N, N m, N m; in this simulator it
+/// contains the current's effect, which acts as a force) is a known input of the filter's process
+/// model, like tau; the process noise (EkfSettings::process_noise) covers d_hat's error. Two
+/// estimators of one unobservable split of the same force would fight.
+///
+/// Delayed fusion (the PX4 EKF2 design): the filter state lives at the fusion horizon, a fixed
+/// fusion_delay_s behind the present. Measurements are pushed with their measurement time
+/// (receive time minus the sensor's latency) into a time-ordered buffer of fixed capacity; each
+/// step() advances the horizon over the elapsed steps, propagating the model to each buffered
+/// measurement's exact time and fusing it there, one scalar at a time (no matrix inverse,
+/// Joseph-form covariance, a chi-square gate per scalar). An output predictor then carries the
+/// horizon's mean to the present over the inputs kept since (the model, no correction needed).
+/// Fixed size, no heap after construction, no exceptions, every loop bounded (by the buffer
+/// capacities and max_step_s / max_substep_s).
+#include <array>
+#include <cstdint>
+
+#include "estimation/ekf_settings.hpp"
+#include "estimation/ekf_state.hpp"
+#include "estimation/estimator_health.hpp"
+#include "estimation/measurement.hpp"
+#include "estimation/time_ordered_buffer.hpp"
+#include "model/vessel_params.hpp"
+#include "model/vessel_types.hpp"
+
+namespace usv::est {
+
+/// Outcome of push(). Pinned values.
+enum class PushStatus : std::uint8_t {
+  kAccepted = 0,    ///< buffered; fused (or gated) when the horizon reaches its time
+  kNotStarted = 1,  ///< reset() has not started the clock
+  kInvalid = 2,     ///< unknown kind, non-finite time or value, variance not finite and > 0
+  kTooOld = 3,      ///< time before the fusion horizon (latency above fusion_delay_s)
+  kFromFuture = 4,  ///< time more than max_future_s after the present
+  kBufferFull = 5,  ///< the measurement buffer holds kMeasurementCapacity items
+};
+
+/// Outcome of step(). Pinned values.
+enum class StepStatus : std::uint8_t {
+  kOk = 0,
+  kNotStarted = 1,      ///< reset() has not started the clock; nothing done
+  kBadStep = 2,         ///< dt_s not in (0, max_step_s]; nothing done
+  kNotFiniteInput = 3,  ///< tau or d_hat not finite; nothing done
+  kDiverged = 4,        ///< the estimate became non-finite or a variance non-positive: the filter
+                        ///< dropped it and initializes again from the next fixes
+};
+
+/// Per-kind counters; all but consecutive_rejections only grow.
+struct KindCounters {
+  std::uint32_t fused = 0;                ///< passed the gate and fused
+  std::uint32_t rejected_by_gate = 0;     ///< NIS above the gate: not fused
+  std::uint32_t resets = 0;               ///< the measured state reset after a run of rejections
+  std::uint32_t skipped = 0;              ///< SOG / COG below their minimum ground speed
+  std::uint32_t bad_innovation = 0;       ///< innovation variance not finite or not positive
+  std::uint32_t used_for_initialization = 0;  ///< consumed while waiting for the first fixes
+  std::uint32_t refused_invalid = 0;      ///< push() kInvalid
+  std::uint32_t refused_too_old = 0;      ///< push() kTooOld
+  std::uint32_t refused_future = 0;       ///< push() kFromFuture
+  std::uint32_t refused_buffer_full = 0;  ///< push() kBufferFull
+  std::uint32_t consecutive_rejections = 0;  ///< the current run of gate rejections (not monotonic)
+  double nis_sum = 0.0;  ///< sum of the NIS of the fused measurements: mean NIS = nis_sum / fused
+};
+
+/// Counters of the filter as a whole; they only grow.
+struct FilterCounters {
+  std::uint32_t initializations = 0;    ///< estimates started from the first fixes
+  std::uint32_t divergence_resets = 0;  ///< step() kDiverged
+  std::uint32_t steps_refused = 0;      ///< step() kBadStep or kNotFiniteInput
+  std::uint32_t unknown_kind = 0;       ///< push() kInvalid for a kind value outside the enum
+  /// The step buffer was full: the oldest step was processed before it was fusion_delay_s old
+  /// (the caller steps more often than kStepCapacity per fusion_delay_s).
+  std::uint32_t horizon_forced = 0;
+};
+
+class VesselEkf {
+ public:
+  static constexpr int kMeasurementCapacity = 64;  ///< measurements waiting for the horizon
+  static constexpr int kStepCapacity = 64;          ///< steps between the horizon and the present
+
+  /// Does not start the clock: call reset() first.
+  VesselEkf(const VesselParams& params, const EkfSettings& settings);
+
+  /// True when every setting is usable: positive delays, steps, substeps (max_step_s /
+  /// max_substep_s <= 1000), variances, sigmas and limits, non-negative PSDs, gate_nis > 0.
+  static bool settings_valid(const EkfSettings& settings);
+
+  /// Starts (or restarts) the clock at time_s with no estimate and empty buffers. The filter
+  /// initializes itself at the horizon from the first fixes: it needs north and east position and
+  /// a heading (127250 or attitude yaw); roll, rates and SOG / COG (or a log) are used when they
+  /// have been seen. Counters are kept. False (and stopped) when time_s is not finite or
+  /// settings_valid() is false.
+  bool reset(double time_s);
+
+  /// Buffers one measurement for fusion at its time (measurement.time_s). Refusals are counted
+  /// per kind (KindCounters::refused_*).
+  PushStatus push(const Measurement& measurement);
+
+  /// Advances the present by dt_s, during which tau (N, N m, N m) was applied and d_hat (the
+  /// disturbance observer's estimate, N, N, N m, N m) held. Then moves the fusion horizon to the
+  /// last step at least fusion_delay_s old, fusing the measurements up to it in time order, and
+  /// predicts the output to the present. Bounded: at most kStepCapacity steps, kMeasurementCapacity
+  /// fusions, and per step ceil(max_step_s / max_substep_s) substeps plus one per fusion time.
+  StepStatus step(double dt_s, const Input& tau, const Disturbance& d_hat);
+
+  bool started() const { return started_; }
+  /// True once the first fixes have initialized the estimate.
+  bool initialized() const { return initialized_; }
+  /// The present (s): the time of state().
+  double time_s() const { return now_s_; }
+  /// The fusion horizon (s): the time of horizon_state() and horizon_covariance().
+  double horizon_time_s() const { return horizon_s_; }
+  /// The 8 MPC states at the present (output predictor); zero until initialized. psi is not
+  /// wrapped (continuous).
+  const State& state() const { return output_; }
+  /// [b_p, b_r] (rad/s) at the horizon.
+  Eigen::Vector2d gyro_bias_radps() const { return s_.tail<2>(); }
+  /// The full estimate at the horizon.
+  const EkfVector& horizon_state() const { return s_; }
+  /// Its covariance (10 x 10).
+  const EkfMatrix& horizon_covariance() const { return p_; }
+  /// The health verdict at the horizon (assess_health()).
+  EstimatorHealthReport health() const;
+
+  const KindCounters& counters(MeasurementKind kind) const {
+    return kind_counters_[static_cast<std::size_t>(kind_index(kind))];
+  }
+  const FilterCounters& filter_counters() const { return filter_counters_; }
+  const EkfSettings& settings() const { return settings_; }
+  /// Measurements waiting for the horizon.
+  int buffered_measurements() const { return measurements_.size(); }
+
+ private:
+  /// One step of the caller: the interval (time_s - dt_s, time_s] with its held inputs.
+  struct StepRecord {
+    double time_s = 0.0;  ///< end of the step (the buffer's order)
+    double dt_s = 0.0;
+    Input tau = Input::Zero();
+    Disturbance d_hat = Disturbance::Zero();
+  };
+  /// The latest value of each kind seen before initialization.
+  struct FirstFixes {
+    std::array<double, kMeasurementKindCount> value{};
+    std::array<double, kMeasurementKindCount> variance{};
+    std::array<bool, kMeasurementKindCount> seen{};
+  };
+
+  void advance_horizon(const StepRecord& record);
+  void propagate_horizon(const StepRecord& record, double duration_s);
+  void fuse(const Measurement& m, double t_s);
+  void reset_measured_state(const Measurement& m);
+  /// State i loses its correlations and gets this variance.
+  void forget(int i, double variance);
+  bool initialize_from_fixes(double t_s);
+  void predict_output();
+  bool estimate_is_sound() const;
+
+  VesselParams params_;
+  EkfSettings settings_;
+  EkfVector qc_;      ///< diagonal of the continuous process noise intensity (process_noise_intensity)
+  EkfVector s_ = EkfVector::Zero();  ///< estimate at the horizon, 10
+  EkfMatrix p_ = EkfMatrix::Zero();  ///< its covariance, 10 x 10
+  State output_ = State::Zero();     ///< the output predictor's state at the present, 8
+  double now_s_ = 0.0;
+  double horizon_s_ = 0.0;
+  bool started_ = false;
+  bool initialized_ = false;
+  TimeOrderedBuffer<Measurement, kMeasurementCapacity> measurements_;
+  TimeOrderedBuffer<StepRecord, kStepCapacity> steps_;
+  FirstFixes first_fixes_;
+  std::array<double, kMeasurementKindCount> last_fused_s_{};  ///< time each kind was last fused
+  std::array<KindCounters, kMeasurementKindCount> kind_counters_{};
+  FilterCounters filter_counters_;
+};
+
+}  // namespace usv::est
