@@ -6,21 +6,31 @@
 
 namespace usv::est {
 
-/// Power spectral densities of the process noise: white noise the process model cannot predict.
-/// The forces cover the error of the disturbance observer's d_hat (the current included, which
-/// the filter does not estimate itself) and unmodelled forces; they enter the velocity rows
-/// divided by the inertia terms m11 .. m44.
+/// The process noise: what the process model cannot predict.
+///  - White force noise (PSDs), entering the velocity rows divided by the inertia terms m11 ..
+///    m44: unmodelled forces and the fast part of the error of the disturbance observer's d_hat.
+///  - The slow part of d_hat's surge and sway error e = d - d_hat as the consider states e_u,
+///    e_v (never estimated: the filter does not estimate the current, docs/estimation.md): a
+///    first-order Gauss-Markov process of stationary sigma and correlation time while the
+///    observer runs (measured on case 1: 1.8 N and 1.4 N RMS, 1.5 s), and a random walk while
+///    the observer holds its estimate (dead reckoning): the disturbance drifting away from the
+///    held value (the article's d_u changes at 1.4 N/s RMS, d_v at 0.44 N/s).
+///  - Random walks of the gyro biases.
 struct ProcessNoise {
-  double surge_force_psd_n2s = 4.0;        ///< d_u error (N^2 s = N^2 / Hz)
-  double sway_force_psd_n2s = 4.0;         ///< d_v error (N^2 s)
-  double roll_moment_psd_n2m2s = 0.0025;   ///< d_p error ((N m)^2 s)
-  double yaw_moment_psd_n2m2s = 0.36;      ///< d_r error ((N m)^2 s)
+  double surge_force_psd_n2s = 1.0;          ///< white surge force (N^2 s = N^2 / Hz)
+  double sway_force_psd_n2s = 1.0;           ///< white sway force (N^2 s)
+  double roll_moment_psd_n2m2s = 0.0025;     ///< white roll moment ((N m)^2 s)
+  double yaw_moment_psd_n2m2s = 0.36;        ///< white yaw moment, d_hat_r's error included ((N m)^2 s)
+  double surge_error_sigma_n = 1.8;          ///< e_u while the observer runs: stationary sigma (N)
+  double sway_error_sigma_n = 1.4;           ///< e_v while the observer runs: stationary sigma (N)
+  double force_error_time_s = 1.5;           ///< their correlation time (s)
+  double surge_held_drift_psd_n2ps = 10.0;   ///< e_u while the observer holds: random walk (N^2 / s)
+  double sway_held_drift_psd_n2ps = 1.0;     ///< e_v while the observer holds (N^2 / s)
   double roll_gyro_bias_psd_rad2ps3 = 1e-8;  ///< random walk of b_p ((rad/s)^2 / s)
   double yaw_gyro_bias_psd_rad2ps3 = 1e-8;   ///< random walk of b_r ((rad/s)^2 / s)
-  double position_psd_m2ps = 0.0;          ///< kinematic model error on x and y (m^2 / s)
+  double position_psd_m2ps = 0.0;            ///< kinematic model error on x and y (m^2 / s)
 };
 
-/// 1-sigma of the initial covariance (diagonal) at initialization from the first fixes.
 /// The rates' sigmas apply when no gyro has been seen; a rate taken from its gyro gets the gyro
 /// bias's and the sample's variance instead, correlated with the bias (docs/estimation.md).
 struct InitialSigmas {

@@ -5,6 +5,16 @@
 
 namespace usv::est {
 
+double last_velocity_aid_s(const std::array<double, kMeasurementKindCount>& last_fused_s) {
+  double latest_s = -__builtin_huge_val();
+  for (int k = 0; k < kMeasurementKindCount; ++k) {
+    if (observes_velocity(static_cast<MeasurementKind>(k))) {
+      latest_s = std::max(latest_s, last_fused_s[static_cast<std::size_t>(k)]);
+    }
+  }
+  return latest_s;
+}
+
 double position_sigma_m(const EkfMatrix& p) {
   const double a = p(kX, kX);
   const double b = p(kX, kY);
@@ -36,14 +46,7 @@ EstimatorHealthReport assess_health(bool initialized, const EkfMatrix& p,
       report.stale_kinds |= 1u << static_cast<unsigned>(k);
     }
   }
-  double aided_s = -__builtin_huge_val();
-  for (const MeasurementKind kind :
-       {MeasurementKind::kPositionNorth, MeasurementKind::kPositionEast, MeasurementKind::kSpeedOverGround,
-        MeasurementKind::kCourseOverGround, MeasurementKind::kSpeedThroughWater, MeasurementKind::kLogSurge,
-        MeasurementKind::kLogSway}) {
-    aided_s = std::max(aided_s, last_fused_s[static_cast<std::size_t>(kind_index(kind))]);
-  }
-  report.velocity_aid_age_s = now_s - aided_s;
+  report.velocity_aid_age_s = now_s - last_velocity_aid_s(last_fused_s);
   report.dead_reckoning = report.velocity_aid_age_s > settings.dead_reckoning_after_s;
   // A non-finite sigma is not below the limit.
   if (!(report.position_sigma_m <= settings.position_sigma_limit_m)) {

@@ -39,6 +39,9 @@ struct EstimatorHealthReport {
   bool usable() const { return status == EstimatorHealth::kHealthy; }
 };
 
+/// The latest time a kind that observes_velocity() was fused (s).
+double last_velocity_aid_s(const std::array<double, kMeasurementKindCount>& last_fused_s);
+
 /// Semi-major axis of the 1-sigma ellipse of the x-y block of p (m): the square root of the
 /// larger eigenvalue, (a + c) / 2 + sqrt(((a - c) / 2)^2 + b^2) for [[a, b], [b, c]].
 double position_sigma_m(const EkfMatrix& p);

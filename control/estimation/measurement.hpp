@@ -31,6 +31,15 @@ constexpr bool is_angle_kind(MeasurementKind kind) {
          kind == MeasurementKind::kCourseOverGround;
 }
 
+/// True for the kinds that observe position or velocity (GNSS position, SOG, COG, speed through
+/// water, log): without them the estimator dead-reckons.
+constexpr bool observes_velocity(MeasurementKind kind) {
+  return kind == MeasurementKind::kPositionNorth || kind == MeasurementKind::kPositionEast ||
+         kind == MeasurementKind::kSpeedOverGround || kind == MeasurementKind::kCourseOverGround ||
+         kind == MeasurementKind::kSpeedThroughWater || kind == MeasurementKind::kLogSurge ||
+         kind == MeasurementKind::kLogSway;
+}
+
 /// One scalar measurement as the caller hands it to the estimator.
 struct Measurement {
   MeasurementKind kind = MeasurementKind::kPositionNorth;

@@ -6,24 +6,27 @@ namespace usv::est {
 
 namespace {
 
-Disturbance held(const void* context, double /*t_s*/) { return *static_cast<const Disturbance*>(context); }
+Disturbance held_input(const void* context, double /*t_s*/) { return *static_cast<const Disturbance*>(context); }
+
+using RowMatrix = SparseEntries<kEkfStateDim>::RowMajorMatrix;
+
+/// Phi m = m + h A (m + h/2 A (m + h/3 A m)).
+RowMatrix apply_phi(const SparseEntries<kEkfStateDim>& a, double h, const RowMatrix& m) {
+  RowMatrix inner = m;
+  a.multiply_add(h / 3.0, m, inner);
+  RowMatrix middle = m;
+  a.multiply_add(h / 2.0, inner, middle);
+  RowMatrix out = m;
+  a.multiply_add(h, middle, out);
+  return out;
+}
 
 }  // namespace
 
-EkfVector ekf_dynamics(const VesselParams& q, const EkfVector& s, const Input& tau, const Disturbance& d_hat) {
-  EkfVector f = EkfVector::Zero();
-  f.head<kStateDim>() = vessel_dynamics(q, s.head<kStateDim>(), tau, d_hat);
-  return f;
-}
-
-EkfMatrix ekf_jacobian(const VesselParams& q, const EkfVector& s) {
-  EkfMatrix a = EkfMatrix::Zero();
-  a.topLeftCorner<kStateDim, kStateDim>() = vessel_state_jacobian(q, s.head<kStateDim>());
-  return a;
-}
-
-EkfVector process_noise_intensity(const VesselParams& q, const ProcessNoise& noise) {
-  EkfVector qc = EkfVector::Zero();
+ProcessModel make_process_model(const VesselParams& q, const ProcessNoise& noise) {
+  ProcessModel model;
+  model.params = q;
+  EkfVector& qc = model.qc_running;
   qc[kX] = noise.position_psd_m2ps;
   qc[kY] = noise.position_psd_m2ps;
   qc[kU] = noise.surge_force_psd_n2s / (q.m11() * q.m11());
@@ -32,40 +35,76 @@ EkfVector process_noise_intensity(const VesselParams& q, const ProcessNoise& noi
   qc[kR] = noise.yaw_moment_psd_n2m2s / (q.m44() * q.m44());
   qc[kBiasP] = noise.roll_gyro_bias_psd_rad2ps3;
   qc[kBiasR] = noise.yaw_gyro_bias_psd_rad2ps3;
-  return qc;
+  model.force_error_decay_ps = 1.0 / noise.force_error_time_s;
+  qc[kForceErrorU] = 2.0 * noise.surge_error_sigma_n * noise.surge_error_sigma_n * model.force_error_decay_ps;
+  qc[kForceErrorV] = 2.0 * noise.sway_error_sigma_n * noise.sway_error_sigma_n * model.force_error_decay_ps;
+  model.qc_held = qc;
+  model.qc_held[kForceErrorU] = noise.surge_held_drift_psd_n2ps;
+  model.qc_held[kForceErrorV] = noise.sway_held_drift_psd_n2ps;
+  return model;
+}
+
+EkfVector ekf_dynamics(const ProcessModel& model, const EkfVector& s, const Input& tau, const Disturbance& d_hat,
+                       bool held) {
+  Disturbance d = d_hat;
+  d[kDu] += s[kForceErrorU];
+  d[kDv] += s[kForceErrorV];
+  EkfVector f = EkfVector::Zero();
+  f.head<kStateDim>() = vessel_dynamics(model.params, s.head<kStateDim>(), tau, d);
+  if (!held) {
+    f.tail<kConsiderDim>() = -model.force_error_decay_ps * s.tail<kConsiderDim>();
+  }
+  return f;
+}
+
+EkfMatrix ekf_jacobian(const ProcessModel& model, const EkfVector& s, bool held) {
+  EkfMatrix a = EkfMatrix::Zero();
+  a.topLeftCorner<kStateDim, kStateDim>() = vessel_state_jacobian(model.params, s.head<kStateDim>());
+  a(kU, kForceErrorU) = 1.0 / model.params.m11();
+  a(kV, kForceErrorV) = 1.0 / model.params.m22();
+  if (!held) {
+    a(kForceErrorU, kForceErrorU) = -model.force_error_decay_ps;
+    a(kForceErrorV, kForceErrorV) = -model.force_error_decay_ps;
+  }
+  return a;
 }
 
 State propagate_mean(const VesselParams& q, const State& chi, const Input& tau, const Disturbance& d_hat,
                      double dt_s) {
   DisturbanceSource source;
-  source.evaluate = &held;
+  source.evaluate = &held_input;
   source.context = &d_hat;
   return rk4_step(q, chi, tau, source, 0.0, dt_s);
 }
 
-void propagate(const VesselParams& q, const EkfVector& qc, const Input& tau, const Disturbance& d_hat, double dt_s,
+void propagate(const ProcessModel& model, bool held, const Input& tau, const Disturbance& d_hat, double dt_s,
                EkfVector& s, EkfMatrix& p) {
-  const EkfMatrix a = ekf_jacobian(q, s);
-  const EkfMatrix a_dt = a * dt_s;
-  // Phi = I + A dt (I + A dt / 2 (I + A dt / 3)): third order (Horner).
-  EkfMatrix inner = EkfMatrix::Identity() + a_dt / 3.0;
-  EkfMatrix middle = EkfMatrix::Identity();
-  middle.noalias() += 0.5 * a_dt.lazyProduct(inner);
-  EkfMatrix phi = EkfMatrix::Identity();
-  phi.noalias() += a_dt.lazyProduct(middle);
-  // A Qc: Qc is diagonal, so a column scaling.
-  const EkfMatrix a_qc = a * qc.asDiagonal();
-  EkfMatrix qd = (dt_s * dt_s * 0.5) * (a_qc + a_qc.transpose());
-  qd.diagonal() += dt_s * qc;
-  // Third order: (A^2 Qc + 2 A Qc A' + Qc A'^2) dt^3 / 6; Qc A'^2 = (A^2 Qc)'.
-  const EkfMatrix a2_qc = a.lazyProduct(a_qc);
-  const EkfMatrix a_qc_at = a_qc.lazyProduct(a.transpose());
-  qd.noalias() += (dt_s * dt_s * dt_s / 6.0) * (a2_qc + a2_qc.transpose() + 2.0 * a_qc_at);
-  const EkfMatrix phi_p = phi.lazyProduct(p);
-  EkfMatrix next = qd;
-  next.noalias() += phi_p.lazyProduct(phi.transpose());
-  p = 0.5 * (next + next.transpose());
-  s.head<kStateDim>() = propagate_mean(q, s.head<kStateDim>(), tau, d_hat, dt_s);
+  // A's nonzeros from its parts (as ekf_jacobian() assembles them, without the dense 12 x 12).
+  SparseEntries<kEkfStateDim> a;
+  a.assign(vessel_state_jacobian(model.params, s.head<kStateDim>()));
+  a.add(kU, kForceErrorU, 1.0 / model.params.m11());
+  a.add(kV, kForceErrorV, 1.0 / model.params.m22());
+  if (!held) {
+    a.add(kForceErrorU, kForceErrorU, -model.force_error_decay_ps);
+    a.add(kForceErrorV, kForceErrorV, -model.force_error_decay_ps);
+  }
+  const EkfVector half_qd = (0.5 * dt_s) * (held ? model.qc_held : model.qc_running);
+  // Phi (P + Qc h / 2) Phi' = (Phi (Phi M)')' with M symmetric, so M's row-major copy is M.
+  RowMatrix m = p;
+  m.diagonal() += half_qd;
+  const RowMatrix phi_m = apply_phi(a, dt_s, m);
+  const RowMatrix phi_m_phi_t = apply_phi(a, dt_s, RowMatrix(phi_m.transpose()));  // its transpose
+  p = 0.5 * (phi_m_phi_t + phi_m_phi_t.transpose());
+  p.diagonal() += half_qd;
+  s.head<kStateDim>() = propagate_mean(model.params, s.head<kStateDim>(), tau, d_hat, dt_s);
+}
+
+void propagate_correction(const SparseEntries<kStateDim>& a, double dt_s, State& delta) {
+  State inner = delta;
+  a.multiply_add(dt_s / 3.0, delta, inner);
+  State middle = delta;
+  a.multiply_add(dt_s / 2.0, inner, middle);
+  a.multiply_add(dt_s, middle, delta);
 }
 
 }  // namespace usv::est

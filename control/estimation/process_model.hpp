@@ -1,35 +1,64 @@
 #pragma once
 /// The estimator's process model: the 4-DOF vessel model driven by the applied input tau and the
-/// disturbance observer's d_hat (a known input), and constant gyro biases; its Jacobian and the
-/// propagation of the mean and covariance over one substep.
+/// disturbance observer's d_hat (a known input), constant gyro biases, and the consider states
+/// e = [e_u, e_v] of d_hat's error; its Jacobian and the propagation of the mean and covariance
+/// over one substep.
+///
+///   chi' = vessel_dynamics(chi, tau, d_hat + [e_u, e_v, 0, 0]) + white force noise / m_ii
+///   b'   = white (random walk)
+///   e'   = -e / T + white    while the observer runs: Gauss-Markov, stationary sigma_e
+///   e'   = white             while it holds (dead reckoning): a random walk of drift PSD q_h
+/// The mean of e is 0 and stays 0 (e is never estimated), so the mean is the vessel model under
+/// d_hat; e shapes the covariance only.
 #include "estimation/ekf_settings.hpp"
 #include "estimation/ekf_state.hpp"
+#include "estimation/sparse_entries.hpp"
 #include "model/vessel_params.hpp"
 
 namespace usv::est {
 
-/// s' = f(s, tau, d_hat) = [vessel_dynamics(chi, tau, d_hat); 0; 0].
-EkfVector ekf_dynamics(const VesselParams& q, const EkfVector& s, const Input& tau, const Disturbance& d_hat);
+/// The constants of the process model, derived once from the parameters and the settings.
+struct ProcessModel {
+  VesselParams params;
+  EkfVector qc_running = EkfVector::Zero();  ///< diagonal of Qc while the observer runs (12)
+  EkfVector qc_held = EkfVector::Zero();     ///< diagonal of Qc while it holds (12)
+  double force_error_decay_ps = 0.0;         ///< 1 / T of e while the observer runs (1/s)
+};
 
-/// df/ds: vessel_state_jacobian in the top-left 8 x 8, zero bias rows and columns.
-EkfMatrix ekf_jacobian(const VesselParams& q, const EkfVector& s);
+/// Qc = G W G': white force PSDs divided by m_ii^2 on u, v, p, r ((m/s^2)^2 s, (rad/s^2)^2 s),
+/// bias PSDs on b_p, b_r, position PSD on x, y, and on e_u, e_v 2 sigma_e^2 / T (running) or the
+/// held drift PSD (N^2 / s).
+ProcessModel make_process_model(const VesselParams& params, const ProcessNoise& noise);
 
-/// Diagonal of the continuous process noise intensity Qc = G W G' (10): force PSDs divided by
-/// m_ii^2 on u, v, p, r ((m/s^2)^2 s, (rad/s^2)^2 s), bias PSDs on b_p, b_r, position PSD on x, y.
-EkfVector process_noise_intensity(const VesselParams& q, const ProcessNoise& noise);
+/// s' = f(s, tau, d_hat): [vessel_dynamics(chi, tau, d_hat + [e_u, e_v, 0, 0]); 0; 0; -e / T or 0].
+EkfVector ekf_dynamics(const ProcessModel& model, const EkfVector& s, const Input& tau, const Disturbance& d_hat,
+                       bool held);
+
+/// df/ds (12 x 12): vessel_state_jacobian in the top-left 8 x 8, du'/de_u = 1 / m11,
+/// dv'/de_v = 1 / m22, de'/de = -1 / T (running) or 0 (held), zero elsewhere.
+EkfMatrix ekf_jacobian(const ProcessModel& model, const EkfVector& s, bool held);
 
 /// One substep of length dt_s (> 0, <= 0.01 s intended) with tau and d_hat held:
-///   mean:        RK4 of the vessel model (usv::rk4_step), biases held;
-///   covariance:  P <- Phi P Phi' + Qd,  Phi = I + A dt + (A dt)^2 / 2 + (A dt)^3 / 6
-///                (A = df/ds at the start of the substep),
-///                Qd = Qc dt + (A Qc + Qc A') dt^2 / 2 + (A^2 Qc + 2 A Qc A' + Qc A'^2) dt^3 / 6
-///                (the integral of e^{A t} Qc e^{A' t} over the substep, to third order in dt).
-/// qc is process_noise_intensity(). P stays symmetric (symmetrized).
-void propagate(const VesselParams& q, const EkfVector& qc, const Input& tau, const Disturbance& d_hat, double dt_s,
+///   mean:        RK4 of the vessel model (usv::rk4_step) under d_hat, the other states held;
+///   covariance:  P <- Phi (P + Qc dt / 2) Phi' + Qc dt / 2,
+///                Phi = I + A dt + (A dt)^2 / 2 + (A dt)^3 / 6 (A = df/ds at the start of the
+///                substep): Phi P Phi' to third order in dt, and the trapezoidal rule for
+///                Qd = integral of e^{A t} Qc e^{A' t} over the substep, whose error is
+///                (A^2 Qc + 2 A Qc A' + Qc A'^2) dt^3 / 12, about (omega dt)^2 / 12 of Qd for the
+///                fastest mode (roll, omega = 5.8 rad/s): 3e-4 at 10 ms, 2e-5 at 2.5 ms.
+/// Phi M Phi' is applied by Horner's scheme with A's nonzeros (SparseEntries, 28 of 144): six
+/// sparse products of about 340 multiply-adds instead of dense 12 x 12 x 12 ones. P stays
+/// symmetric (symmetrized).
+void propagate(const ProcessModel& model, bool held, const Input& tau, const Disturbance& d_hat, double dt_s,
                EkfVector& s, EkfMatrix& p);
 
 /// The mean part of propagate() alone, on the 8 vessel states (the output predictor).
 State propagate_mean(const VesselParams& q, const State& chi, const Input& tau, const Disturbance& d_hat,
                      double dt_s);
+
+/// delta <- Phi delta for the 8 vessel states, Phi = exp(A dt) to third order, with A's nonzeros:
+/// how a correction delta of the state at the start of the substep moves its end (the output
+/// predictor's correction).
+void propagate_correction(const SparseEntries<kStateDim>& a, double dt_s, State& delta);
 
 }  // namespace usv::est

@@ -9,8 +9,13 @@
 /// two rank-one updates and one matrix-vector product instead of two N x N x N products. The
 /// Joseph form is symmetric and positive semi-definite for any gain and keeps positive
 /// definiteness where the short form P - K h P, which subtracts two nearly equal matrices,
-/// loses it in rounding; in exact arithmetic with this K both are equal. The result is
-/// symmetrized (the rank-one terms are symmetric only up to rounding).
+/// loses it in rounding; in exact arithmetic with the optimal K both are equal. The result is
+/// made symmetric by computing its upper triangle and mirroring it.
+///
+/// Consider states (Schmidt-Kalman): the last Nc states are never estimated: their gain is set
+/// to zero, so their mean and their own covariance block do not change, while their uncertainty
+/// enters S and their correlations with the estimated states are updated. That gain is not the
+/// optimal one, and only the Joseph form is the right covariance for it.
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
@@ -32,14 +37,20 @@ struct ScalarUpdateReport {
 };
 
 /// Gates and fuses one scalar: rejected when nu^2 / S > gate_nis (pass +inf to fuse always).
-/// P must be symmetric positive semi-definite, variance > 0.
-template <int N>
+/// The last Nc states are consider states (0 <= Nc < N). P must be symmetric positive
+/// semi-definite, variance > 0.
+template <int N, int Nc = 0>
 ScalarUpdateStatus fuse_scalar(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& p,
                                const Eigen::Matrix<double, 1, N>& h, double innovation, double variance,
                                double gate_nis, ScalarUpdateReport& report) {
   using Vec = Eigen::Matrix<double, N, 1>;
   using Mat = Eigen::Matrix<double, N, N>;
-  const Vec ph = p * h.transpose();  // P h', N
+  // P h' and later M h' from the nonzero entries of h only (at most four of them for the
+  // estimator's measurements).
+  Vec ph = Vec::Zero();  // P h', N
+  for (int j = 0; j < N; ++j) {
+    if (h[j] != 0.0) ph.noalias() += h[j] * p.col(j);
+  }
   const double s = h.dot(ph.transpose()) + variance;
   report.innovation = innovation;
   report.innovation_variance = s;
@@ -51,14 +62,27 @@ ScalarUpdateStatus fuse_scalar(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<dou
   if (!(report.nis <= gate_nis)) {
     return ScalarUpdateStatus::kRejectedByGate;
   }
-  const Vec k = ph / s;  // Kalman gain, N
+  static_assert(Nc >= 0 && Nc < N, "consider states are the last Nc < N states");
+  Vec k = ph / s;  // Kalman gain, N
+  if constexpr (Nc > 0) {
+    k.template tail<Nc>().setZero();
+  }
   x += k * innovation;
   Mat m = p;
-  m.noalias() -= k * ph.transpose();             // (I - K h) P
-  const Vec mh = m * h.transpose();              // M h'
-  m.noalias() -= mh * k.transpose();             // M (I - K h)'
-  m.noalias() += (variance * k) * k.transpose(); // + K R K'
-  p = 0.5 * (m + m.transpose());
+  m.noalias() -= k * ph.transpose();  // M = (I - K h) P
+  Vec mh = Vec::Zero();               // M h'
+  for (int j = 0; j < N; ++j) {
+    if (h[j] != 0.0) mh.noalias() += h[j] * m.col(j);
+  }
+  // P <- M - (M h') K' + R K K', symmetric: the upper triangle computed, the lower mirrored.
+  const Vec rk = variance * k;
+  for (int c = 0; c < N; ++c) {
+    for (int r = 0; r <= c; ++r) {
+      const double value = m(r, c) - mh[r] * k[c] + rk[r] * k[c];
+      p(r, c) = value;
+      p(c, r) = value;
+    }
+  }
   return ScalarUpdateStatus::kFused;
 }
 

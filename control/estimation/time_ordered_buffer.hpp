@@ -48,6 +48,11 @@ class TimeOrderedBuffer {
     USV_ASSERT(i >= 0 && i < count_);
     return at(i);
   }
+  /// The same, to change a member that is not time_s (the order must stay).
+  T& operator[](int i) {
+    USV_ASSERT(i >= 0 && i < count_);
+    return at(i);
+  }
 
   int size() const { return count_; }
   bool empty() const { return count_ == 0; }

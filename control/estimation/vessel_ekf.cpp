@@ -1,8 +1,10 @@
 #include "estimation/vessel_ekf.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/angles.hpp"
+#include "model/vessel_model.hpp"
 #include "estimation/measurement_model.hpp"
 #include "estimation/process_model.hpp"
 #include "estimation/scalar_update.hpp"
@@ -56,7 +58,7 @@ int measured_state(MeasurementKind kind) {
 }  // namespace
 
 VesselEkf::VesselEkf(const VesselParams& params, const EkfSettings& settings)
-    : params_(params), settings_(settings), qc_(process_noise_intensity(params, settings.process_noise)) {}
+    : settings_(settings), model_(make_process_model(params, settings.process_noise)) {}
 
 bool VesselEkf::settings_valid(const EkfSettings& s) {
   const ProcessNoise& q = s.process_noise;
@@ -69,7 +71,9 @@ bool VesselEkf::settings_valid(const EkfSettings& s) {
   ok = ok && non_negative_finite(q.surge_force_psd_n2s) && non_negative_finite(q.sway_force_psd_n2s) &&
        non_negative_finite(q.roll_moment_psd_n2m2s) && non_negative_finite(q.yaw_moment_psd_n2m2s) &&
        non_negative_finite(q.roll_gyro_bias_psd_rad2ps3) && non_negative_finite(q.yaw_gyro_bias_psd_rad2ps3) &&
-       non_negative_finite(q.position_psd_m2ps);
+       non_negative_finite(q.position_psd_m2ps) && non_negative_finite(q.surge_error_sigma_n) &&
+       non_negative_finite(q.sway_error_sigma_n) && positive_finite(q.force_error_time_s) &&
+       non_negative_finite(q.surge_held_drift_psd_n2ps) && non_negative_finite(q.sway_held_drift_psd_n2ps);
   ok = ok && positive_finite(i.position_m) && positive_finite(i.roll_rad) && positive_finite(i.heading_rad) &&
        positive_finite(i.surge_mps) && positive_finite(i.sway_mps) && positive_finite(i.roll_rate_radps) &&
        positive_finite(i.yaw_rate_radps) && positive_finite(i.gyro_bias_radps);
@@ -83,6 +87,7 @@ bool VesselEkf::settings_valid(const EkfSettings& s) {
 bool VesselEkf::reset(double time_s) {
   started_ = std::isfinite(time_s) && settings_valid(settings_);
   initialized_ = false;
+  outputs_valid_ = false;
   now_s_ = started_ ? time_s : 0.0;
   horizon_s_ = now_s_;
   s_.setZero();
@@ -138,20 +143,25 @@ StepStatus VesselEkf::step(double dt_s, const Input& tau, const Disturbance& d_h
   }
   if (steps_.full()) {
     ++filter_counters_.horizon_forced;
-    advance_horizon(steps_.front());
-    steps_.pop_front();
+    advance_horizon();
   }
   StepRecord record;
   record.time_s = now_s_ + dt_s;
   record.dt_s = dt_s;
   record.tau = tau;
   record.d_hat = d_hat;
+  // The output predictor: one model step from the present.
+  if (initialized_ && outputs_valid_) {
+    const int n = substeps_for(dt_s, settings_.max_substep_s);
+    State chi = output_;
+    for (int i = 0; i < n; ++i) chi = propagate_mean(model_.params, chi, tau, d_hat, dt_s / n);
+    record.output = chi;
+  }
   steps_.insert(record);
   now_s_ = record.time_s;
   const double horizon_target_s = now_s_ - settings_.fusion_delay_s + kTimeEpsilonS;
   while (!steps_.empty() && steps_.front().time_s <= horizon_target_s) {
-    advance_horizon(steps_.front());
-    steps_.pop_front();
+    advance_horizon();
   }
   StepStatus status = StepStatus::kOk;
   if (initialized_ && !estimate_is_sound()) {
@@ -160,6 +170,7 @@ StepStatus VesselEkf::step(double dt_s, const Input& tau, const Disturbance& d_h
     first_fixes_ = FirstFixes{};
     s_.setZero();
     p_.setZero();
+    outputs_valid_ = false;
     ++filter_counters_.divergence_resets;
     status = StepStatus::kDiverged;
   }
@@ -167,7 +178,9 @@ StepStatus VesselEkf::step(double dt_s, const Input& tau, const Disturbance& d_h
   return status;
 }
 
-void VesselEkf::advance_horizon(const StepRecord& record) {
+void VesselEkf::advance_horizon() {
+  const StepRecord record = steps_.front();
+  steps_.pop_front();
   double t_s = horizon_s_;
   while (!measurements_.empty() && measurements_.front().time_s <= record.time_s + kTimeEpsilonS) {
     const Measurement m = measurements_.front();
@@ -182,6 +195,27 @@ void VesselEkf::advance_horizon(const StepRecord& record) {
     propagate_horizon(record, record.time_s - t_s);
   }
   horizon_s_ = record.time_s;
+  if (!initialized_ || !outputs_valid_) {
+    return;
+  }
+  // The horizon's correction of the output predictor's state at this time, carried over the
+  // later steps by the model linearized at the horizon: delta(k+1) = Phi_k delta(k).
+  State delta = State(s_.head<kStateDim>()) - record.output;
+  if (delta == State::Zero()) {
+    return;
+  }
+  SparseEntries<kStateDim> a;
+  a.assign(vessel_state_jacobian(model_.params, s_.head<kStateDim>()));
+  for (int k = 0; k < steps_.size(); ++k) {
+    StepRecord& later = steps_[k];
+    const int n = substeps_for(later.dt_s, settings_.max_substep_s);
+    for (int i = 0; i < n; ++i) propagate_correction(a, later.dt_s / n, delta);
+    later.output += delta;
+  }
+}
+
+bool VesselEkf::dead_reckoning_at(double t_s) const {
+  return t_s - last_velocity_aid_s(last_fused_s_) > settings_.dead_reckoning_after_s;
 }
 
 void VesselEkf::propagate_horizon(const StepRecord& record, double duration_s) {
@@ -190,7 +224,8 @@ void VesselEkf::propagate_horizon(const StepRecord& record, double duration_s) {
   }
   const int n = substeps_for(duration_s, settings_.max_substep_s);
   const double h = duration_s / n;
-  for (int i = 0; i < n; ++i) propagate(params_, qc_, record.tau, record.d_hat, h, s_, p_);
+  const bool held = dead_reckoning_at(horizon_s_);
+  for (int i = 0; i < n; ++i) propagate(model_, held, record.tau, record.d_hat, h, s_, p_);
 }
 
 void VesselEkf::fuse(const Measurement& m, double t_s) {
@@ -224,7 +259,8 @@ void VesselEkf::fuse(const Measurement& m, double t_s) {
   }
   const SensorSettings& sensor = settings_.sensor(m.kind);
   ScalarUpdateReport report;
-  switch (fuse_scalar<kEkfStateDim>(s_, p_, model.jacobian, innovation, variance, sensor.gate_nis, report)) {
+  switch (fuse_scalar<kEkfStateDim, kConsiderDim>(s_, p_, model.jacobian, innovation, variance, sensor.gate_nis,
+                                                   report)) {
     case ScalarUpdateStatus::kFused:
       ++c.fused;
       c.nis_sum += report.nis;
@@ -317,9 +353,10 @@ bool VesselEkf::initialize_from_fixes(double t_s) {
     if (seen(MeasurementKind::kLogSway)) s_[kV] = value(MeasurementKind::kLogSway);
   }
   const InitialSigmas& i = settings_.initial;
+  const ProcessNoise& q = settings_.process_noise;
   EkfVector sigma;
   sigma << i.position_m, i.position_m, i.roll_rad, i.heading_rad, i.surge_mps, i.sway_mps, i.roll_rate_radps,
-      i.yaw_rate_radps, i.gyro_bias_radps, i.gyro_bias_radps;
+      i.yaw_rate_radps, i.gyro_bias_radps, i.gyro_bias_radps, q.surge_error_sigma_n, q.sway_error_sigma_n;
   p_ = sigma.cwiseAbs2().asDiagonal();
   // A rate taken from its gyro carries the gyro's bias: with p = z_p (b_p = 0) the errors are
   // e_p = -b_p - n and e_b = b_p, so Var(e_p) = sigma_b^2 + R and Cov(e_p, e_b) = -sigma_b^2
@@ -337,6 +374,7 @@ bool VesselEkf::initialize_from_fixes(double t_s) {
   last_fused_s_.fill(t_s);
   for (KindCounters& c : kind_counters_) c.consecutive_rejections = 0;
   initialized_ = true;
+  outputs_valid_ = false;
   ++filter_counters_.initializations;
   return true;
 }
@@ -344,20 +382,30 @@ bool VesselEkf::initialize_from_fixes(double t_s) {
 void VesselEkf::predict_output() {
   if (!initialized_) {
     output_.setZero();
+    outputs_valid_ = false;
     return;
   }
+  if (!outputs_valid_) {
+    rerun_output();
+  }
+  output_ = steps_.empty() ? State(s_.head<kStateDim>()) : steps_[steps_.size() - 1].output;
+}
+
+void VesselEkf::rerun_output() {
   State chi = s_.head<kStateDim>();
   for (int k = 0; k < steps_.size(); ++k) {
-    const StepRecord& record = steps_[k];
+    StepRecord& record = steps_[k];
     const int n = substeps_for(record.dt_s, settings_.max_substep_s);
     const double h = record.dt_s / n;
-    for (int i = 0; i < n; ++i) chi = propagate_mean(params_, chi, record.tau, record.d_hat, h);
+    for (int i = 0; i < n; ++i) chi = propagate_mean(model_.params, chi, record.tau, record.d_hat, h);
+    record.output = chi;
   }
-  output_ = chi;
+  outputs_valid_ = true;
 }
 
 bool VesselEkf::estimate_is_sound() const {
-  return s_.allFinite() && p_.allFinite() && p_.diagonal().minCoeff() > 0.0;
+  return s_.allFinite() && p_.allFinite() && p_.diagonal().head<kEstimatedDim>().minCoeff() > 0.0 &&
+         p_.diagonal().tail<kConsiderDim>().minCoeff() >= 0.0;
 }
 
 EstimatorHealthReport VesselEkf::health() const {

@@ -7,8 +7,12 @@
 /// force disturbance. The disturbance observer (control/observer/) keeps running, on the
 /// velocities this filter estimates, and its estimate d_hat (N, N, N m, N m; in this simulator it
 /// contains the current's effect, which acts as a force) is a known input of the filter's process
-/// model, like tau; the process noise (EkfSettings::process_noise) covers d_hat's error. Two
-/// estimators of one unobservable split of the same force would fight.
+/// model, like tau; the process noise (EkfSettings::process_noise) covers d_hat's error: white,
+/// plus two consider states for its slow surge and sway part, whose uncertainty the filter
+/// carries but which it never estimates (ekf_state.hpp). Two estimators of the same force would
+/// fight. While the filter dead-reckons (EstimatorHealthReport::dead_reckoning) the observer must
+/// hold its estimate (DisturbanceObserver::hold), and the filter's model of d_hat's error
+/// switches to a drift away from the held value.
 ///
 /// Delayed fusion (the PX4 EKF2 design): the filter state lives at the fusion horizon, a fixed
 /// fusion_delay_s behind the present. Measurements are pushed with their measurement time
@@ -26,6 +30,7 @@
 #include "estimation/ekf_state.hpp"
 #include "estimation/estimator_health.hpp"
 #include "estimation/measurement.hpp"
+#include "estimation/process_model.hpp"
 #include "estimation/time_ordered_buffer.hpp"
 #include "model/vessel_params.hpp"
 #include "model/vessel_types.hpp"
@@ -107,6 +112,10 @@ class VesselEkf {
   /// last step at least fusion_delay_s old, fusing the measurements up to it in time order, and
   /// predicts the output to the present. Bounded: at most kStepCapacity steps, kMeasurementCapacity
   /// fusions, and per step ceil(max_step_s / max_substep_s) substeps plus one per fusion time.
+  /// The output predictor advances the present by one model step and adds the horizon's
+  /// correction carried to the present by the linearized model (the PX4 EKF2 scheme with the
+  /// transition in place of a complementary filter); after (re)initialization it runs the model
+  /// from the horizon over every kept step once.
   StepStatus step(double dt_s, const Input& tau, const Disturbance& d_hat);
 
   bool started() const { return started_; }
@@ -117,13 +126,13 @@ class VesselEkf {
   /// The fusion horizon (s): the time of horizon_state() and horizon_covariance().
   double horizon_time_s() const { return horizon_s_; }
   /// The 8 MPC states at the present (output predictor); zero until initialized. psi is not
-  /// wrapped (continuous).
+  /// wrapped (continuous). Its uncertainty is about the horizon's grown by the delay.
   const State& state() const { return output_; }
   /// [b_p, b_r] (rad/s) at the horizon.
   Eigen::Vector2d gyro_bias_radps() const { return s_.tail<2>(); }
-  /// The full estimate at the horizon.
+  /// The full estimate at the horizon (the consider states e_u, e_v are always 0).
   const EkfVector& horizon_state() const { return s_; }
-  /// Its covariance (10 x 10).
+  /// Its covariance (12 x 12).
   const EkfMatrix& horizon_covariance() const { return p_; }
   /// The health verdict at the horizon (assess_health()).
   EstimatorHealthReport health() const;
@@ -143,6 +152,7 @@ class VesselEkf {
     double dt_s = 0.0;
     Input tau = Input::Zero();
     Disturbance d_hat = Disturbance::Zero();
+    State output = State::Zero();  ///< the output predictor's state at time_s, 8
   };
   /// The latest value of each kind seen before initialization.
   struct FirstFixes {
@@ -151,8 +161,15 @@ class VesselEkf {
     std::array<bool, kMeasurementKindCount> seen{};
   };
 
-  void advance_horizon(const StepRecord& record);
+  /// Moves the horizon over the oldest kept step (fusing what falls in it) and corrects the
+  /// output predictor's states of the later steps.
+  void advance_horizon();
   void propagate_horizon(const StepRecord& record, double duration_s);
+  /// True when no position or velocity measurement has been fused for dead_reckoning_after_s
+  /// at time t_s: the observer holds d_hat, e drifts.
+  bool dead_reckoning_at(double t_s) const;
+  /// The model from the horizon over every kept step: the output predictor's states afresh.
+  void rerun_output();
   void fuse(const Measurement& m, double t_s);
   void reset_measured_state(const Measurement& m);
   /// State i loses its correlations and gets this variance.
@@ -161,16 +178,16 @@ class VesselEkf {
   void predict_output();
   bool estimate_is_sound() const;
 
-  VesselParams params_;
   EkfSettings settings_;
-  EkfVector qc_;      ///< diagonal of the continuous process noise intensity (process_noise_intensity)
-  EkfVector s_ = EkfVector::Zero();  ///< estimate at the horizon, 10
-  EkfMatrix p_ = EkfMatrix::Zero();  ///< its covariance, 10 x 10
+  ProcessModel model_;  ///< the parameters and the process noise intensities
+  EkfVector s_ = EkfVector::Zero();  ///< estimate at the horizon, 12
+  EkfMatrix p_ = EkfMatrix::Zero();  ///< its covariance, 12 x 12
   State output_ = State::Zero();     ///< the output predictor's state at the present, 8
   double now_s_ = 0.0;
   double horizon_s_ = 0.0;
   bool started_ = false;
   bool initialized_ = false;
+  bool outputs_valid_ = false;  ///< the kept steps' output states follow the current horizon
   TimeOrderedBuffer<Measurement, kMeasurementCapacity> measurements_;
   TimeOrderedBuffer<StepRecord, kStepCapacity> steps_;
   FirstFixes first_fixes_;

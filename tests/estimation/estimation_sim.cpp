@@ -40,9 +40,13 @@ CaseOneRun::CaseOneRun(const RunConfig& config, const VesselParams& params)
       observer_(params, ObserverGains{}) {
   chi_ = state_at_rest(3.0, 10.0, 0.0);
   bias_ << config.initial_bias_sigma_radps * normal_(rng_), config.initial_bias_sigma_radps * normal_(rng_);
+  if (!config.observer_d_hat) {
+    force_error_ << config.truth_noise.surge_error_sigma_n * normal_(rng_),
+        config.truth_noise.sway_error_sigma_n * normal_(rng_);
+  }
   history_.reserve(static_cast<std::size_t>(std::ceil(config.duration_s / kTruthStepS)) + 4);
   EkfVector s;
-  s << chi_, bias_;
+  s << chi_, bias_, force_error_;
   history_.push_back(s);
   sample_sensors(0.0);
 }
@@ -141,6 +145,9 @@ bool CaseOneRun::advance(VesselEkf& filter) {
     }
   } else {
     d_hat_ = article_disturbance(t + 0.5 * kFilterStepS);
+    d_hat_[kDu] -= force_error_[0];
+    d_hat_[kDv] -= force_error_[1];
+    filter_dead_reckoning_ = filter.initialized() && filter.health().dead_reckoning;
   }
   tau_previous_ = tau_;
   const ProcessNoise& q = config_.truth_noise;
@@ -159,8 +166,21 @@ bool CaseOneRun::advance(VesselEkf& filter) {
     chi_ = rk4_step(params_, chi_, tau_, source, t0, kTruthStepS);
     bias_[0] += std::sqrt(q.roll_gyro_bias_psd_rad2ps3 * kTruthStepS) * normal_(rng_);
     bias_[1] += std::sqrt(q.yaw_gyro_bias_psd_rad2ps3 * kTruthStepS) * normal_(rng_);
+    if (!config_.observer_d_hat) {
+      if (filter_dead_reckoning_) {
+        // The observer holds: the disturbance drifts away from the held value.
+        force_error_[0] += std::sqrt(q.surge_held_drift_psd_n2ps * kTruthStepS) * normal_(rng_);
+        force_error_[1] += std::sqrt(q.sway_held_drift_psd_n2ps * kTruthStepS) * normal_(rng_);
+      } else {
+        // Gauss-Markov, discretized exactly.
+        const double decay = std::exp(-kTruthStepS / q.force_error_time_s);
+        const double keep = std::sqrt(1.0 - decay * decay);
+        force_error_[0] = decay * force_error_[0] + keep * q.surge_error_sigma_n * normal_(rng_);
+        force_error_[1] = decay * force_error_[1] + keep * q.sway_error_sigma_n * normal_(rng_);
+      }
+    }
     EkfVector s;
-    s << chi_, bias_;
+    s << chi_, bias_, force_error_;
     history_.push_back(s);
     sample_sensors(t0 + kTruthStepS);
   }
@@ -212,9 +232,10 @@ double chi_square_quantile(double p, double k) {
 }
 
 double nees(const EkfVector& estimate, const EkfMatrix& covariance, const EkfVector& truth) {
-  EkfVector e = estimate - truth;
+  Eigen::Matrix<double, kEstimatedDim, 1> e = (estimate - truth).head<kEstimatedDim>();
   e[kPsi] = wrap_angle_rad(e[kPsi]);
-  return e.dot(covariance.ldlt().solve(e));
+  const Eigen::Matrix<double, kEstimatedDim, kEstimatedDim> p = covariance.topLeftCorner<kEstimatedDim, kEstimatedDim>();
+  return e.dot(p.ldlt().solve(e));
 }
 
 }  // namespace usv::est::test

@@ -3,9 +3,12 @@
 // at (3, 10) at rest) driven by the PID tracker on the TRUE state, the truth integrated with
 // rk4_step at 5 ms under the article's disturbance plus a white force noise, gyro biases doing a
 // random walk, and the standard sensor set sampled from the truth with its noise and latency.
-// The filter under test is stepped at 10 ms; d_hat is either the article's disturbance (the noise
-// force is then exactly d_hat's error, as the filter's process noise assumes) or the disturbance
-// observer running on the filter's output velocities, as on the vessel.
+// The filter under test is stepped at 10 ms; d_hat is either
+//  - matched: the article's disturbance minus a surge and sway error e drawn as the filter's
+//    process noise model says (Gauss-Markov, a random walk while the filter dead-reckons), so that
+//    d - d_hat is e plus the white force noise, exactly what the filter assumes; or
+//  - the disturbance observer running on the filter's output velocities, as on the vessel
+//    (holding while the filter dead-reckons).
 // No heap after construction (the truth history is reserved), so the allocation test can use it.
 #include <array>
 #include <cstdint>
@@ -58,7 +61,8 @@ struct SensorSet {
 struct RunConfig {
   std::uint64_t seed = 1;
   double duration_s = 100.0;
-  /// The white noise of the truth: force PSDs and bias random walks (defaults: the filter's).
+  /// The white noise of the truth: force PSDs and bias random walks, and the model of d_hat's
+  /// error e in the matched mode (defaults: the filter's).
   ProcessNoise truth_noise{};
   /// 1-sigma of the initial gyro biases (rad/s), drawn per run (default: the filter's P0).
   double initial_bias_sigma_radps = 0.01;
@@ -84,7 +88,8 @@ class CaseOneRun {
   double time_s() const { return now_s_; }
   static constexpr double kFilterStepS = 0.01;
   static constexpr double kTruthStepS = 0.0025;
-  /// The true [chi; b_p; b_r] at time t_s (a multiple of 5 ms, within the run so far).
+  /// The true [chi; b_p; b_r; e_u; e_v] at time t_s (a multiple of the truth step, within the run
+  /// so far); e is d - d_hat without the white part (zero in the observer mode).
   EkfVector truth_at(double t_s) const;
   /// The last step's push results.
   int pushes_refused() const { return pushes_refused_; }
@@ -114,6 +119,8 @@ class CaseOneRun {
   DisturbanceObserver observer_;
   State chi_ = State::Zero();
   Eigen::Vector2d bias_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d force_error_ = Eigen::Vector2d::Zero();  ///< e_u, e_v (N), matched mode
+  bool filter_dead_reckoning_ = false;
   Input tau_ = Input::Zero();
   Input tau_previous_ = Input::Zero();
   Disturbance d_hat_ = Disturbance::Zero();
@@ -131,7 +138,8 @@ double normal_quantile(double p);
 /// Chi-square quantile with k degrees of freedom (Wilson-Hilferty).
 double chi_square_quantile(double p, double k);
 
-/// Normalized estimation error squared of the horizon estimate against the truth (psi wrapped).
+/// Normalized estimation error squared of the horizon estimate against the truth over the 10
+/// estimated states (the consider states are not estimated), psi wrapped.
 double nees(const EkfVector& estimate, const EkfMatrix& covariance, const EkfVector& truth);
 
 }  // namespace usv::est::test

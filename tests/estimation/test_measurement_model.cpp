@@ -26,7 +26,7 @@ EkfVector random_ekf_state(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   EkfVector s;
   s << 50 * uni(rng), 50 * uni(rng), 0.4 * uni(rng), 4.0 * uni(rng), 0.1 + 1.5 * std::abs(uni(rng)), 0.5 * uni(rng),
-      0.5 * uni(rng), 0.5 * uni(rng), 0.01 * uni(rng), 0.01 * uni(rng);
+      0.5 * uni(rng), 0.5 * uni(rng), 0.01 * uni(rng), 0.01 * uni(rng), 2.0 * uni(rng), 2.0 * uni(rng);
   return s;
 }
 

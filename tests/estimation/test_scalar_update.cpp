@@ -31,7 +31,8 @@ double min_eigenvalue(const Mat& p) {
 }
 
 TEST(JosephUpdate, KeepsCovarianceSymmetricPositiveDefiniteOverLongRandomSequences) {
-  // 20 000 fusions of random sparse and dense rows with variances from 1e-8 to 1e2 (down to a
+  // 20 000 fusions (half of them with two consider states) of random sparse and dense rows with
+  // variances from 1e-8 to 1e2 (down to a
   // thousandth of the prior variance of the measured combination: nearly exact measurements), a
   // random prediction every 10. Eigenvalues are checked every 100 steps, relative to the largest.
   std::mt19937_64 rng(2);
@@ -50,8 +51,10 @@ TEST(JosephUpdate, KeepsCovarianceSymmetricPositiveDefiniteOverLongRandomSequenc
     }
     const double variance = std::pow(10.0, -8.0 + 10.0 * (0.5 + 0.5 * uni(rng)));
     ScalarUpdateReport report;
-    const ScalarUpdateStatus status = fuse_scalar<kN>(x, p, h, uni(rng), variance,
-                                                      std::numeric_limits<double>::infinity(), report);
+    // Every other one with the last two states as consider states (Schmidt gain).
+    const double gate = std::numeric_limits<double>::infinity();
+    const ScalarUpdateStatus status = step % 2 == 0 ? fuse_scalar<kN>(x, p, h, uni(rng), variance, gate, report)
+                                                    : fuse_scalar<kN, 2>(x, p, h, uni(rng), variance, gate, report);
     ASSERT_EQ(status, ScalarUpdateStatus::kFused) << step;
     ++fused;
     ASSERT_EQ((p - p.transpose()).cwiseAbs().maxCoeff(), 0.0) << step;
@@ -121,6 +124,37 @@ TEST(JosephUpdate, EqualsTheShortFormWithTheOptimalGain) {
     fuse_scalar<kN>(x, p, h, 1.0, r, std::numeric_limits<double>::infinity(), report);
     EXPECT_LT((p - short_form).norm(), 1e-12 * p0.norm()) << trial;
     EXPECT_LT((x - k).norm(), 1e-12 * k.norm()) << trial;
+  }
+}
+
+TEST(JosephUpdate, ConsiderStatesAreNeverEstimatedAndTheirCovarianceIsTheJosephOneOfTheirGain) {
+  // Schmidt-Kalman: with the last two gains zeroed the update equals the dense Joseph formula
+  // (I - K h) P (I - K h)' + K R K' for that gain, the consider states' mean and covariance
+  // block stay, and the result differs from the optimal update (the short form would be wrong).
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Mat p0 = random_spd(rng, 100.0);
+    Row h;
+    for (int j = 0; j < kN; ++j) h[j] = normal(rng);
+    const double r = 0.1 + std::abs(normal(rng));
+    const double s = h.dot(p0 * h.transpose()) + r;
+    Vec k = p0 * h.transpose() / s;
+    k.tail<2>().setZero();
+    const Eigen::MatrixXd i_kh = Eigen::MatrixXd::Identity(kN, kN) - Eigen::MatrixXd(k * h);
+    const Eigen::MatrixXd joseph = i_kh * Eigen::MatrixXd(p0) * i_kh.transpose() + r * Eigen::MatrixXd(k * k.transpose());
+    Vec x = Vec::Zero();
+    Mat p = p0;
+    ScalarUpdateReport report;
+    ASSERT_EQ((fuse_scalar<kN, 2>(x, p, h, 0.5, r, std::numeric_limits<double>::infinity(), report)),
+              ScalarUpdateStatus::kFused);
+    EXPECT_LT((Eigen::MatrixXd(p) - joseph).norm(), 1e-12 * p0.norm()) << trial;
+    EXPECT_EQ(x.tail<2>(), Eigen::Vector2d::Zero());
+    EXPECT_LT((x - 0.5 * k).norm(), 1e-12);
+    EXPECT_LT((p.bottomRightCorner<2, 2>() - p0.bottomRightCorner<2, 2>()).norm(), 1e-12 * p0.norm());
+    const Mat short_form = (Mat::Identity() - k * h) * p0;
+    EXPECT_GT((p - short_form).norm(), 1e-6 * p0.norm()) << trial;
+    EXPECT_DOUBLE_EQ(report.innovation_variance, s);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "estimation/process_model.hpp"
 #include "estimation/vessel_ekf.hpp"
 #include "model/vessel_model.hpp"
 
@@ -209,16 +210,43 @@ TEST(VesselEkf, SplittingAStepAtAMeasurementEqualsSteppingToIt) {
             stepped.counters(MeasurementKind::kPositionNorth).fused);
 }
 
-TEST(VesselEkf, OutputPredictorIsTheModelCarriedFromTheHorizonToThePresent) {
-  // With nothing fused after it, the output at t equals the horizon estimate once the horizon
-  // reaches t: both are the same model run over the same inputs.
+TEST(VesselEkf, OutputPredictorIsTheModelRunFromTheHorizonToThePresent) {
+  // The output at the present against the model run here from the horizon estimate over the
+  // inputs of the steps since: equal up to the linearization of the carried corrections
+  // (second order in the corrections: fixes 3 to 5 cm off the estimate at 20 Hz, with 1 cm
+  // sigma, make corrections of centimetres and centimetres per second; 3e-5 m measured).
   VesselEkf ekf = running_filter();
+  const VesselParams params;
+  std::array<Input, 40> taus;
+  std::array<Disturbance, 40> d_hats;
+  double worst = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    taus[static_cast<std::size_t>(k)] = Input(15.0 + 0.2 * k, 0.01 * (k % 3), 0.3 - 0.02 * k);
+    d_hats[static_cast<std::size_t>(k)] = Disturbance(1.0, 0.5 - 0.01 * k, 0.0, 0.1);
+    if (k % 5 == 0) {
+      const State& now = ekf.state();
+      ekf.push(measurement(MeasurementKind::kPositionNorth, ekf.time_s(), now[kX] + 0.03, 1e-4));
+      ekf.push(measurement(MeasurementKind::kPositionEast, ekf.time_s(), now[kY] - 0.05, 1e-4));
+    }
+    ekf.step(0.01, taus[static_cast<std::size_t>(k)], d_hats[static_cast<std::size_t>(k)]);
+    if (k >= 10) {
+      State chi = ekf.horizon_state().head<kStateDim>();
+      for (int j = k - 9; j <= k; ++j) {
+        chi = propagate_mean(params, chi, taus[static_cast<std::size_t>(j)], d_hats[static_cast<std::size_t>(j)], 0.01);
+      }
+      worst = std::max(worst, (chi - ekf.state()).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_GT(ekf.counters(MeasurementKind::kPositionNorth).fused, 12u);
+  EXPECT_LT(worst, 1e-4);
+  // With nothing fused any more, the output at t is what the horizon holds once it reaches t
+  // (up to what is left of the linearization residuals: 6e-9 m measured).
   for (int k = 0; k < 20; ++k) ekf.step(0.01, Input(15.0, 0.0, 0.3), Disturbance(1.0, 0.5, 0.0, 0.1));
   const State present = ekf.state();
   const double t = ekf.time_s();
   for (int k = 0; k < 10; ++k) ekf.step(0.01, Input(20.0, 0.0, -0.3), Disturbance(1.0, 0.5, 0.0, 0.1));
   ASSERT_NEAR(ekf.horizon_time_s(), t, 1e-9);
-  EXPECT_LT((State(ekf.horizon_state().head<kStateDim>()) - present).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((State(ekf.horizon_state().head<kStateDim>()) - present).cwiseAbs().maxCoeff(), 1e-7);
 }
 
 TEST(VesselEkf, DropsADivergedEstimateAndInitializesAgain) {
