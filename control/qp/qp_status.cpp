@@ -1,25 +1,23 @@
-#include "qp/qp_solver.hpp"
+#include "qp/qp_types.hpp"
 
 namespace usv::qp {
 
 const char* to_string(QpStatus status) {
   switch (status) {
-    case QpStatus::optimal:
+    case QpStatus::kOptimal:
       return "optimal";
-    case QpStatus::infeasible:
+    case QpStatus::kInfeasible:
       return "infeasible";
-    case QpStatus::iteration_limit:
+    case QpStatus::kIterationLimit:
       return "iteration_limit";
-    case QpStatus::not_convex:
+    case QpStatus::kNotConvex:
       return "not_convex";
-    case QpStatus::invalid:
+    case QpStatus::kInvalid:
       return "invalid";
+    case QpStatus::kIllConditioned:
+      return "ill_conditioned";
   }
   return "invalid";
 }
-
-// Instantiate the MPC sizes here so control/ compile flags (-fno-exceptions, warnings) see them.
-template class QpSolver<21, 21>;
-template class QpSolver<21, 35>;
 
 }  // namespace usv::qp

@@ -57,6 +57,26 @@ PublishedSensors PlantBus::publish(int index, const State& chi, const SensorSele
   return p;
 }
 
+hal::CanStatus PlantBus::publish_time(int index, std::int64_t gnss_unix_ns) {
+  if (index < 0 || index >= kMaxPlantVessels || !vessels_[static_cast<std::size_t>(index)].registered) {
+    return hal::CanStatus::kError;
+  }
+  Vessel& v = vessels_[static_cast<std::size_t>(index)];
+  can::SystemTime msg;
+  msg.sid = v.sid;
+  hal::CanFrame frame;
+  can::Identifier id;
+  id.priority = can::default_priority(can::kPgnSystemTime);
+  id.pgn = can::kPgnSystemTime;
+  id.source = v.sensor_address;
+  if (can::system_time_from_unix_ns(gnss_unix_ns, msg) != can::CodecStatus::kOk ||
+      can::encode(msg, id, frame) != can::CodecStatus::kOk) {
+    ++counters_.sensor_encode_failures;
+    return hal::CanStatus::kError;
+  }
+  return send(frame);
+}
+
 int PlantBus::vessel_of_controller(std::uint8_t source) const {
   for (int i = 0; i < kMaxPlantVessels; ++i) {
     const Vessel& v = vessels_[static_cast<std::size_t>(i)];
