@@ -12,20 +12,28 @@ namespace usv::est {
 ///  - The slow part of d_hat's surge and sway error e = d - d_hat as the consider states e_u,
 ///    e_v (never estimated: the filter does not estimate the current, docs/estimation.md): a
 ///    first-order Gauss-Markov process of stationary sigma and correlation time while the
-///    observer runs (measured on case 1: 1.8 N and 1.4 N RMS, 1.5 s), and a random walk while
+///    observer runs (on case 1 with the true velocities d_hat's error is 1.8 N and 1.4 N RMS,
+///    1.5 s; on the filter's velocities it is larger: 3 N and 2.5 N make the NEES of the
+///    observer-driven Monte Carlo runs consistent, docs/estimation.md), and a random walk while
 ///    the observer holds its estimate (dead reckoning): the disturbance drifting away from the
 ///    held value (the article's d_u changes at 1.4 N/s RMS, d_v at 0.44 N/s).
+///  - Larger white roll and yaw moments while the observer holds: its held d_p, d_r drift too.
 ///  - Random walks of the gyro biases.
 struct ProcessNoise {
   double surge_force_psd_n2s = 1.0;          ///< white surge force (N^2 s = N^2 / Hz)
   double sway_force_psd_n2s = 1.0;           ///< white sway force (N^2 s)
   double roll_moment_psd_n2m2s = 0.0025;     ///< white roll moment ((N m)^2 s)
   double yaw_moment_psd_n2m2s = 0.36;        ///< white yaw moment, d_hat_r's error included ((N m)^2 s)
-  double surge_error_sigma_n = 1.8;          ///< e_u while the observer runs: stationary sigma (N)
-  double sway_error_sigma_n = 1.4;           ///< e_v while the observer runs: stationary sigma (N)
+  double surge_error_sigma_n = 3.0;          ///< e_u while the observer runs: stationary sigma (N)
+  double sway_error_sigma_n = 2.5;           ///< e_v while the observer runs: stationary sigma (N)
   double force_error_time_s = 1.5;           ///< their correlation time (s)
   double surge_held_drift_psd_n2ps = 10.0;   ///< e_u while the observer holds: random walk (N^2 / s)
   double sway_held_drift_psd_n2ps = 1.0;     ///< e_v while the observer holds (N^2 / s)
+  /// The white roll and yaw moments while the observer holds (dead reckoning): its held d_p and
+  /// d_r drift away from the true moments, and roll and yaw, still measured by the attitude
+  /// sensor and the gyros, must be free to follow them ((N m)^2 s).
+  double roll_moment_held_psd_n2m2s = 0.1;
+  double yaw_moment_held_psd_n2m2s = 3.0;
   double roll_gyro_bias_psd_rad2ps3 = 1e-8;  ///< random walk of b_p ((rad/s)^2 / s)
   double yaw_gyro_bias_psd_rad2ps3 = 1e-8;   ///< random walk of b_r ((rad/s)^2 / s)
   double position_psd_m2ps = 0.0;            ///< kinematic model error on x and y (m^2 / s)
@@ -108,6 +116,11 @@ struct EkfSettings {
   /// Health: dead reckoning once no position or velocity measurement has been fused for this
   /// long (s): five GNSS fixes at 10 Hz.
   double dead_reckoning_after_s = 0.5;
+  /// The process model keeps its held-observer noise (ProcessNoise's *_held_* terms) this long
+  /// after the dead reckoning ends (s): the disturbance observer, re-anchored at the corrected
+  /// velocities, needs a few seconds to bring d_hat back, and meanwhile d_hat's error is no
+  /// smaller than while it held (measured: the roll channel diverges after a 30 s outage with 0).
+  double held_noise_after_s = 5.0;
   ProcessNoise process_noise{};
   InitialSigmas initial{};
   std::array<SensorSettings, kMeasurementKindCount> sensors = default_sensor_settings();

@@ -41,6 +41,8 @@ ProcessModel make_process_model(const VesselParams& q, const ProcessNoise& noise
   model.qc_held = qc;
   model.qc_held[kForceErrorU] = noise.surge_held_drift_psd_n2ps;
   model.qc_held[kForceErrorV] = noise.sway_held_drift_psd_n2ps;
+  model.qc_held[kP] = noise.roll_moment_held_psd_n2m2s / (q.m33() * q.m33());
+  model.qc_held[kR] = noise.yaw_moment_held_psd_n2m2s / (q.m44() * q.m44());
   return model;
 }
 

@@ -67,9 +67,10 @@ bool VesselEkf::settings_valid(const EkfSettings& s) {
             positive_finite(s.max_substep_s) && s.max_step_s / s.max_substep_s <= 1000.0 &&
             non_negative_finite(s.cog_min_speed_mps) && non_negative_finite(s.cog_velocity_sigma_mps) &&
             non_negative_finite(s.sog_min_speed_mps) && positive_finite(s.position_sigma_limit_m) &&
-            non_negative_finite(s.dead_reckoning_after_s);
+            non_negative_finite(s.dead_reckoning_after_s) && non_negative_finite(s.held_noise_after_s);
   ok = ok && non_negative_finite(q.surge_force_psd_n2s) && non_negative_finite(q.sway_force_psd_n2s) &&
        non_negative_finite(q.roll_moment_psd_n2m2s) && non_negative_finite(q.yaw_moment_psd_n2m2s) &&
+       non_negative_finite(q.roll_moment_held_psd_n2m2s) && non_negative_finite(q.yaw_moment_held_psd_n2m2s) &&
        non_negative_finite(q.roll_gyro_bias_psd_rad2ps3) && non_negative_finite(q.yaw_gyro_bias_psd_rad2ps3) &&
        non_negative_finite(q.position_psd_m2ps) && non_negative_finite(q.surge_error_sigma_n) &&
        non_negative_finite(q.sway_error_sigma_n) && positive_finite(q.force_error_time_s) &&
@@ -84,10 +85,23 @@ bool VesselEkf::settings_valid(const EkfSettings& s) {
   return ok;
 }
 
+StepWork VesselEkf::work_bound(const EkfSettings& settings) {
+  const int substeps = substeps_for(settings.max_step_s, settings.max_substep_s);
+  StepWork w;
+  w.horizon_steps = kStepCapacity + 1;
+  w.measurements = kMeasurementCapacity;
+  w.covariance_substeps = (kStepCapacity + 1) * substeps + kMeasurementCapacity;
+  w.correction_substeps = kStepCapacity * substeps;
+  w.output_substeps = kStepCapacity * substeps;
+  return w;
+}
+
 bool VesselEkf::reset(double time_s) {
   started_ = std::isfinite(time_s) && settings_valid(settings_);
   initialized_ = false;
   outputs_valid_ = false;
+  correction_pending_ = false;
+  work_ = StepWork{};
   now_s_ = started_ ? time_s : 0.0;
   horizon_s_ = now_s_;
   s_.setZero();
@@ -97,6 +111,7 @@ bool VesselEkf::reset(double time_s) {
   steps_.clear();
   first_fixes_ = FirstFixes{};
   last_fused_s_.fill(now_s_);
+  aid_resumed_s_ = -1e300;
   for (KindCounters& c : kind_counters_) c.consecutive_rejections = 0;
   return started_;
 }
@@ -130,6 +145,7 @@ PushStatus VesselEkf::push(const Measurement& m) {
 }
 
 StepStatus VesselEkf::step(double dt_s, const Input& tau, const Disturbance& d_hat) {
+  work_ = StepWork{};
   if (!started_) {
     return StepStatus::kNotStarted;
   }
@@ -155,6 +171,7 @@ StepStatus VesselEkf::step(double dt_s, const Input& tau, const Disturbance& d_h
     const int n = substeps_for(dt_s, settings_.max_substep_s);
     State chi = output_;
     for (int i = 0; i < n; ++i) chi = propagate_mean(model_.params, chi, tau, d_hat, dt_s / n);
+    work_.output_substeps += n;
     record.output = chi;
   }
   steps_.insert(record);
@@ -163,6 +180,7 @@ StepStatus VesselEkf::step(double dt_s, const Input& tau, const Disturbance& d_h
   while (!steps_.empty() && steps_.front().time_s <= horizon_target_s) {
     advance_horizon();
   }
+  carry_correction();
   StepStatus status = StepStatus::kOk;
   if (initialized_ && !estimate_is_sound()) {
     // Nothing of a non-finite estimate can be kept: start again from the next fixes.
@@ -171,6 +189,7 @@ StepStatus VesselEkf::step(double dt_s, const Input& tau, const Disturbance& d_h
     s_.setZero();
     p_.setZero();
     outputs_valid_ = false;
+    correction_pending_ = false;
     ++filter_counters_.divergence_resets;
     status = StepStatus::kDiverged;
   }
@@ -181,10 +200,12 @@ StepStatus VesselEkf::step(double dt_s, const Input& tau, const Disturbance& d_h
 void VesselEkf::advance_horizon() {
   const StepRecord record = steps_.front();
   steps_.pop_front();
+  ++work_.horizon_steps;
   double t_s = horizon_s_;
   while (!measurements_.empty() && measurements_.front().time_s <= record.time_s + kTimeEpsilonS) {
     const Measurement m = measurements_.front();
     measurements_.pop_front();
+    ++work_.measurements;
     if (m.time_s > t_s + kTimeEpsilonS) {
       propagate_horizon(record, m.time_s - t_s);
       t_s = m.time_s;
@@ -195,21 +216,31 @@ void VesselEkf::advance_horizon() {
     propagate_horizon(record, record.time_s - t_s);
   }
   horizon_s_ = record.time_s;
-  if (!initialized_ || !outputs_valid_) {
+  correction_pending_ = initialized_ && outputs_valid_;
+  if (correction_pending_) {
+    // The horizon's correction of the output predictor's state at this time; it supersedes a
+    // pending one (which the record's output did not get, so this one contains it).
+    pending_correction_ = State(s_.head<kStateDim>()) - record.output;
+  }
+}
+
+void VesselEkf::carry_correction() {
+  if (!correction_pending_) {
     return;
   }
-  // The horizon's correction of the output predictor's state at this time, carried over the
-  // later steps by the model linearized at the horizon: delta(k+1) = Phi_k delta(k).
-  State delta = State(s_.head<kStateDim>()) - record.output;
-  if (delta == State::Zero()) {
+  correction_pending_ = false;
+  State delta = pending_correction_;
+  if (!initialized_ || !outputs_valid_ || delta == State::Zero()) {
     return;
   }
+  // Carried over the later steps by the model linearized at the horizon: delta(k+1) = Phi_k delta(k).
   SparseEntries<kStateDim> a;
   a.assign(vessel_state_jacobian(model_.params, s_.head<kStateDim>()));
   for (int k = 0; k < steps_.size(); ++k) {
     StepRecord& later = steps_[k];
     const int n = substeps_for(later.dt_s, settings_.max_substep_s);
     for (int i = 0; i < n; ++i) propagate_correction(a, later.dt_s / n, delta);
+    work_.correction_substeps += n;
     later.output += delta;
   }
 }
@@ -218,14 +249,19 @@ bool VesselEkf::dead_reckoning_at(double t_s) const {
   return t_s - last_velocity_aid_s(last_fused_s_) > settings_.dead_reckoning_after_s;
 }
 
+bool VesselEkf::noise_held_at(double t_s) const {
+  return dead_reckoning_at(t_s) || t_s - aid_resumed_s_ < settings_.held_noise_after_s;
+}
+
 void VesselEkf::propagate_horizon(const StepRecord& record, double duration_s) {
   if (!initialized_) {
     return;
   }
   const int n = substeps_for(duration_s, settings_.max_substep_s);
   const double h = duration_s / n;
-  const bool held = dead_reckoning_at(horizon_s_);
+  const bool held = noise_held_at(horizon_s_);
   for (int i = 0; i < n; ++i) propagate(model_, held, record.tau, record.d_hat, h, s_, p_);
+  work_.covariance_substeps += n;
 }
 
 void VesselEkf::fuse(const Measurement& m, double t_s) {
@@ -262,6 +298,7 @@ void VesselEkf::fuse(const Measurement& m, double t_s) {
   switch (fuse_scalar<kEkfStateDim, kConsiderDim>(s_, p_, model.jacobian, innovation, variance, sensor.gate_nis,
                                                    report)) {
     case ScalarUpdateStatus::kFused:
+      note_aid(m.kind, t_s);
       ++c.fused;
       c.nis_sum += report.nis;
       c.consecutive_rejections = 0;
@@ -274,6 +311,7 @@ void VesselEkf::fuse(const Measurement& m, double t_s) {
           c.consecutive_rejections >= static_cast<std::uint32_t>(sensor.reset_after_rejections) &&
           measured_state(m.kind) >= 0) {
         reset_measured_state(m);
+        note_aid(m.kind, t_s);
         ++c.resets;
         c.consecutive_rejections = 0;
         last_fused_s_[at(m.kind)] = t_s;
@@ -282,6 +320,12 @@ void VesselEkf::fuse(const Measurement& m, double t_s) {
     case ScalarUpdateStatus::kBadInnovation:
       ++c.bad_innovation;
       break;
+  }
+}
+
+void VesselEkf::note_aid(MeasurementKind kind, double t_s) {
+  if (observes_velocity(kind) && dead_reckoning_at(t_s)) {
+    aid_resumed_s_ = t_s;
   }
 }
 
@@ -372,6 +416,7 @@ bool VesselEkf::initialize_from_fixes(double t_s) {
     p_(kR, kBiasR) = p_(kBiasR, kR) = -bias_var / cos_roll;
   }
   last_fused_s_.fill(t_s);
+  aid_resumed_s_ = -1e300;
   for (KindCounters& c : kind_counters_) c.consecutive_rejections = 0;
   initialized_ = true;
   outputs_valid_ = false;
@@ -398,6 +443,7 @@ void VesselEkf::rerun_output() {
     const int n = substeps_for(record.dt_s, settings_.max_substep_s);
     const double h = record.dt_s / n;
     for (int i = 0; i < n; ++i) chi = propagate_mean(model_.params, chi, record.tau, record.d_hat, h);
+    work_.output_substeps += n;
     record.output = chi;
   }
   outputs_valid_ = true;

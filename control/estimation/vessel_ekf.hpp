@@ -84,10 +84,28 @@ struct FilterCounters {
   std::uint32_t horizon_forced = 0;
 };
 
+/// The work of one step() call: what bounds its time (VesselEkf::work_bound()).
+struct StepWork {
+  int horizon_steps = 0;        ///< kept steps the fusion horizon moved over
+  int measurements = 0;         ///< measurements taken from the buffer (fused, gated, skipped or initializing)
+  int covariance_substeps = 0;  ///< propagate() calls: 12-state mean and covariance, the costly part
+  int correction_substeps = 0;  ///< propagate_correction() calls: the output predictor's correction, 8-vector
+  int output_substeps = 0;      ///< propagate_mean() calls of the output predictor, 8 states
+};
+
 class VesselEkf {
  public:
   static constexpr int kMeasurementCapacity = 64;  ///< measurements waiting for the horizon
   static constexpr int kStepCapacity = 64;          ///< steps between the horizon and the present
+
+  /// The most work one step() call can do with these settings, S = ceil(max_step_s /
+  /// max_substep_s) substeps per step: the horizon moves over at most kStepCapacity + 1 steps
+  /// (one forced when the step buffer is full), takes at most kMeasurementCapacity
+  /// measurements, propagates the covariance over at most (kStepCapacity + 1) S substeps plus
+  /// one per measurement (a measurement splits a substep), carries one correction over at most
+  /// kStepCapacity S substeps, and runs the output model over at most kStepCapacity S substeps
+  /// (after an initialization; one step's S otherwise).
+  static StepWork work_bound(const EkfSettings& settings);
 
   /// Does not start the clock: call reset() first.
   VesselEkf(const VesselParams& params, const EkfSettings& settings);
@@ -134,6 +152,9 @@ class VesselEkf {
   const EkfVector& horizon_state() const { return s_; }
   /// Its covariance (12 x 12).
   const EkfMatrix& horizon_covariance() const { return p_; }
+  /// True while the process model uses the held-observer noise at the horizon: dead reckoning,
+  /// and held_noise_after_s after it.
+  bool process_noise_held() const { return initialized_ && noise_held_at(horizon_s_); }
   /// The health verdict at the horizon (assess_health()).
   EstimatorHealthReport health() const;
 
@@ -141,6 +162,8 @@ class VesselEkf {
     return kind_counters_[static_cast<std::size_t>(kind_index(kind))];
   }
   const FilterCounters& filter_counters() const { return filter_counters_; }
+  /// The work of the last step() call (zero for a refused one).
+  const StepWork& last_step_work() const { return work_; }
   const EkfSettings& settings() const { return settings_; }
   /// Measurements waiting for the horizon.
   int buffered_measurements() const { return measurements_.size(); }
@@ -161,17 +184,25 @@ class VesselEkf {
     std::array<bool, kMeasurementKindCount> seen{};
   };
 
-  /// Moves the horizon over the oldest kept step (fusing what falls in it) and corrects the
-  /// output predictor's states of the later steps.
+  /// Moves the horizon over the oldest kept step (fusing what falls in it) and records the
+  /// horizon's correction of the output predictor's state there (pending_correction_).
   void advance_horizon();
+  /// Carries the pending correction over the kept steps (their output predictor's states), once
+  /// per step() call however many steps the horizon moved over: a correction not carried is
+  /// contained in the next one (the later outputs all descend from the uncorrected one).
+  void carry_correction();
   void propagate_horizon(const StepRecord& record, double duration_s);
   /// True when no position or velocity measurement has been fused for dead_reckoning_after_s
   /// at time t_s: the observer holds d_hat, e drifts.
   bool dead_reckoning_at(double t_s) const;
+  /// dead_reckoning_at(t_s), or less than held_noise_after_s since it ended.
+  bool noise_held_at(double t_s) const;
   /// The model from the horizon over every kept step: the output predictor's states afresh.
   void rerun_output();
   void fuse(const Measurement& m, double t_s);
   void reset_measured_state(const Measurement& m);
+  /// Records the end of a dead reckoning when kind aids velocity and t_s was in one.
+  void note_aid(MeasurementKind kind, double t_s);
   /// State i loses its correlations and gets this variance.
   void forget(int i, double variance);
   bool initialize_from_fixes(double t_s);
@@ -188,10 +219,14 @@ class VesselEkf {
   bool started_ = false;
   bool initialized_ = false;
   bool outputs_valid_ = false;  ///< the kept steps' output states follow the current horizon
+  bool correction_pending_ = false;
+  State pending_correction_ = State::Zero();  ///< horizon minus output at the horizon, 8
+  StepWork work_;
   TimeOrderedBuffer<Measurement, kMeasurementCapacity> measurements_;
   TimeOrderedBuffer<StepRecord, kStepCapacity> steps_;
   FirstFixes first_fixes_;
   std::array<double, kMeasurementKindCount> last_fused_s_{};  ///< time each kind was last fused
+  double aid_resumed_s_ = -1e300;  ///< the last time a dead reckoning ended (s)
   std::array<KindCounters, kMeasurementKindCount> kind_counters_{};
   FilterCounters filter_counters_;
 };

@@ -147,14 +147,17 @@ bool CaseOneRun::advance(VesselEkf& filter) {
     d_hat_ = article_disturbance(t + 0.5 * kFilterStepS);
     d_hat_[kDu] -= force_error_[0];
     d_hat_[kDv] -= force_error_[1];
-    filter_dead_reckoning_ = filter.initialized() && filter.health().dead_reckoning;
+    filter_dead_reckoning_ = filter.process_noise_held();
   }
   tau_previous_ = tau_;
   const ProcessNoise& q = config_.truth_noise;
+  // Matched mode: while the filter's model is the held one (dead reckoning and
+  // held_noise_after_s after it), so are the truth's white moments and e.
+  const bool held = !config_.observer_d_hat && filter_dead_reckoning_;
   const Disturbance force_sigma(std::sqrt(q.surge_force_psd_n2s / kTruthStepS),
                                 std::sqrt(q.sway_force_psd_n2s / kTruthStepS),
-                                std::sqrt(q.roll_moment_psd_n2m2s / kTruthStepS),
-                                std::sqrt(q.yaw_moment_psd_n2m2s / kTruthStepS));
+                                std::sqrt((held ? q.roll_moment_held_psd_n2m2s : q.roll_moment_psd_n2m2s) / kTruthStepS),
+                                std::sqrt((held ? q.yaw_moment_held_psd_n2m2s : q.yaw_moment_psd_n2m2s) / kTruthStepS));
   const int substeps = static_cast<int>(std::lround(kFilterStepS / kTruthStepS));
   for (int sub = 0; sub < substeps; ++sub) {
     const double t0 = t + sub * kTruthStepS;

@@ -120,7 +120,7 @@ class CaseOneRun {
   State chi_ = State::Zero();
   Eigen::Vector2d bias_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d force_error_ = Eigen::Vector2d::Zero();  ///< e_u, e_v (N), matched mode
-  bool filter_dead_reckoning_ = false;
+  bool filter_dead_reckoning_ = false;  ///< VesselEkf::process_noise_held(): the truth's e and moments follow it
   Input tau_ = Input::Zero();
   Input tau_previous_ = Input::Zero();
   Disturbance d_hat_ = Disturbance::Zero();

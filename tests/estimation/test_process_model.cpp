@@ -54,7 +54,10 @@ TEST(ProcessModel, CovarianceStepMatchesTheExactDiscretization) {
     const Eigen::MatrixXd exact = phi * p0 * phi.transpose() + qd;
     EkfMatrix p = p0;
     propagate(model, held, Input(10.0, 0.1, -0.3), Disturbance(1.0, -0.5, 0.05, 0.2), h, s, p);
-    EXPECT_LT((Eigen::MatrixXd(p) - exact).norm(), 1e-5 * exact.norm()) << trial;
+    // Held, the roll moment noise makes Qd a large part of the result: there the second bound.
+    if (!held) {
+      EXPECT_LT((Eigen::MatrixXd(p) - exact).norm(), 1e-5 * exact.norm()) << trial;
+    }
     EXPECT_LT((Eigen::MatrixXd(p) - exact).norm(), 1e-6 * exact.norm() + 1e-3 * qd.norm()) << trial;
     EXPECT_EQ((p - p.transpose()).cwiseAbs().maxCoeff(), 0.0);
     // The noise part alone, from P = 0.
@@ -131,6 +134,8 @@ TEST(ProcessModel, NoiseIntensitiesFollowFromTheirDefinitions) {
   noise.force_error_time_s = 4.0;
   noise.surge_held_drift_psd_n2ps = 7.0;
   noise.sway_held_drift_psd_n2ps = 0.5;
+  noise.roll_moment_held_psd_n2m2s = 0.02;
+  noise.yaw_moment_held_psd_n2m2s = 1.5;
   const ProcessModel model = make_process_model(params, noise);
   const EkfVector& qc = model.qc_running;
   const double m11 = 30.48 + 0.93, m22 = 30.48 + 35.3, m33 = 0.177 + 0.00141, m44 = 3.45 + 4.88;
@@ -150,7 +155,9 @@ TEST(ProcessModel, NoiseIntensitiesFollowFromTheirDefinitions) {
   EXPECT_DOUBLE_EQ(model.force_error_decay_ps, 0.25);
   EXPECT_EQ(model.qc_held[kForceErrorU], 7.0);
   EXPECT_EQ(model.qc_held[kForceErrorV], 0.5);
-  EXPECT_EQ(model.qc_held.head<kEstimatedDim>(), qc.head<kEstimatedDim>());
+  EXPECT_DOUBLE_EQ(model.qc_held[kP], 0.02 / (m33 * m33));
+  EXPECT_DOUBLE_EQ(model.qc_held[kR], 1.5 / (m44 * m44));
+  for (const int i : {int{kX}, int{kY}, int{kPhi}, int{kPsi}, int{kU}, int{kV}, int{kBiasP}, int{kBiasR}}) EXPECT_EQ(model.qc_held[i], qc[i]) << i;
 }
 
 TEST(ProcessModel, StationaryForceErrorVarianceIsSigmaSquared) {
@@ -163,8 +170,8 @@ TEST(ProcessModel, StationaryForceErrorVarianceIsSigmaSquared) {
   p(kForceErrorU, kForceErrorU) = 0.0;
   p(kForceErrorV, kForceErrorV) = 0.0;
   for (int k = 0; k < 6000; ++k) propagate(model, false, Input(13.5, 0, 0), Disturbance::Zero(), 0.01, s, p);
-  EXPECT_NEAR(p(kForceErrorU, kForceErrorU), 1.8 * 1.8, 1e-3 * 1.8 * 1.8);
-  EXPECT_NEAR(p(kForceErrorV, kForceErrorV), 1.4 * 1.4, 1e-3 * 1.4 * 1.4);
+  EXPECT_NEAR(p(kForceErrorU, kForceErrorU), 3.0 * 3.0, 1e-3 * 3.0 * 3.0);
+  EXPECT_NEAR(p(kForceErrorV, kForceErrorV), 2.5 * 2.5, 1e-3 * 2.5 * 2.5);
   const double before = p(kForceErrorU, kForceErrorU);
   for (int k = 0; k < 100; ++k) propagate(model, true, Input(13.5, 0, 0), Disturbance::Zero(), 0.01, s, p);
   EXPECT_NEAR(p(kForceErrorU, kForceErrorU) - before, 10.0, 1e-9);
