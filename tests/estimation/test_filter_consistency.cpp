@@ -104,3 +104,30 @@ TEST(FilterConsistency, NeesOfFiftyMonteCarloRunsIsInsideItsChiSquareBounds) {
 
 }  // namespace
 }  // namespace usv::est::test
+
+namespace usv::est::test {
+namespace {
+
+TEST(FilterConsistency, ObserverDrivenRunsStayNearTheirChiSquareBounds) {
+  // The vessel's arrangement: d_hat from the disturbance observer running on the filter's output
+  // (its error is not the process the filter assumes, only modelled by it). 10 runs; the
+  // run-averaged NEES is pinned within [low, 1.25 high] of the 95 % bounds, each kind's mean NIS
+  // within 0.8 .. 1.25 (figures in docs/estimation.md).
+  const int runs = 10;
+  const double n = kEstimatedDim;
+  const double low = chi_square_quantile(0.025, runs * n) / runs;
+  const double high = chi_square_quantile(0.975, runs * n) / runs;
+  const MonteCarloFigures f = monte_carlo(runs, true, 10.0);
+  print("observer d_hat, 10 runs", f, low, high);
+  EXPECT_GE(f.nees_time_mean, low);
+  EXPECT_LE(f.nees_time_mean, 1.25 * high);
+  for (int k = 0; k < kMeasurementKindCount; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (f.fused[i] == 0) continue;
+    EXPECT_GE(f.nis_sum[i] / f.fused[i], 0.8) << "kind " << k;
+    EXPECT_LE(f.nis_sum[i] / f.fused[i], 1.25) << "kind " << k;
+  }
+}
+
+}  // namespace
+}  // namespace usv::est::test
