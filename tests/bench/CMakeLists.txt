@@ -16,11 +16,14 @@ set(USV_BENCH_SOURCES
   bench_mpc.cpp
   bench_horizon.cpp  # QihMpc<Np, Np> for five horizons: slow to compile, kept apart
   bench_can.cpp
+  bench_estimation.cpp
+  ${CMAKE_SOURCE_DIR}/tests/estimation/estimation_sim.cpp  # the estimator's case 1 bench, replayed
 )
 
 add_executable(usv-bench EXCLUDE_FROM_ALL ${USV_BENCH_SOURCES})
 target_link_libraries(usv-bench PRIVATE benchmark::benchmark_main usv_qp_io usv_control usv_bench_harness usv_fw_rig
                                         usv_can usv_warnings)
+target_include_directories(usv-bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/estimation)
 target_compile_definitions(usv-bench PRIVATE USV_QP_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data/qp")
 
 add_executable(usv-bench-driver EXCLUDE_FROM_ALL bench_driver.cpp)
