@@ -249,6 +249,43 @@ TEST(VesselEkf, OutputPredictorIsTheModelRunFromTheHorizonToThePresent) {
   EXPECT_LT((State(ekf.horizon_state().head<kStateDim>()) - present).cwiseAbs().maxCoeff(), 1e-6);
 }
 
+TEST(VesselEkf, HeldNoiseStartsWithTheDeadReckoningAndOutlastsItByHeldNoiseAfter) {
+  // Only heading, roll and the gyros for 2 s (no position, SOG or COG): dead reckoning from
+  // dead_reckoning_after_s after the last fix (at the horizon); the held model with it. The
+  // fixes resume: dead reckoning ends at once, the held model held_noise_after_s (5 s) later.
+  VesselEkf ekf = running_filter();
+  State chi = moving_state();
+  const VesselParams params;
+  const Input tau = Input(15.0, 0.0, 0.0);
+  EXPECT_FALSE(ekf.process_noise_held());
+  double dead_from = -1.0, held_from = -1.0, dead_until = -1.0, held_until = -1.0;
+  for (int k = 0; k < 1000; ++k) {
+    const double t = ekf.time_s();
+    const bool gnss = !(k >= 10 && k < 210);
+    if (k % 10 == 0) {
+      if (gnss) {
+        push_fixes(ekf, chi, t);
+      } else {
+        ekf.push(measurement(MeasurementKind::kHeading, t, chi[kPsi], 3e-5));
+        ekf.push(measurement(MeasurementKind::kAttitudeRoll, t, chi[kPhi], 1e-5));
+      }
+    }
+    ekf.step(0.01, tau, Disturbance::Zero());
+    chi = rk4_step(params, chi, tau, DisturbanceSource{}, 0.0, 0.01);
+    const bool dead = ekf.health().dead_reckoning;
+    if (dead && dead_from < 0.0) dead_from = ekf.horizon_time_s();
+    if (ekf.process_noise_held() && held_from < 0.0) held_from = ekf.horizon_time_s();
+    if (dead_from > 0.0 && !dead && dead_until < 0.0) dead_until = ekf.horizon_time_s();
+    if (held_from > 0.0 && !ekf.process_noise_held() && held_until < 0.0) held_until = ekf.horizon_time_s();
+  }
+  // The last fixes before the gap are those of k = 0 (t = 1.0 s, fused at the horizon).
+  EXPECT_NEAR(dead_from, 1.0 + 0.5 + 0.01, 0.011);
+  EXPECT_NEAR(held_from, dead_from, 1e-9);
+  // The first fixes after it are those of k = 210 (t = 3.1 s).
+  EXPECT_NEAR(dead_until, 3.1, 0.011);
+  EXPECT_NEAR(held_until, 3.1 + 5.0, 0.011);
+}
+
 TEST(VesselEkf, DropsADivergedEstimateAndInitializesAgain) {
   VesselEkf ekf = running_filter();
   ASSERT_TRUE(ekf.initialized());
