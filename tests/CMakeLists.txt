@@ -18,7 +18,7 @@ option(USV_UNITY_TESTS "Compile each test program as one translation unit" ON)
 # builds the programs, the integration tests (whole runs, the command-line programs, HIL) and
 # nothing else: the target usv-suite-release and the test preset release-suite (docs/quality.md,
 # "Suite time"). `ctest --preset release` after a full build runs both kinds.
-set(USV_UNIT_TEST_LABELS model formation observer controller qp mpc can link hal firmware pid)
+set(USV_UNIT_TEST_LABELS model formation observer estimation controller qp mpc can link hal firmware pid)
 set(USV_INTEGRATION_TEST_LABELS sim lockstep cli qp_io)
 
 # usv_add_gtest(<target> [LABEL <label>] [UNITY_BATCH <n>] <sources>...): one GoogleTest
@@ -51,7 +51,7 @@ function(usv_add_gtest target)
 endfunction()
 
 # Google Benchmark is not built for the target: usv-bench is host-only (docs/cross.md).
-set(USV_TEST_PARTS support model formation pid sim qp mpc observer controller hal can link firmware bench cross hil)
+set(USV_TEST_PARTS support model formation pid sim qp mpc observer estimation controller hal can link firmware bench cross hil)
 # The sanitizer preset skips them too: timings under ASan mean nothing, and they are heavy to compile.
 option(USV_BUILD_BENCH "Build usv-bench and its drivers" ON)
 if(CMAKE_CROSSCOMPILING OR NOT USV_BUILD_BENCH)
