@@ -13,6 +13,11 @@ TEST(CanIdentifier, PacksTheExamplesOfCanNotes) {
   EXPECT_EQ(pack_identifier({2, kPgnRateOfTurn, 0x23, 255}), 0x09F11323u);
   EXPECT_EQ(pack_identifier({2, kPgnSpeedComponents, 0x23, 255}), 0x09FE1223u);
   EXPECT_EQ(pack_identifier({2, kPgnRudder, 0x23, 255}), 0x09F10D23u);
+  // 127250 = 0x1F112, 129026 = 0x1F802, 128259 = 0x1F503, 129029 = 0x1F805 (all PDU2).
+  EXPECT_EQ(pack_identifier({2, kPgnVesselHeading, 0x23, 255}), 0x09F11223u);
+  EXPECT_EQ(pack_identifier({2, kPgnCogSogRapid, 0x23, 255}), 0x09F80223u);
+  EXPECT_EQ(pack_identifier({2, kPgnSpeedWater, 0x23, 255}), 0x09F50323u);
+  EXPECT_EQ(pack_identifier({3, kPgnGnssPositionData, 0x23, 255}), 0x0DF80523u);
 }
 
 TEST(CanIdentifier, Pdu2IgnoresDestinationAndRoundTrips) {
@@ -45,8 +50,10 @@ TEST(CanIdentifier, ProprietaryPgnsAndTransport) {
   EXPECT_EQ(unpack_identifier(pack_identifier({3, kPgnLeaderTrajectory, 0x30, 255})).pgn, kPgnLeaderTrajectory);
   EXPECT_TRUE(is_fast_packet(kPgnSpeedComponents));
   EXPECT_TRUE(is_fast_packet(kPgnLeaderTrajectory));
+  EXPECT_TRUE(is_fast_packet(kPgnGnssPositionData));
   for (std::uint32_t pgn : {kPgnPositionRapid, kPgnAttitude, kPgnRateOfTurn, kPgnRudder, kPgnThrusterControl,
-                            kPgnRollRate, kPgnForceCommand, kPgnControllerStatus}) {
+                            kPgnRollRate, kPgnForceCommand, kPgnControllerStatus, kPgnVesselHeading,
+                            kPgnCogSogRapid, kPgnSpeedWater, kPgnSystemTime}) {
     EXPECT_FALSE(is_fast_packet(pgn)) << pgn;
   }
   EXPECT_EQ(kProprietaryHeader & 0xFF, 0xFC);
@@ -55,6 +62,11 @@ TEST(CanIdentifier, ProprietaryPgnsAndTransport) {
   EXPECT_EQ(default_priority(kPgnForceCommand), 2);
   EXPECT_EQ(default_priority(kPgnControllerStatus), 6);
   EXPECT_EQ(default_priority(kPgnLeaderTrajectory), 3);
+  // canboat.json's "Priority" of the navigation PGNs.
+  EXPECT_EQ(default_priority(kPgnVesselHeading), 2);
+  EXPECT_EQ(default_priority(kPgnCogSogRapid), 2);
+  EXPECT_EQ(default_priority(kPgnSpeedWater), 2);
+  EXPECT_EQ(default_priority(kPgnGnssPositionData), 3);
 }
 
 // Issue 16: 2046 (FE 9F) is the 11-bit field's "error" value, which canboat reports as "Out Of

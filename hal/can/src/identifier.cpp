@@ -27,7 +27,7 @@ Identifier unpack_identifier(std::uint32_t id29) {
 }
 
 bool is_fast_packet(std::uint32_t pgn) {
-  if (pgn == kPgnSpeedComponents || pgn == kPgnLeaderTrajectory) return true;
+  if (pgn == kPgnSpeedComponents || pgn == kPgnGnssPositionData || pgn == kPgnLeaderTrajectory) return true;
   // Proprietary fast-packet ranges are fast by definition: 0x1EF00 addressed, 0x1FF00-0x1FFFF broadcast.
   return pgn == 0x1EF00u || (pgn >= 0x1FF00u && pgn <= 0x1FFFFu);
 }
@@ -37,12 +37,16 @@ std::uint8_t default_priority(std::uint32_t pgn) {
     case kPgnPositionRapid:
     case kPgnRateOfTurn:
     case kPgnSpeedComponents:
+    case kPgnVesselHeading:
+    case kPgnCogSogRapid:
+    case kPgnSpeedWater:
     case kPgnRollRate:
     case kPgnForceCommand:
     case kPgnRudder:
     case kPgnThrusterControl: return 2;
     case kPgnAttitude:
     case kPgnSystemTime:
+    case kPgnGnssPositionData:
     case kPgnLeaderTrajectory: return 3;
     default: return 6;
   }

@@ -13,6 +13,10 @@ inline constexpr std::uint32_t kPgnSpeedComponents = 130578;
 inline constexpr std::uint32_t kPgnRudder = 127245;
 inline constexpr std::uint32_t kPgnThrusterControl = 128006;
 inline constexpr std::uint32_t kPgnSystemTime = 126992;
+inline constexpr std::uint32_t kPgnVesselHeading = 127250;
+inline constexpr std::uint32_t kPgnCogSogRapid = 129026;
+inline constexpr std::uint32_t kPgnSpeedWater = 128259;         // canboat "Speed": water and ground
+inline constexpr std::uint32_t kPgnGnssPositionData = 129029;   // fast-packet, 43 bytes + 4 per station
 
 // Proprietary PGNs of ours: single-frame broadcast 0xFF10..0xFF12, fast-packet broadcast 0x1FF10.
 inline constexpr std::uint32_t kPgnRollRate = 0xFF10;           // 65296
@@ -33,7 +37,7 @@ inline constexpr std::size_t kFastPacketMaxBytes = 223;
 // True for the fast-packet PGNs of our table and the proprietary fast-packet ranges.
 bool is_fast_packet(std::uint32_t pgn);
 // Default priority of a PGN on our bus (sensors 2-3, commands 2, status 6, trajectory 3, system
-// time 3 as canboat); 6 if unknown.
+// time and GNSS position data 3 as canboat); 6 if unknown.
 std::uint8_t default_priority(std::uint32_t pgn);
 
 }  // namespace usv::can
