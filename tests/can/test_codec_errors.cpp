@@ -100,6 +100,30 @@ TEST(CanCodecErrors, EverySingleFrameDecoderRefusesAMissingOrShortPayload) {
     s.solver_iterations = 200;
     expect_short_payload_refused(encoded(m), 8, s, [](const ControllerStatus& o) { return o.solver_iterations; });
   }
+  {
+    VesselHeading m;
+    m.sid = 6;
+    m.heading_rad = 1.0;
+    VesselHeading s;
+    s.sid = 77;
+    expect_short_payload_refused(encoded(m), 8, s, [](const VesselHeading& o) { return o.sid; });
+  }
+  {
+    CogSogRapid m;
+    m.sid = 7;
+    m.sog_mps = 2.0;
+    CogSogRapid s;
+    s.sid = 77;
+    expect_short_payload_refused(encoded(m), 6, s, [](const CogSogRapid& o) { return o.sid; });
+  }
+  {
+    Speed m;
+    m.sid = 8;
+    m.water_mps = 2.0;
+    Speed s;
+    s.sid = 77;
+    expect_short_payload_refused(encoded(m), 6, s, [](const Speed& o) { return o.sid; });
+  }
 }
 
 TEST(CanCodecErrors, FastPacketDecodersRefuseAMissingOrShortPayload) {

@@ -28,6 +28,9 @@ CodecStatus encode(const RudderOrder& msg, const Identifier& id, hal::CanFrame& 
 CodecStatus encode(const ThrusterControl& msg, const Identifier& id, hal::CanFrame& out);
 CodecStatus encode(const ControllerStatus& msg, const Identifier& id, hal::CanFrame& out);
 CodecStatus encode(const SystemTime& msg, const Identifier& id, hal::CanFrame& out);
+CodecStatus encode(const VesselHeading& msg, const Identifier& id, hal::CanFrame& out);
+CodecStatus encode(const CogSogRapid& msg, const Identifier& id, hal::CanFrame& out);
+CodecStatus encode(const Speed& msg, const Identifier& id, hal::CanFrame& out);
 
 // Fast-packet messages; sequence is the 3-bit fast-packet counter (0..7).
 CodecStatus encode(const SpeedComponents& msg, const Identifier& id, std::uint8_t sequence,
@@ -51,5 +54,8 @@ CodecStatus decode(const std::uint8_t* payload, std::size_t length, ThrusterCont
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, ControllerStatus& out);
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, SystemTime& out);
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, LeaderTrajectory& out);
+CodecStatus decode(const std::uint8_t* payload, std::size_t length, VesselHeading& out);
+CodecStatus decode(const std::uint8_t* payload, std::size_t length, CogSogRapid& out);
+CodecStatus decode(const std::uint8_t* payload, std::size_t length, Speed& out);
 
 }  // namespace usv::can
