@@ -7,6 +7,7 @@ add_library(usv_can STATIC
   src/status_codec.cpp
   src/trajectory_codec.cpp
   src/time_codec.cpp
+  src/gnss_codec.cpp
   src/fast_packet.cpp
   src/reassembler.cpp
   src/geodetic.cpp)

@@ -45,6 +45,15 @@ TEST(CanAlloc, EncodeDecodeAndReassemblyDoNotAllocate) {
     cs.step_time_s = v;
     ASSERT_EQ(encode(cs, {6, 0, 1, 255}, f), CodecStatus::kOk);
     ASSERT_EQ(decode(f.data.data(), f.length, cs_back), CodecStatus::kOk);
+    VesselHeading hd{0, 1.0 + v, v, -v, kHeadingReferenceMagnetic}, hd_back;
+    ASSERT_EQ(encode(hd, {2, 0, 1, 255}, f), CodecStatus::kOk);
+    ASSERT_EQ(decode(f.data.data(), f.length, hd_back), CodecStatus::kOk);
+    CogSogRapid cog{0, kHeadingReferenceTrue, 2.0 + v, v}, cog_back;
+    ASSERT_EQ(encode(cog, {2, 0, 1, 255}, f), CodecStatus::kOk);
+    ASSERT_EQ(decode(f.data.data(), f.length, cog_back), CodecStatus::kOk);
+    Speed spd{0, v, v, kWaterReferencePaddleWheel}, spd_back;
+    ASSERT_EQ(encode(spd, {2, 0, 1, 255}, f), CodecStatus::kOk);
+    ASSERT_EQ(decode(f.data.data(), f.length, spd_back), CodecStatus::kOk);
 
     FastPacketReassembler::Completed done{};
     const auto seq = static_cast<std::uint8_t>(k % 8);
@@ -53,6 +62,16 @@ TEST(CanAlloc, EncodeDecodeAndReassemblyDoNotAllocate) {
     for (int i = 0; i < frames.count; ++i) {
       if (reassembler.push(frames.frames[i], k * 1000000, done) == CodecStatus::kOk) {
         ASSERT_EQ(decode(done.payload, done.length, sc_back), CodecStatus::kOk);
+      }
+    }
+    GnssPositionData gnss, gnss_back;
+    gnss.latitude_deg = 60.0 + v;
+    gnss.longitude_deg = 25.0 - v;
+    gnss.altitude_m = v;
+    ASSERT_EQ(encode(gnss, {3, 0, 1, 255}, seq, frames), CodecStatus::kOk);
+    for (int i = 0; i < frames.count; ++i) {
+      if (reassembler.push(frames.frames[i], k * 1000000, done) == CodecStatus::kOk) {
+        ASSERT_EQ(decode(done.payload, done.length, gnss_back), CodecStatus::kOk);
       }
     }
     ASSERT_EQ(encode(trajectory, {3, 0, 1, 255}, seq, frames), CodecStatus::kOk);
@@ -66,7 +85,7 @@ TEST(CanAlloc, EncodeDecodeAndReassemblyDoNotAllocate) {
     checksum += f.data[3];
   }
   EXPECT_EQ(counter.allocations(), 0u);
-  EXPECT_EQ(reassembler.counters().completed, 400u);
+  EXPECT_EQ(reassembler.counters().completed, 600u);
   EXPECT_GT(checksum, 0u);
 }
 

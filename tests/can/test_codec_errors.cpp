@@ -144,6 +144,12 @@ TEST(CanCodecErrors, FastPacketDecodersRefuseAMissingOrShortPayload) {
   EXPECT_EQ(decode(nullptr, 9, t), CodecStatus::kBadLength);
   EXPECT_EQ(decode(payload, 8, t), CodecStatus::kBadLength);
   EXPECT_EQ(t.time_ms, 42u);
+
+  GnssPositionData g;
+  g.sid = 42;
+  EXPECT_EQ(decode(nullptr, kGnssPositionFixedBytes, g), CodecStatus::kBadLength);
+  EXPECT_EQ(decode(payload, kGnssPositionFixedBytes - 1, g), CodecStatus::kBadLength);
+  EXPECT_EQ(g.sid, 42);
 }
 
 TEST(CanCodecErrors, ProprietaryDecodersCheckTheManufacturerHeader) {

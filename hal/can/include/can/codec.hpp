@@ -9,6 +9,7 @@
 #include "can/codec_status.hpp"
 #include "can/command_messages.hpp"
 #include "can/fast_packet.hpp"
+#include "can/gnss_messages.hpp"
 #include "can/identifier.hpp"
 #include "can/sensor_messages.hpp"
 #include "can/status_messages.hpp"
@@ -37,10 +38,13 @@ CodecStatus encode(const SpeedComponents& msg, const Identifier& id, std::uint8_
                    FastPacketFrames& out);
 CodecStatus encode(const LeaderTrajectory& msg, const Identifier& id, std::uint8_t sequence,
                    FastPacketFrames& out);
+CodecStatus encode(const GnssPositionData& msg, const Identifier& id, std::uint8_t sequence,
+                   FastPacketFrames& out);
 
 // Payload-only encoders for the fast-packet messages (out must hold kFastPacketMaxBytes).
 CodecStatus encode_payload(const SpeedComponents& msg, std::uint8_t* out, std::size_t& length);
 CodecStatus encode_payload(const LeaderTrajectory& msg, std::uint8_t* out, std::size_t& length);
+CodecStatus encode_payload(const GnssPositionData& msg, std::uint8_t* out, std::size_t& length);
 
 // Decoders; `out` is written only on kOk.
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, PositionRapid& out);
@@ -57,5 +61,7 @@ CodecStatus decode(const std::uint8_t* payload, std::size_t length, LeaderTrajec
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, VesselHeading& out);
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, CogSogRapid& out);
 CodecStatus decode(const std::uint8_t* payload, std::size_t length, Speed& out);
+// 129029: at least the 43-byte fixed part; reference stations beyond it are accepted, not read.
+CodecStatus decode(const std::uint8_t* payload, std::size_t length, GnssPositionData& out);
 
 }  // namespace usv::can
