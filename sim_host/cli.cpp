@@ -52,7 +52,7 @@ constexpr const char* kRunUsage =
     "usage: usv-sim run {--case {1|2|3} | --scenario FILE} --method {nmpc|pid} [--duration S] [--period S] [--band M]\n"
     "                   [--out DIR] [--disturbance-scale X] [--separation M] [--sweep-seed S --sweep-index I]\n"
     "                   [--variant {ours|article}] [--no-observer] [--observer-gain X] [--dump-qp FILE]\n"
-    "                   [--link SPEC [--link-seed S]]\n"
+    "                   [--link SPEC [--link-seed S]] [--sensors P [--sensor-seed S] [--gnss-outage START,DURATION]]\n"
     "\n"
     "  --case N       1 straight line, 2 circle, 3 sine (paper.md section 6)\n"
     "  --scenario FILE  a scenario file instead (docs/scenarios.md; the cases ship in sim_host/scenarios/)\n"
@@ -118,12 +118,13 @@ int command_run(int argc, char** argv) {
   if (auto err = parse_options(argc, argv, 2,
                                {"--case", "--scenario", "--method", "--duration", "--period", "--band", "--out", "--variant",
                                 "--observer-gain", "--dump-qp", "--disturbance-scale", "--sweep-seed", "--sweep-index",
-                                "--link", "--link-seed", "--separation"},
+                                "--link", "--link-seed", "--separation", "--sensors", "--sensor-seed", "--gnss-outage"},
                                {"--help", "-h", "--quiet", "--no-observer"}, opts)) {
     return usage_error(*err, kRunUsage);
   }
   if (opts.has("--help") || opts.has("-h")) {
     std::fputs(kRunUsage, stdout);
+    std::fputs(kSensingUsage, stdout);
     return 0;
   }
   if (!opts.has("--method")) return usage_error("missing --method", kRunUsage);
@@ -133,9 +134,11 @@ int command_run(int argc, char** argv) {
   const std::string method_name = opts.values.at("--method");
   if (method_name == "pid" &&
       (opts.has("--variant") || opts.has("--no-observer") || opts.has("--observer-gain") || opts.has("--dump-qp") ||
-       opts.has("--link") || opts.has("--link-seed"))) {
-    return usage_error("--variant, --no-observer, --observer-gain, --dump-qp and --link apply to --method nmpc only",
-                       kRunUsage);
+       opts.has("--link") || opts.has("--link-seed") || opts.has("--sensors") || opts.has("--sensor-seed") ||
+       opts.has("--gnss-outage"))) {
+    return usage_error(
+        "--variant, --no-observer, --observer-gain, --dump-qp, --link and --sensors apply to --method nmpc only",
+        kRunUsage);
   }
   if (opts.has("--link-seed") && !opts.has("--link")) return usage_error("--link-seed needs --link", kRunUsage);
   Scenario scenario;
@@ -160,6 +163,7 @@ int command_run(int argc, char** argv) {
   if (auto err = link_from_options(opts, method_options.link, method_options.link_spec, method_options.link_seed)) {
     return value_error(*err);
   }
+  if (auto err = sensing_from_options(opts, method_options.sensing)) return value_error(*err);
   if (auto err = apply_common(opts, scenario)) return value_error(*err);
   if (opts.has("--disturbance-scale")) {
     if (auto err = parse_real("--disturbance-scale", opts.values.at("--disturbance-scale"), bounds::kDisturbanceScale,
@@ -228,13 +232,18 @@ int command_run(int argc, char** argv) {
 
 int command_paper(int argc, char** argv) {
   Options opts;
-  if (auto err = parse_options(argc, argv, 2, {"--out", "--period", "--band"}, {"--help", "-h", "--no-plots"}, opts)) {
+  if (auto err = parse_options(argc, argv, 2, {"--out", "--period", "--band", "--sensors", "--sensor-seed", "--gnss-outage"},
+                               {"--help", "-h", "--no-plots"}, opts)) {
     return usage_error(*err, kPaperUsage);
   }
   if (opts.has("--help") || opts.has("-h")) {
     std::fputs(kPaperUsage, stdout);
+    std::fputs(kSensingUsage, stdout);
+    std::fputs("                 (paper: Method 1 only; the PID baseline keeps the exact state)\n", stdout);
     return 0;
   }
+  MethodOptions method_options;
+  if (auto err = sensing_from_options(opts, method_options.sensing)) return value_error(*err);
   std::vector<Scenario> scenarios;
   for (int c = 1; c <= 3; ++c) {
     Scenario s = *paper_case(c);
@@ -248,7 +257,7 @@ int command_paper(int argc, char** argv) {
   std::vector<std::unique_ptr<RunResult>> runs;
   for (const Scenario& s : scenarios) {
     for (const char* name : available_methods()) {
-      std::unique_ptr<FormationMethod> method = make_method(name);
+      std::unique_ptr<FormationMethod> method = make_method(name, method_options);
       runs.push_back(std::make_unique<RunResult>(run_simulation(s, *method)));
       const RunResult& run = *runs.back();
       const std::filesystem::path run_dir = out_dir / ("case" + std::to_string(s.case_id) + "_" + run.method);
@@ -283,12 +292,14 @@ int command_sweep(int argc, char** argv) {
   Options opts;
   if (auto err = parse_options(argc, argv, 2,
                                {"--case", "--scenario", "--method", "--runs", "--seed", "--threads", "--out", "--link",
-                                "--link-seed"},
+                                "--link-seed", "--sensors", "--sensor-seed", "--gnss-outage"},
                                {"--help", "-h", "--json", "--emit-jobs"}, opts)) {
     return usage_error(*err, kSweepUsage);
   }
   if (opts.has("--help") || opts.has("-h")) {
     std::fputs(kSweepUsage, stdout);
+    std::fputs(kSensingUsage, stdout);
+    std::fputs("                 (sweep: run I uses the sensor sequence S + I)\n", stdout);
     return 0;
   }
   if (opts.has("--out") && !opts.has("--emit-jobs")) return usage_error("--out goes with --emit-jobs", kSweepUsage);
@@ -299,14 +310,16 @@ int command_sweep(int argc, char** argv) {
   if (method != "nmpc" && method != "pid") {
     return value_error("unknown method " + cfg::quoted(method) + " (expected nmpc or pid)");
   }
-  if (method == "pid" && (opts.has("--link") || opts.has("--link-seed"))) {
-    return usage_error("--link applies to --method nmpc only", kSweepUsage);
+  if (method == "pid" && (opts.has("--link") || opts.has("--link-seed") || opts.has("--sensors") ||
+                          opts.has("--sensor-seed") || opts.has("--gnss-outage"))) {
+    return usage_error("--link and --sensors apply to --method nmpc only", kSweepUsage);
   }
   if (opts.has("--link-seed") && !opts.has("--link")) return usage_error("--link-seed needs --link", kSweepUsage);
   MethodOptions method_options;
   if (auto err = link_from_options(opts, method_options.link, method_options.link_spec, method_options.link_seed)) {
     return value_error(*err);
   }
+  if (auto err = sensing_from_options(opts, method_options.sensing)) return value_error(*err);
   long runs = 200;
   long seed = 1;
   long threads = 0;
@@ -330,8 +343,14 @@ int command_sweep(int argc, char** argv) {
           method_options.link ? " --link " + method_options.link_spec + " --link-seed " +
                                     std::to_string(sweep_link_seed(method_options.link_seed, static_cast<int>(i)))
                               : "";
-      std::printf("usv-sim run %s --method %s --sweep-seed %ld --sweep-index %ld%s --quiet --out %s/run%06ld\n",
-                  what.c_str(), method.c_str(), seed, i, link.c_str(), out.c_str(), i);
+      const std::string sensors =
+          method_options.sensing
+              ? " --sensors " + method_options.sensing->name + " --sensor-seed " +
+                    std::to_string(sweep_link_seed(method_options.sensing->seed, static_cast<int>(i))) +
+                    (opts.has("--gnss-outage") ? " --gnss-outage " + opts.values.at("--gnss-outage") : "")
+              : "";
+      std::printf("usv-sim run %s --method %s --sweep-seed %ld --sweep-index %ld%s%s --quiet --out %s/run%06ld\n",
+                  what.c_str(), method.c_str(), seed, i, link.c_str(), sensors.c_str(), out.c_str(), i);
     }
     return 0;
   }

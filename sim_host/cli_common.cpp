@@ -148,4 +148,46 @@ int scenario_from_options(const Options& opts, Scenario& out, const char* usage)
   return 0;
 }
 
+const char* const kSensingUsage =
+    "  --sensors P    nmpc only: the vessels steer by their onboard estimator fed by simulated sensors\n"
+    "                 (docs/sensing.md): ideal (default: the exact state, the article's), rtk, sbas, or a\n"
+    "                 profile file\n"
+    "  --sensor-seed S  the sensors' random sequence, 0 to 2147483647 (default 1)\n"
+    "  --gnss-outage START,DURATION  every vessel's GNSS (position, COG, SOG) silent from START s for\n"
+    "                 DURATION s (needs --sensors other than ideal)\n";
+
+std::optional<std::string> sensing_from_options(const Options& opts, std::optional<SensingOptions>& out) {
+  out.reset();
+  const std::string name = opts.has("--sensors") ? opts.values.at("--sensors") : "ideal";
+  std::optional<plant::SensorProfile> profile;
+  std::string error;
+  if (!sensing_profile(name, profile, error)) return error;
+  if (!profile) {
+    if (opts.has("--sensor-seed") || opts.has("--gnss-outage")) {
+      return std::string("--sensor-seed and --gnss-outage need --sensors other than ideal");
+    }
+    return std::nullopt;
+  }
+  SensingOptions s;
+  s.name = name;
+  s.profile = *profile;
+  if (opts.has("--sensor-seed")) {
+    long seed = 0;
+    if (auto err = parse_count("--sensor-seed", opts.values.at("--sensor-seed"), bounds::kSeed, seed)) return err;
+    s.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (opts.has("--gnss-outage")) {
+    std::vector<double> v;
+    const std::string& text = opts.values.at("--gnss-outage");
+    if (!cfg::parse_numbers(text, v) || v.size() != 2 || !(v[0] >= 0.0) || !(v[1] > 0.0) || v[0] + v[1] > 86400.0) {
+      return "--gnss-outage: expected START,DURATION with START >= 0, DURATION > 0 and their sum <= 86400 s, got " +
+             cfg::quoted(text);
+    }
+    s.gnss_outage_start_s = v[0];
+    s.gnss_outage_end_s = v[0] + v[1];
+  }
+  out = s;
+  return std::nullopt;
+}
+
 }  // namespace usv::sim

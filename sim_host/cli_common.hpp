@@ -9,6 +9,7 @@
 #include "common/input_bounds.hpp"
 #include "hal/link_impairment.hpp"
 #include "scenario.hpp"
+#include "sensing.hpp"
 #include "simulation.hpp"
 
 namespace usv::sim {
@@ -48,6 +49,13 @@ std::optional<std::string> apply_common(const Options& opts, Scenario& s);
 /// given and the seed; an error message on a bad spec or seed.
 std::optional<std::string> link_from_options(const Options& opts, std::optional<hal::LinkImpairment>& link,
                                              std::string& spec, std::uint64_t& seed);
+
+/// --sensors PROFILE, --sensor-seed S and --gnss-outage START,DURATION, when given
+/// (docs/sensing.md): nullopt for `ideal`; an error message naming the option, or the profile
+/// file's line and key.
+std::optional<std::string> sensing_from_options(const Options& opts, std::optional<SensingOptions>& out);
+/// The usage lines of those options.
+extern const char* const kSensingUsage;
 
 /// What the values of a scenario break together: the run length (bounds::check_run_length) or
 /// the differentiator's step (bounds::td_step_ok); nothing when they fit.

@@ -23,7 +23,7 @@ std::uint64_t (*g_allocation_count)() = nullptr;
 constexpr const char* kLockstepUsage =
     "usage: usv-sim lockstep {--case {1|2|3} | --scenario FILE} [--out DIR] [--fault SPEC]... [--seed S]\n"
     "                        [--link SPEC] [--random-faults SEED [--fault-every S]] [--duration S] [--band M]\n"
-    "                        [--quiet]\n"
+    "                        [--quiet] [--sensors P [--sensor-seed S] [--gnss-outage START,DURATION]]\n"
     "\n"
     "  Runs the firmware's loop of every vessel against the simulated plants, every vessel on its\n"
     "  own in-memory CAN bus and the authenticated fleet link between them, on a simulated clock\n"
@@ -79,12 +79,16 @@ int command_lockstep(int argc, char** argv) {
   Options opts;
   if (auto err = parse_options(static_cast<int>(rest.size()), rest.data(), 2,
                                {"--case", "--scenario", "--out", "--seed", "--duration", "--band", "--random-faults",
-                                "--fault-every", "--link"},
+                                "--fault-every", "--link", "--sensors", "--sensor-seed", "--gnss-outage"},
                                {"--help", "-h", "--quiet"}, opts)) {
     return usage_error(*err, kLockstepUsage);
   }
   if (opts.has("--help") || opts.has("-h")) {
     std::fputs(kLockstepUsage, stdout);
+    std::fputs(kSensingUsage, stdout);
+    std::fputs("                 (lockstep: each firmware runs its estimator on the standard sensor set, no\n"
+               "                 130578 and no 128259 unless the profile fits a log)\n",
+               stdout);
     return 0;
   }
   if (opts.has("--fault-every") && !opts.has("--random-faults")) {
@@ -111,6 +115,7 @@ int command_lockstep(int argc, char** argv) {
     if (auto err = link_from_options(opts, link, options.link_spec, unused_seed)) return value_error(*err);
     if (link) options.link = *link;
   }
+  if (auto err = sensing_from_options(opts, options.sensing)) return value_error(*err);
   const bool soak = opts.has("--random-faults");
   SoakSettings soak_settings;
   if (soak) {

@@ -13,11 +13,13 @@ std::unique_ptr<FormationMethod> make_method(const std::string& name, const Meth
     nmpc.variant = options.nmpc_variant == 0 ? NmpcVariant::kOurs : NmpcVariant::kArticle;
     nmpc.use_observer = options.use_observer;
     nmpc.observer_gains =
-        ctl::observer_gains_scaled(options.observer_gain_scale.value_or(ctl::default_observer_gain_scale(nmpc.variant)));
+        ctl::observer_gains_scaled(options.observer_gain_scale.value_or(
+        ctl::default_observer_gain_scale(nmpc.variant, options.sensing.has_value())));
     nmpc.qp_dump = options.qp_dump;
     nmpc.link = options.link;
     nmpc.link_spec = options.link_spec;
     nmpc.link_seed = options.link_seed;
+    nmpc.sensing = options.sensing;
     return std::make_unique<NmpcMethod>(nmpc);
   }
   if (name == "pid") {

@@ -10,6 +10,7 @@
 #include "hal/link_impairment.hpp"
 #include "model/vessel_types.hpp"
 #include "scenario.hpp"
+#include "sensing.hpp"
 
 namespace usv::sim {
 
@@ -58,6 +59,8 @@ struct MethodOptions {
   std::optional<hal::LinkImpairment> link;
   std::string link_spec;
   std::uint64_t link_seed = 1;
+  /// nmpc: simulated sensors and the onboard estimator (`--sensors`); nullopt: `ideal`.
+  std::optional<SensingOptions> sensing;
 };
 
 /// The method called `name`, or nullptr when there is none.

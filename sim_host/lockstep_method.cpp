@@ -115,8 +115,10 @@ void LockstepMethod::reset(const Scenario& scenario) {
   }
   for (int i = 0; i < n; ++i) {
     std::string error;
+    std::string text = firmware_config_text(scenario, i);
+    if (options_.sensing) text += fw::estimator_config_text(declarations_for(options_.sensing->profile));
     const std::optional<fw::FirmwareConfig> config =
-        fw::parse_firmware_config(firmware_config_text(scenario, i), std::string("lockstep-") + kVesselNames[i], error);
+        fw::parse_firmware_config(text, std::string("lockstep-") + kVesselNames[i], error);
     if (!config) {
       std::fprintf(stderr, "usv-sim: internal error: %s\n", error.c_str());
       std::abort();
@@ -126,6 +128,48 @@ void LockstepMethod::reset(const Scenario& scenario) {
     held_tau_[static_cast<std::size_t>(i)] = Input::Zero();
     last_mode_[static_cast<std::size_t>(i)] = can::ControllerMode::kStartup;
     stats_[static_cast<std::size_t>(i)] = LockstepVesselStats{};
+    sensor_models_[static_cast<std::size_t>(i)].reset();
+    if (options_.sensing) {
+      // The same sensors, seeds and truth as the offline run's (VesselSensing).
+      auto model = std::make_unique<plant::SensorModel>(options_.sensing->profile, options_.sensing->seed, i);
+      model->set_gnss_outage(options_.sensing->gnss_outage_start_s, options_.sensing->gnss_outage_end_s);
+      model->observe(0.0, scenario.initial_states[static_cast<std::size_t>(i)]);
+      sensor_models_[static_cast<std::size_t>(i)] = std::move(model);
+    }
+  }
+  substep_base_s_ = 0.0;
+  substep_count_ = 0;
+}
+
+void LockstepMethod::after_substep(const std::array<State, kMaxVessels>& states,
+                                   const std::array<Input, kMaxVessels>& /*applied*/, double dt_s) {
+  if (!options_.sensing) return;
+  ++substep_count_;
+  const double t_s = substep_base_s_ + substep_count_ * dt_s;
+  clock_.set_ns(to_ns(t_s));
+  for (int i = 0; i < scenario_.vessel_count(); ++i) {
+    sensor_models_[static_cast<std::size_t>(i)]->observe(t_s, states[static_cast<std::size_t>(i)]);
+  }
+  publish_samples(t_s, states);
+}
+
+void LockstepMethod::publish_samples(double t_s, const std::array<State, kMaxVessels>& /*states*/) {
+  plant::SensorSample sample;
+  for (int i = 0; i < scenario_.vessel_count(); ++i) {
+    plant::SensorModel& model = *sensor_models_[static_cast<std::size_t>(i)];
+    while (model.pop_received(t_s, sample)) {
+      bool lost = false;
+      for (const LockstepFault& f : options_.faults) {
+        if (!active(f, sample.measured_s, i)) continue;
+        const bool gnss = sample.message == plant::SensorMessage::kGnssPosition ||
+                          sample.message == plant::SensorMessage::kPositionRapid ||
+                          sample.message == plant::SensorMessage::kCogSog;
+        const bool attitude = sample.message == plant::SensorMessage::kHeading ||
+                              sample.message == plant::SensorMessage::kAttitude;
+        lost = lost || (f.kind == FaultKind::kGnssOutage && gnss) || (f.kind == FaultKind::kAttitudeOutage && attitude);
+      }
+      if (!lost) buses_->plant(i).publish_sample(i, sample);
+    }
   }
 }
 
@@ -208,7 +252,14 @@ void LockstepMethod::step(double t_s, const std::array<State, kMaxVessels>& stat
                           const std::array<Input, kMaxVessels>& /*applied*/,
                           std::array<VesselCommand, kMaxVessels>& out) {
   clock_.set_ns(to_ns(t_s));
-  publish_sensors(t_s, states);
+  substep_base_s_ = t_s;
+  substep_count_ = 0;
+  if (options_.sensing) {
+    buses_->publish_time_if_due();
+    if (t_s == 0.0) publish_samples(t_s, states);
+  } else {
+    publish_sensors(t_s, states);
+  }
   // The leader first, so the followers read this cycle's broadcast, as in the offline run.
   for (int i = 0; i < scenario_.vessel_count(); ++i) {
     LockstepVesselStats& st = stats_[static_cast<std::size_t>(i)];
@@ -307,7 +358,18 @@ std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kMa
                   a.heard, a.forged_sent, a.replayed_sent);
     link += buf;
   }
-  return qp + "}" + ls + buf2 + faults + "}" + link;
+  std::string estimation;
+  if (options_.sensing) {
+    estimation = ", \"sensors\": \"" + options_.sensing->name + "\", \"estimation\": {";
+    for (int i = 0; i < scenario_.vessel_count(); ++i) {
+      const fw::VesselLoop& loop = apps_[static_cast<std::size_t>(i)]->loop();
+      std::snprintf(buf, sizeof buf, "%s\"%s\": {\"measurements_refused\": %u, ", i == 0 ? "" : ", ",
+                    names[static_cast<std::size_t>(i)].c_str(), loop.counters().measurements_refused);
+      estimation += buf + estimator_counters_json(*loop.controller().estimator()) + "}";
+    }
+    estimation += "}";
+  }
+  return qp + "}" + ls + buf2 + faults + "}" + link + estimation;
 }
 
 std::vector<std::pair<std::string, std::string>> LockstepMethod::extra_files() const {

@@ -6,6 +6,7 @@
 /// deterministically. Driven by run_simulation like any method.
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "link_attacker.hpp"
 #include "lockstep_faults.hpp"
 #include "plant_bus.hpp"
+#include "sensing.hpp"
 #include "separate_buses.hpp"
 #include "status_records.hpp"
 #include "vessel_app.hpp"
@@ -32,6 +34,10 @@ struct LockstepOptions {
   /// The process's heap allocation count (e.g. the counting allocator of tests/support), read
   /// around every loop cycle after the first; nullptr: not counted.
   std::uint64_t (*allocation_count)() = nullptr;
+  /// Simulated sensors (`--sensors`, docs/sensing.md): every vessel's firmware runs its estimator
+  /// on the standard sensor set, published sample by sample at the plant's substeps. nullopt:
+  /// the exact state every cycle (129025, 127257, 127251, 130578, roll rate).
+  std::optional<SensingOptions> sensing;
 };
 
 /// Per-vessel totals of a lock-step run.
@@ -55,6 +61,8 @@ class LockstepMethod final : public FormationMethod {
   std::string name() const override { return "lockstep"; }
   bool has_disturbance_estimate() const override { return true; }
   void reset(const Scenario& scenario) override;
+  void after_substep(const std::array<State, kMaxVessels>& states, const std::array<Input, kMaxVessels>& applied,
+                     double dt_s) override;
   void step(double t_s, const std::array<State, kMaxVessels>& states,
             const std::array<Input, kMaxVessels>& applied, std::array<VesselCommand, kMaxVessels>& out) override;
   std::string extra_metrics_json(const std::array<std::string, kMaxVessels>& vessel_names) const override;
@@ -71,6 +79,8 @@ class LockstepMethod final : public FormationMethod {
  private:
   bool active(const LockstepFault& f, double t_s, int vessel) const;
   void publish_sensors(double t_s, const std::array<State, kMaxVessels>& states);
+  /// With sensors: the samples of every vessel received by t_s, on its bus (faults applied).
+  void publish_samples(double t_s, const std::array<State, kMaxVessels>& states);
   void collect_plant_frames(double t_s);
   void take_plant_frame(const plant::ReceivedFromVessel& rx, double t_s);
   void add_network_faults();
@@ -87,6 +97,9 @@ class LockstepMethod final : public FormationMethod {
   std::array<can::ControllerMode, kMaxVessels> last_mode_{};
   std::array<LockstepVesselStats, kMaxVessels> stats_{};
   std::vector<StatusRecord> history_;
+  std::array<std::unique_ptr<plant::SensorModel>, kMaxVessels> sensor_models_;
+  double substep_base_s_ = 0.0;
+  int substep_count_ = 0;
 };
 
 }  // namespace usv::sim

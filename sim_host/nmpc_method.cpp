@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/angles.hpp"
+
 #include "link_metrics.hpp"
 #include "qp_io.hpp"
 #include "separate_buses.hpp"
@@ -31,6 +33,7 @@ ctl::VesselControllerSettings vessel_controller_settings(const Scenario& scenari
   }
   s.use_observer = options.use_observer;
   s.observer_gains = options.observer_gains;
+  if (options.sensing) s.estimator = ekf_settings_for(options.sensing->profile, scenario.period_s);
   return s;
 }
 
@@ -41,9 +44,22 @@ void NmpcMethod::reset(const Scenario& scenario) {
   for (int i = 0; i < vessel_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     controllers_[k] = std::make_unique<ctl::VesselController>(vessel_controller_settings(scenario, i, options_));
-    controllers_[k]->restart(scenario.initial_states[k]);
     stats_[k] = NmpcStats{};
+    estimation_[k] = EstimationStats{};
+    sensing_[k].reset();
+    tracking_[k] = false;
+    ever_tracked_[k] = false;
+    if (options_.sensing) {
+      // The vessel knows nothing until its estimator has fused its first fixes.
+      sensing_[k] = std::make_unique<VesselSensing>(*options_.sensing, i);
+      controllers_[k]->start_estimator(0.0);
+      sensing_[k]->observe(0.0, scenario.initial_states[k]);
+    } else {
+      controllers_[k]->restart(scenario.initial_states[k]);
+    }
   }
+  substep_base_s_ = 0.0;
+  substep_count_ = 0;
   last_step_s_ = 0.0;
   beacons_ = {};
   reset_link(scenario);
@@ -102,26 +118,85 @@ void NmpcMethod::record(int vessel, double t_s, const ctl::VesselStep& step) {
   st.iterations_max = std::max(st.iterations_max, report.qp_iterations);
 }
 
+void NmpcMethod::after_substep(const std::array<State, kMaxVessels>& states,
+                               const std::array<Input, kMaxVessels>& /*applied*/, double dt_s) {
+  if (!options_.sensing) return;
+  ++substep_count_;
+  const double t_s = substep_base_s_ + substep_count_ * dt_s;
+  for (int i = 0; i < vessel_count_; ++i) sensing_[static_cast<std::size_t>(i)]->observe(t_s, states[static_cast<std::size_t>(i)]);
+}
+
+const State* NmpcMethod::estimated_state(int vessel, double t_s, double dt_s, const State& truth) {
+  const auto k = static_cast<std::size_t>(vessel);
+  ctl::VesselController& c = *controllers_[k];
+  sensing_[k]->deliver(t_s, c);
+  const est::EstimatorHealthReport health = dt_s > 0.0 ? c.advance_estimator(dt_s) : c.estimator()->health();
+  EstimationStats& st = estimation_[k];
+  const est::VesselEkf& ekf = *c.estimator();
+  if (ekf.initialized()) {
+    ++st.steps;
+    State e = ekf.state() - truth;
+    e[kPsi] = wrap_angle_rad(e[kPsi]);
+    for (int j = 0; j < kStateDim; ++j) st.squared_error_sum[static_cast<std::size_t>(j)] += e[j] * e[j];
+  }
+  st.dead_reckoning_steps += health.dead_reckoning ? 1 : 0;
+  const SensingOptions& sensing = *options_.sensing;
+  if (sensing.has_outage() && t_s >= sensing.gnss_outage_start_s && t_s < sensing.gnss_outage_end_s + 1e-9) {
+    st.outage_max_position_sigma_m = std::max(st.outage_max_position_sigma_m, health.position_sigma_m);
+  }
+  if (sensing.has_outage() && st.outage_end_position_error_m < 0.0 && t_s >= sensing.gnss_outage_end_s - 1e-9) {
+    // The first step at or after the fixes return: the dead reckoning's error, before any fix is fused.
+    st.outage_end_position_error_m = std::hypot(ekf.state()[kX] - truth[kX], ekf.state()[kY] - truth[kY]);
+    st.outage_end_position_sigma_m = health.position_sigma_m;
+  }
+  if (!health.usable()) {
+    ++st.failsafe_steps;
+    if (tracking_[k]) {
+      ++st.failsafe_entries;
+      if (st.first_failsafe_s < 0.0) st.first_failsafe_s = t_s;
+    }
+    if (ever_tracked_[k]) ++st.failsafe_steps_in_run;
+    tracking_[k] = false;
+    return nullptr;
+  }
+  if (!tracking_[k]) c.restart(ekf.state());
+  tracking_[k] = true;
+  ever_tracked_[k] = true;
+  return &ekf.state();
+}
+
 void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
                       const std::array<Input, kMaxVessels>& /*applied: each controller keeps its own*/,
                       std::array<VesselCommand, kMaxVessels>& out) {
   const double dt_s = t_s - last_step_s_;
   last_step_s_ = t_s;
+  substep_base_s_ = t_s;
+  substep_count_ = 0;
   const std::int64_t t_ns = static_cast<std::int64_t>(std::llround(t_s * 1e9));
   const std::int64_t now_ns = plant::kGnssEpochNs + t_ns;
   if (network_) link_clock_.set_ns(t_ns);
   for (int i = 0; i < vessel_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     ctl::VesselController& c = *controllers_[k];
+    const State* measured = options_.sensing ? estimated_state(i, t_s, dt_s, states[k]) : &states[k];
+    if (measured == nullptr) {
+      // No usable estimate: the failsafe's zero command; nothing is sent on the link.
+      if (network_) clients_[k]->receive(now_ns);
+      out[k].tau = Input::Zero();
+      out[k].desired = states[k];
+      out[k].estimate = Disturbance::Zero();
+      continue;
+    }
+    const State& chi = *measured;
     const ctl::VesselStep& r =
-        !network_ ? c.step(t_s, states[k], dt_s, i == 0 ? nullptr : &controllers_[0]->broadcast(), neighbours_of(i, now_ns))
-        : i == 0  ? leader_step_on_link(now_ns, states[k], dt_s)
-                  : follower_step_on_link(i, now_ns, states[k], dt_s);
+        !network_ ? c.step(t_s, chi, dt_s, i == 0 ? nullptr : &controllers_[0]->broadcast(), neighbours_of(i, now_ns))
+        : i == 0  ? leader_step_on_link(now_ns, chi, dt_s)
+                  : follower_step_on_link(i, now_ns, chi, dt_s);
     if (network_) {
       fleet::FleetLinkClient& client = *clients_[k];
       if (i == 0) client.send_trajectory(c.broadcast(), now_ns);
       const bool planned = i == 0 || last_action_[k] == fleet::FollowerAction::kTrack;
-      client.send_beacon(fleet::state_beacon(states[k], planned ? link::VesselMode::kTracking
+      client.send_beacon(fleet::state_beacon(chi, planned ? link::VesselMode::kTracking
                                                         : last_action_[k] == fleet::FollowerAction::kHoldCourse
                                                             ? link::VesselMode::kDegraded
                                                             : link::VesselMode::kFailsafe,
@@ -132,7 +207,7 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
       // As through an ideal link: the vessels after this one in the order see this instant's
       // beacon, those before it see it at the next instant (one period old); quantized as carried.
       beacons_[k] = fleet::NeighbourBeacon{
-          true, now_ns, fleet::as_carried(fleet::state_beacon(states[k], link::VesselMode::kTracking, &c.predicted_path()))};
+          true, now_ns, fleet::as_carried(fleet::state_beacon(chi, link::VesselMode::kTracking, &c.predicted_path()))};
     }
     if (&r == &stopped_) {
       out[k].tau = Input::Zero();
@@ -221,7 +296,44 @@ std::string NmpcMethod::extra_metrics_json(const std::array<std::string, kMaxVes
     }
     link += follow + "}";
   }
-  return terminal + "}" + recomputed + "}" + held + "}" + qp + "}" + settings + link;
+  return terminal + "}" + recomputed + "}" + held + "}" + qp + "}" + settings + link + estimation_metrics_json(names);
+}
+
+std::string NmpcMethod::estimation_metrics_json(const std::array<std::string, kMaxVessels>& names) const {
+  if (!options_.sensing) return ", \"sensors\": \"ideal\"";
+  static constexpr std::array<const char*, kStateDim> kStateNames = {"x_m", "y_m", "phi_rad", "psi_rad",
+                                                                     "u_mps", "v_mps", "p_radps", "r_radps"};
+  char buf[512];
+  std::string json = ", \"sensors\": \"" + options_.sensing->name + "\", \"sensor_seed\": " +
+                     std::to_string(options_.sensing->seed) + ", \"estimation\": {";
+  for (int i = 0; i < vessel_count_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const EstimationStats& st = estimation_[k];
+    const est::VesselEkf& ekf = *controllers_[k]->estimator();
+    json += std::string(i == 0 ? "" : ", ") + "\"" + names[k] + "\": {\"rms_error\": {";
+    for (int j = 0; j < kStateDim; ++j) {
+      const double rms = st.steps > 0 ? std::sqrt(st.squared_error_sum[static_cast<std::size_t>(j)] / st.steps) : 0.0;
+      std::snprintf(buf, sizeof buf, "%s\"%s\": %.6g", j == 0 ? "" : ", ", kStateNames[static_cast<std::size_t>(j)], rms);
+      json += buf;
+    }
+    const VesselSensing& s = *sensing_[k];
+    std::snprintf(buf, sizeof buf,
+                  "}, \"failsafe_steps\": %ld, \"failsafe_entries\": %ld, \"failsafe_steps_after_start\": %ld, "
+                  "\"first_failsafe_s\": %.6g, \"dead_reckoning_steps\": %ld, \"frames\": %u, "
+                  "\"samples_dropped\": %u, \"decode_errors\": %u",
+                  st.failsafe_steps, st.failsafe_entries, st.failsafe_steps_in_run, st.first_failsafe_s,
+                  st.dead_reckoning_steps, s.frames(), s.model().samples_dropped(), s.decode_errors());
+    json += buf;
+    if (options_.sensing->has_outage()) {
+      std::snprintf(buf, sizeof buf,
+                    ", \"outage_end_position_error_m\": %.6g, \"outage_end_position_sigma_m\": %.6g, "
+                    "\"outage_max_position_sigma_m\": %.6g",
+                    st.outage_end_position_error_m, st.outage_end_position_sigma_m, st.outage_max_position_sigma_m);
+      json += buf;
+    }
+    json += ", " + estimator_counters_json(ekf) + "}";
+  }
+  return json + "}";
 }
 
 }  // namespace usv::sim

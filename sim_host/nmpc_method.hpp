@@ -13,6 +13,7 @@
 #include "hal/memory_fleet_link.hpp"
 #include "hal/simulated_clock.hpp"
 #include "link/fleet_key.hpp"
+#include "sensing.hpp"
 
 namespace usv::sim {
 
@@ -33,6 +34,23 @@ struct NmpcOptions {
   std::uint64_t link_seed = 1;
   std::string link_spec = "ideal";  ///< as given, for metrics.json
   ctl::LeaderLinkSettings leader_link;  ///< the firmware configurations' link.degraded/failsafe_after_s
+  /// Simulated sensors and the onboard estimator (`--sensors PROFILE`, docs/sensing.md): every
+  /// vessel steers by its estimator's state. nullopt: by the exact state (`ideal`, the article's).
+  std::optional<SensingOptions> sensing;
+};
+
+/// Per-vessel figures of the estimator against the truth, for metrics.json.
+struct EstimationStats {
+  long steps = 0;                    ///< control steps with an initialized estimate
+  std::array<double, kStateDim> squared_error_sum{};  ///< of state() - truth, psi wrapped
+  long failsafe_steps = 0;           ///< steps with an estimate not usable: zero command
+  long failsafe_entries = 0;
+  long failsafe_steps_in_run = 0;    ///< the same, after the first usable estimate
+  double first_failsafe_s = -1.0;    ///< first entry after the first usable estimate (-1: none)
+  long dead_reckoning_steps = 0;
+  double outage_end_position_error_m = -1.0;  ///< |position error| at the GNSS outage's end
+  double outage_max_position_sigma_m = 0.0;   ///< largest position 1-sigma during the outage
+  double outage_end_position_sigma_m = -1.0;
 };
 
 using ctl::kOursObserverGainScale;
@@ -68,6 +86,8 @@ class NmpcMethod final : public FormationMethod {
   void step(double t_s, const std::array<State, kMaxVessels>& states,
             const std::array<Input, kMaxVessels>& applied, std::array<VesselCommand, kMaxVessels>& out) override;
   std::string extra_metrics_json(const std::array<std::string, kMaxVessels>& vessel_names) const override;
+  void after_substep(const std::array<State, kMaxVessels>& states, const std::array<Input, kMaxVessels>& applied,
+                     double dt_s) override;
   /// Counters of vessel i since reset().
   const NmpcStats& stats(int vessel) const { return stats_[static_cast<std::size_t>(vessel)]; }
   /// The horizon chosen at reset() (ctl::horizon_for).
@@ -77,6 +97,10 @@ class NmpcMethod final : public FormationMethod {
     return clients_[static_cast<std::size_t>(vessel)] ? &*clients_[static_cast<std::size_t>(vessel)] : nullptr;
   }
   const hal::MemoryLinkNetwork* link_network() const { return network_.get(); }
+  /// With sensors: vessel i's estimator figures and its sensors (after reset()).
+  const EstimationStats& estimation_stats(int vessel) const { return estimation_[static_cast<std::size_t>(vessel)]; }
+  const VesselSensing* sensing(int vessel) const { return sensing_[static_cast<std::size_t>(vessel)].get(); }
+  const ctl::VesselController& controller(int vessel) const { return *controllers_[static_cast<std::size_t>(vessel)]; }
 
  private:
   void record(int vessel, double t_s, const ctl::VesselStep& step);
@@ -87,7 +111,18 @@ class NmpcMethod final : public FormationMethod {
   /// from the trajectory it holds).
   const ctl::VesselStep& follower_step_on_link(int vessel, std::int64_t now_ns, const State& chi, double dt_s);
 
+  /// With sensors: delivers vessel i's measurements, advances its estimator and returns the state
+  /// it steers by, or nullptr when the estimate is not usable (the failsafe: zero command).
+  const State* estimated_state(int vessel, double t_s, double dt_s, const State& truth);
+  std::string estimation_metrics_json(const std::array<std::string, kMaxVessels>& names) const;
+
   NmpcOptions options_;
+  std::array<std::unique_ptr<VesselSensing>, kMaxVessels> sensing_;
+  std::array<EstimationStats, kMaxVessels> estimation_{};
+  std::array<bool, kMaxVessels> tracking_{};
+  std::array<bool, kMaxVessels> ever_tracked_{};
+  double substep_base_s_ = 0.0;
+  int substep_count_ = 0;
   // On the heap, made at reset(): with its QPs with separation rows a controller is 1.6 MB, and a
   // method object often lives on a stack (tests, benchmarks).
   std::array<std::unique_ptr<ctl::VesselController>, kMaxVessels> controllers_;

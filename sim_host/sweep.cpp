@@ -81,6 +81,8 @@ std::vector<SweepRun> run_sweep(const Scenario& base, const std::string& method,
       const Scenario s = apply_variation(base, sweep_variation(base, seed, i));
       MethodOptions run_options = options;
       run_options.link_seed = sweep_link_seed(options.link_seed, i);
+      // Run i's sensors draw their own sequence, as its link does.
+      if (run_options.sensing) run_options.sensing->seed = sweep_link_seed(options.sensing->seed, i);
       std::unique_ptr<FormationMethod> m = make_method(method, run_options);
       const RunResult r = run_simulation(s, *m);
       SweepRun& run = out[static_cast<std::size_t>(i)];

@@ -42,6 +42,10 @@ inline constexpr double kFinePeriodS = 0.075;
 /// Our observer gains are this multiple of Table 2's (docs/mpc.md: the estimation error of the
 /// fast surge disturbance falls 3x, leader MSSE halves).
 inline constexpr double kOursObserverGainScale = 3.0;
+/// The same on the onboard estimator's velocities (docs/sensing.md, "Observer gain"): with the
+/// `rtk` sensors, 3x turns their noise into a d_hat the followers chase (case 1 follower MSSE
+/// 0.19 m); 1.5x measured best of 1, 1.5, 2 and 3 over the three cases.
+inline constexpr double kOursObserverGainScaleEstimated = 1.5;
 
 /// Our bound on the desired drift angle (docs/mpc.md); the article has none.
 inline constexpr double kOursMaxDriftRad = 0.5;

@@ -22,6 +22,7 @@ VesselController::VesselController(const VesselControllerSettings& settings)
       horizon_(horizon_for(settings.control.variant, settings.control.period_s)),
       observer_(settings.control.vessel, settings.observer_gains),
       hold_course_(settings.control.vessel) {
+  if (settings.estimator) ekf_.emplace(settings.control.vessel, *settings.estimator);
   if (horizon_.prediction_steps == kArticleHorizon) {
     emplace_controller<kArticleHorizon, kArticleHorizon>(settings_, controller_);
   } else if (horizon_.prediction_steps == kFineHorizon) {
@@ -50,11 +51,40 @@ void VesselController::restart(const State& chi) {
       controller_);
 }
 
+bool VesselController::start_estimator(double time_s) {
+  observer_holding_ = false;
+  return ekf_ && ekf_->reset(time_s);
+}
+
+est::PushStatus VesselController::push_measurement(const est::Measurement& measurement) {
+  return ekf_ ? ekf_->push(measurement) : est::PushStatus::kNotStarted;
+}
+
+est::EstimatorHealthReport VesselController::advance_estimator(double dt_s) {
+  if (!ekf_) return est::EstimatorHealthReport{};
+  // d_hat of the observer as the MPC uses it: the filter's process model takes it as an input.
+  const Disturbance d_hat = settings_.use_observer ? observer_.estimate() : Disturbance::Zero();
+  ekf_->step(dt_s, tau_prev_, d_hat);
+  return ekf_->health();
+}
+
+void VesselController::update_observer(const State& chi, double dt_s) {
+  const bool dead_reckoning = ekf_ && ekf_->health().dead_reckoning;
+  if (!restarted_) {
+    if (dead_reckoning || observer_holding_) {
+      observer_.hold(chi);
+    } else {
+      observer_.update(chi, tau_prev_, dt_s);
+    }
+  }
+  observer_holding_ = dead_reckoning;
+  restarted_ = false;
+}
+
 const VesselStep& VesselController::step(double t_s, const State& chi, double dt_s, const LeaderBroadcast* leader,
                                          const mpc::NeighbourSet* neighbours) {
   if (!(settings_.control.separation_m > 0.0)) neighbours = nullptr;
-  if (!restarted_) observer_.update(chi, tau_prev_, dt_s);
-  restarted_ = false;
+  update_observer(chi, dt_s);
   VesselStep& r = last_;
   r.estimate = settings_.use_observer ? observer_.estimate() : Disturbance::Zero();
   r.mpc = mpc::MpcStepReport{};
@@ -80,8 +110,7 @@ const VesselStep& VesselController::step(double t_s, const State& chi, double dt
 }
 
 const VesselStep& VesselController::hold(const State& chi, double dt_s) {
-  if (!restarted_) observer_.update(chi, tau_prev_, dt_s);
-  restarted_ = false;
+  update_observer(chi, dt_s);
   VesselStep& r = last_;
   r.estimate = settings_.use_observer ? observer_.estimate() : Disturbance::Zero();
   r.mpc = mpc::MpcStepReport{};

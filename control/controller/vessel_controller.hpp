@@ -14,6 +14,7 @@
 #include "controller/hold_course.hpp"
 #include "controller/leader_broadcast.hpp"
 #include "controller/leader_controller.hpp"
+#include "estimation/vessel_ekf.hpp"
 #include "observer/disturbance_observer.hpp"
 
 namespace usv::ctl {
@@ -33,9 +34,11 @@ constexpr Horizon horizon_for(ControllerVariant variant, double period_s) {
   return {kOursHorizon, kOursHorizon};
 }
 
-/// The observer gain multiple of Table 2 a variant uses unless told otherwise (docs/mpc.md).
-constexpr double default_observer_gain_scale(ControllerVariant variant) {
-  return variant == ControllerVariant::kOurs ? kOursObserverGainScale : 1.0;
+/// The observer gain multiple of Table 2 a variant uses unless told otherwise (docs/mpc.md), on
+/// the exact state or (estimated) on the onboard estimator's.
+constexpr double default_observer_gain_scale(ControllerVariant variant, bool estimated = false) {
+  if (variant != ControllerVariant::kOurs) return 1.0;
+  return estimated ? kOursObserverGainScaleEstimated : kOursObserverGainScale;
 }
 
 /// Table 2's observer gains with lambda1 and lambda2 multiplied by scale.
@@ -53,6 +56,10 @@ struct VesselControllerSettings {
   std::optional<OffsetChange> offset_change;                 ///< followers: a formation change
   bool use_observer = true;                                  ///< false: d_hat = 0 (the observer still runs)
   ObserverGains observer_gains = observer_gains_scaled(kOursObserverGainScale);
+  /// The onboard estimator (docs/estimation.md): its measurements are pushed (push_measurement)
+  /// and it is advanced (advance_estimator) before each step, whose chi is then its estimate.
+  /// nullopt: chi is the measured state itself (ideal sensors, the article's setting).
+  std::optional<est::EkfSettings> estimator;
 };
 
 /// Positions a vessel predicts for itself over its horizon, at a fixed stride (the state beacon).
@@ -95,6 +102,20 @@ class VesselController {
   /// restart(); the observer, the previous input and the finite guard as in step(). No heap.
   const VesselStep& hold(const State& chi, double dt_s);
 
+  /// With an estimator: starts its clock at time_s (no estimate until its first fixes are
+  /// fused). False without an estimator or with settings it refuses. No heap.
+  bool start_estimator(double time_s);
+  /// With an estimator: buffers one measurement (est::VesselEkf::push); kNotStarted without one.
+  est::PushStatus push_measurement(const est::Measurement& measurement);
+  /// With an estimator: advances it by dt_s under the command of the last step (or zero) and the
+  /// observer's estimate, and returns its health (EstimatorHealth::kUninitialized without one).
+  /// A step() or hold() after it uses est::VesselEkf::state() as chi; while the estimator
+  /// dead-reckons (and on the step it stops) the observer holds d_hat instead of updating on
+  /// predicted velocities (DisturbanceObserver::hold). No heap.
+  est::EstimatorHealthReport advance_estimator(double dt_s);
+  /// The estimator, or nullptr without one.
+  const est::VesselEkf* estimator() const { return ekf_ ? &*ekf_ : nullptr; }
+
   /// The positions the last step() predicted (empty after hold() or restart()): every
   /// horizon step, or every second one of a horizon longer than kPredictedPathPoints - 1.
   const PredictedPath& predicted_path() const { return path_; }
@@ -135,6 +156,12 @@ class VesselController {
   VesselStep last_{};
   std::uint32_t non_finite_commands_ = 0;
 
+  std::optional<est::VesselEkf> ekf_;
+  bool observer_holding_ = false;  ///< the estimator dead-reckoned at its last advance
+
+  /// The observer's update of a step at chi: held while the estimator dead-reckons and on the
+  /// step after (re-anchored at the corrected velocities), else the article's update.
+  void update_observer(const State& chi, double dt_s);
   void finish(VesselStep& r);
   void record_path();
 };

@@ -22,6 +22,15 @@ enum class MeasurementKind : std::uint8_t {
 };
 inline constexpr int kMeasurementKindCount = 12;
 
+/// The kind's name in logs and metrics.json.
+constexpr const char* kind_name(MeasurementKind kind) {
+  constexpr const char* kNames[kMeasurementKindCount] = {
+      "position_north", "position_east", "heading",          "attitude_roll",       "attitude_yaw", "rate_of_turn",
+      "roll_rate",      "sog",           "cog",              "speed_through_water", "log_surge",    "log_sway"};
+  const auto i = static_cast<int>(kind);
+  return i < kMeasurementKindCount ? kNames[i] : "unknown";
+}
+
 /// Index of a kind in per-kind arrays.
 constexpr int kind_index(MeasurementKind kind) { return static_cast<int>(kind); }
 

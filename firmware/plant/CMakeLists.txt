@@ -3,7 +3,7 @@
 # send back, and every vessel on its own in-memory bus with the fleet link between them
 # (separate_buses). Used by lock-step, HIL and the loop benchmark's rig; not part of the vessel
 # application (usv_firmware), which never links it.
-add_library(usv_plant STATIC plant_frames.cpp plant_bus.cpp separate_buses.cpp)
+add_library(usv_plant STATIC plant_frames.cpp plant_bus.cpp separate_buses.cpp sensor_model.cpp)
 target_include_directories(usv_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(usv_plant PUBLIC usv_control usv_can usv_hal_core usv_hal_sim usv_link PRIVATE usv_warnings usv_embedded_flags)
 

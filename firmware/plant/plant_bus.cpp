@@ -57,6 +57,23 @@ PublishedSensors PlantBus::publish(int index, const State& chi, const SensorSele
   return p;
 }
 
+int PlantBus::publish_sample(int index, const SensorSample& sample) {
+  if (index < 0 || index >= kMaxPlantVessels || !vessels_[static_cast<std::size_t>(index)].registered) return 0;
+  Vessel& v = vessels_[static_cast<std::size_t>(index)];
+  std::array<hal::CanFrame, kMaxSampleFrames> frames{};
+  int failures = 0;
+  const int n = sensor_sample_frames(sample, can::GeoOrigin{origin_latitude_deg_, origin_longitude_deg_},
+                                     v.sensor_address, v.sid, v.fast_sequence, frames, failures);
+  counters_.sensor_encode_failures += failures;
+  int sent = 0;
+  for (int k = 0; k < n; ++k) sent += send(frames[static_cast<std::size_t>(k)]) == hal::CanStatus::kOk ? 1 : 0;
+  v.sid = static_cast<std::uint8_t>((v.sid + 1) % 250);
+  if (sample.message == SensorMessage::kGnssPosition || sample.message == SensorMessage::kSpeedLog) {
+    v.fast_sequence = static_cast<std::uint8_t>((v.fast_sequence + 1) & 7u);
+  }
+  return sent;
+}
+
 hal::CanStatus PlantBus::publish_time(int index, std::int64_t gnss_unix_ns) {
   if (index < 0 || index >= kMaxPlantVessels || !vessels_[static_cast<std::size_t>(index)].registered) {
     return hal::CanStatus::kError;

@@ -11,6 +11,7 @@
 #include "hal/can_bus.hpp"
 #include "model/vessel_types.hpp"
 #include "plant_frames.hpp"
+#include "sensor_model.hpp"
 
 namespace usv::plant {
 
@@ -68,6 +69,10 @@ class PlantBus {
   /// Encodes and sends the sensor frames of vessel `index` for the state chi, then advances its
   /// counters. Nothing is sent for an unregistered index.
   PublishedSensors publish(int index, const State& chi, const SensorSelection& select = {});
+
+  /// Encodes and sends one sample of vessel `index`'s simulated sensors (SensorModel) with its
+  /// SID and fast-packet counters; returns the frames sent. Nothing for an unregistered index.
+  int publish_sample(int index, const SensorSample& sample);
 
   /// Sends vessel `index`'s GNSS time (PGN 126992 from its sensors' address): what its receiver
   /// says the time is, gnss_unix_ns. kOutOfRange-like failures count as encode failures.

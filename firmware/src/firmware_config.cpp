@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "can/command_messages.hpp"
 #include "key_value_file.hpp"
@@ -13,6 +14,54 @@
 namespace usv::fw {
 
 namespace {
+
+/// One number of the estimator's declarations (docs/firmware.md, "Estimator").
+struct EstimatorKey {
+  std::string key;
+  double* value;
+  bounds::Range range;
+};
+
+constexpr bounds::Range kSensorLatencyS{0.0, 0.5};
+constexpr bounds::Range kSensorSigma{0.0, 100.0, true, false};
+constexpr bounds::Range kSensorRateHz{0.0, 100.0, true, false};
+constexpr bounds::Range kBiasWalk{0.0, 1e-2};
+constexpr bounds::Range kSigmaLimitM{0.0, 1000.0, true, false};
+
+/// Which sensors are fitted: `estimator.<name> = on|off`.
+constexpr std::array<const char*, 4> kEstimatorSensorKeys = {"estimator.heading", "estimator.attitude",
+                                                            "estimator.rate_of_turn", "estimator.roll_rate"};
+
+std::vector<EstimatorKey> estimator_keys(SensorDeclarations* d) {
+  SensorDeclarations none;
+  SensorDeclarations& x = d != nullptr ? *d : none;
+  return {{"estimator.gnss_latency_s", &x.gnss_latency_s, kSensorLatencyS},
+          {"estimator.gnss_rate_hz", &x.gnss_rate_hz, kSensorRateHz},
+          {"estimator.position_sigma_gnss_m", &x.position_sigma_by_method_m[1], kSensorSigma},
+          {"estimator.position_sigma_dgnss_m", &x.position_sigma_by_method_m[2], kSensorSigma},
+          {"estimator.position_sigma_precise_m", &x.position_sigma_by_method_m[3], kSensorSigma},
+          {"estimator.position_sigma_rtk_fixed_m", &x.position_sigma_by_method_m[4], kSensorSigma},
+          {"estimator.position_sigma_rtk_float_m", &x.position_sigma_by_method_m[5], kSensorSigma},
+          {"estimator.position_rapid_sigma_m", &x.position_rapid_sigma_m, kSensorSigma},
+          {"estimator.velocity_sigma_mps", &x.velocity_sigma_mps, kSensorSigma},
+          {"estimator.cog_floor_rad", &x.cog_floor_rad, kSensorSigma},
+          {"estimator.heading_latency_s", &x.heading_latency_s, kSensorLatencyS},
+          {"estimator.heading_sigma_rad", &x.heading_sigma_rad, kSensorSigma},
+          {"estimator.attitude_latency_s", &x.attitude_latency_s, kSensorLatencyS},
+          {"estimator.roll_sigma_rad", &x.roll_sigma_rad, kSensorSigma},
+          {"estimator.attitude_yaw_sigma_rad", &x.attitude_yaw_sigma_rad, kSensorSigma},
+          {"estimator.rate_of_turn_latency_s", &x.rate_of_turn_latency_s, kSensorLatencyS},
+          {"estimator.rate_of_turn_sigma_radps", &x.rate_of_turn_sigma_radps, kSensorSigma},
+          {"estimator.roll_rate_latency_s", &x.roll_rate_latency_s, kSensorLatencyS},
+          {"estimator.roll_rate_sigma_radps", &x.roll_rate_sigma_radps, kSensorSigma},
+          {"estimator.water_speed_latency_s", &x.water_speed_latency_s, kSensorLatencyS},
+          {"estimator.water_speed_sigma_mps", &x.water_speed_sigma_mps, kSensorSigma},
+          {"estimator.log_latency_s", &x.log_latency_s, kSensorLatencyS},
+          {"estimator.log_sigma_mps", &x.log_sigma_mps, kSensorSigma},
+          {"estimator.gyro_bias_sigma_radps", &x.gyro_bias_sigma_radps, kSensorSigma},
+          {"estimator.gyro_bias_walk_rad2ps3", &x.gyro_bias_walk_psd_rad2ps3, kBiasWalk},
+          {"estimator.position_sigma_limit_m", &x.position_sigma_limit_m, kSigmaLimitM}};
+}
 
 std::set<std::string> known_keys() {
   std::set<std::string> keys = {"vessel",
@@ -59,7 +108,10 @@ std::set<std::string> known_keys() {
                                 "rt.lock_memory",
                                 "rt.fifo_priority",
                                 "rt.cpu",
-                                "can.max_frames_per_cycle"};
+                                "can.max_frames_per_cycle",
+                                "estimator"};
+  for (const EstimatorKey& k : estimator_keys(nullptr)) keys.insert(k.key);
+  for (const char* k : kEstimatorSensorKeys) keys.insert(k);
   const std::set<std::string> model = cfg::vessel_param_keys("model.");
   keys.insert(model.begin(), model.end());
   keys.insert(cfg::leader_path_keys().begin(), cfg::leader_path_keys().end());
@@ -170,6 +222,24 @@ void read_link(cfg::KeyValueFile& f, FirmwareConfig& c) {
   c.link.key_file = f.text("link.key_file");
 }
 
+void read_estimator(cfg::KeyValueFile& f, FirmwareConfig& c) {
+  read_bool(f, "estimator", c.estimator);
+  for (const EstimatorKey& k : estimator_keys(&c.sensors)) {
+    if (f.failed()) return;
+    if (f.has(k.key) && !c.estimator) {
+      f.fail(k.key, "needs estimator = on");
+      return;
+    }
+    f.number_in(k.key, false, k.range, *k.value);
+  }
+  std::array<bool*, 4> fitted = {&c.sensors.heading_sensor, &c.sensors.attitude_sensor, &c.sensors.rate_of_turn_sensor,
+                                 &c.sensors.roll_rate_sensor};
+  for (std::size_t i = 0; i < kEstimatorSensorKeys.size() && !f.failed(); ++i) read_bool(f, kEstimatorSensorKeys[i], *fitted[i]);
+  if (!f.failed() && c.estimator && !c.sensors.heading_sensor && !c.sensors.attitude_sensor) {
+    f.fail("estimator.heading", "the estimator needs a heading: 127250 or 127257");
+  }
+}
+
 }  // namespace
 
 std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, const std::string& name,
@@ -264,7 +334,22 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
     c.max_frames_per_cycle = static_cast<int>(small);
   }
   if (!f.failed()) read_link(f, c);
+  if (!f.failed()) read_estimator(f, c);
+  if (!f.failed() && !f.has("observer.gain_scale")) {
+    c.observer_gains = ctl::observer_gains_scaled(ctl::default_observer_gain_scale(c.control.variant, c.estimator));
+  }
   return f.finish(std::move(c), error);
+}
+
+std::string estimator_config_text(const SensorDeclarations& declarations) {
+  SensorDeclarations d = declarations;
+  std::string text = "estimator = on\n";
+  for (const EstimatorKey& k : estimator_keys(&d)) text += k.key + " = " + cfg::exact_text(*k.value) + "\n";
+  const std::array<bool, 4> fitted = {d.heading_sensor, d.attitude_sensor, d.rate_of_turn_sensor, d.roll_rate_sensor};
+  for (std::size_t i = 0; i < kEstimatorSensorKeys.size(); ++i) {
+    text += std::string(kEstimatorSensorKeys[i]) + " = " + (fitted[i] ? "on" : "off") + "\n";
+  }
+  return text;
 }
 
 std::optional<FirmwareConfig> load_firmware_config(const std::string& path, std::string& error) {

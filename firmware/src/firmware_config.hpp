@@ -12,6 +12,7 @@
 #include "controller/controller_settings.hpp"
 #include "controller/leader_link.hpp"
 #include "controller/vessel_controller.hpp"
+#include "sensor_measurements.hpp"
 #include "fleet_link_client.hpp"
 #include "observer/disturbance_observer.hpp"
 
@@ -91,6 +92,11 @@ struct FirmwareConfig {
   RealtimeSettings realtime;
   LinkConfig link;
   int max_frames_per_cycle = 128;     ///< receive drain bound (three vessels send ~55 frames a cycle)
+  /// `estimator = on`: the onboard estimator fuses the standard sensor set (docs/sensing.md) and
+  /// the controller steers by its estimate; its health is the failsafe's. off: the state is
+  /// assembled from the latest 129025, 127257, 127251, 130578 and roll-rate frames as they are.
+  bool estimator = false;
+  SensorDeclarations sensors;         ///< the estimator's `estimator.*` keys
 };
 
 /// The vessel controller this configuration describes (the same wiring the simulator uses).
@@ -102,6 +108,7 @@ inline ctl::VesselControllerSettings vessel_controller_settings(const FirmwareCo
   s.offset_change = c.offset_change;
   s.use_observer = c.use_observer;
   s.observer_gains = c.observer_gains;
+  if (c.estimator) s.estimator = ekf_settings(c.sensors, c.control.period_s);
   return s;
 }
 
@@ -123,5 +130,9 @@ inline fleet::FleetLinkSettings fleet_link_settings(const FirmwareConfig& c) {
 std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, const std::string& name,
                                                     std::string& error);
 std::optional<FirmwareConfig> load_firmware_config(const std::string& path, std::string& error);
+
+/// The `estimator = on` and `estimator.*` lines of a configuration for these declarations; a
+/// configuration holding them parses back to exactly them.
+std::string estimator_config_text(const SensorDeclarations& declarations);
 
 }  // namespace usv::fw

@@ -20,6 +20,7 @@
 #include "hal/can_bus.hpp"
 #include "hal/clock.hpp"
 #include "sensor_inputs.hpp"
+#include "sensor_measurements.hpp"
 
 namespace usv::fw {
 
@@ -54,6 +55,7 @@ struct LoopCounters {
   std::uint32_t failsafe_entries = 0;
   std::uint32_t leader_discontinuities = 0;  ///< trajectories held back: they did not continue the last one
   std::uint32_t degraded_cycles = 0;         ///< cycles holding course (the leader's trajectory too old)
+  std::uint32_t measurements_refused = 0;    ///< estimator: measurements push() refused (too old, full, ...)
 };
 
 class VesselLoop {
@@ -63,7 +65,8 @@ class VesselLoop {
   VesselLoop(const FirmwareConfig& config, hal::CanBus& bus, const hal::Clock& clock, hal::FleetLink* link,
              const link::FleetKey* key)
       : config_(config), bus_(bus), clock_(clock), link_(link), key_(key), sensors_(config),
-        monitor_(config.failsafe_hold_s), controller_(vessel_controller_settings(config)) {}
+        monitor_(config.failsafe_hold_s), controller_(vessel_controller_settings(config)),
+        decoder_(config.sensors, can::GeoOrigin{config.origin_latitude_deg, config.origin_longitude_deg}) {}
 
   /// Runs one cycle at the clock's current time; bus_down: the driver reports the interface gone.
   const CycleReport& step(std::uint32_t overrun_count = 0, bool bus_down = false) {
@@ -71,6 +74,9 @@ class VesselLoop {
     if (!started_) {
       started_ = true;
       epoch_ns_ = start_ns;
+      last_cycle_ns_ = start_ns;
+      // The estimator's clock: seconds since the first cycle.
+      if (config_.estimator) controller_.start_estimator(0.0);
     }
     ++counters_.cycles;
     drain(start_ns);
@@ -87,7 +93,7 @@ class VesselLoop {
     r.degraded = false;
     r.mpc = mpc::MpcStepReport{};
     r.leader_link = client_ ? client_->leader_state(now_gnss_ns) : ctl::LeaderLinkState::kLost;
-    can::FailsafeReason problem = sensors_.assemble(start_ns, r.chi);
+    can::FailsafeReason problem = config_.estimator ? estimate(start_ns, r.chi) : sensors_.assemble(start_ns, r.chi);
     if (bus_down) problem = can::FailsafeReason::kBusDown;
     const fleet::FollowerAction action =
         config_.is_leader() ? fleet::FollowerAction::kTrack : fleet::follower_action(r.leader_link);
@@ -142,6 +148,10 @@ class VesselLoop {
   void send_zero_commands() { send_commands(Input::Zero()); }
 
   const LoopCounters& counters() const { return counters_; }
+  /// With `estimator = on`: the decoder of the sensor frames.
+  const SensorFrameDecoder& sensor_decoder() const { return decoder_; }
+  /// With `estimator = on`: its health at the last cycle.
+  const est::EstimatorHealthReport& estimator_health() const { return estimator_health_; }
   const CycleReport& last() const { return report_; }
   const SensorInputs& sensors() const { return sensors_; }
   const can::FastPacketReassembler& reassembler() const { return reassembler_; }
@@ -157,6 +167,40 @@ class VesselLoop {
                                   : r.degraded                              ? link::VesselMode::kDegraded
                                                                             : link::VesselMode::kTracking;
     return fleet::state_beacon(r.chi, mode, r.solved && !r.degraded ? &controller_.predicted_path() : nullptr);
+  }
+
+  /// With the estimator: advances it to this cycle and says whether its state may be steered by.
+  can::FailsafeReason estimate(std::int64_t now_ns, State& chi) {
+    const double dt_s = 1e-9 * static_cast<double>(now_ns - last_cycle_ns_);
+    last_cycle_ns_ = now_ns;
+    const est::EstimatorHealthReport health =
+        dt_s > 0.0 ? controller_.advance_estimator(dt_s) : controller_.estimator()->health();
+    chi = controller_.estimator()->state();
+    estimator_health_ = health;
+    return failsafe_reason(health);
+  }
+
+  static can::FailsafeReason failsafe_reason(const est::EstimatorHealthReport& h) {
+    using est::EstimatorHealth;
+    using est::MeasurementKind;
+    switch (h.status) {
+      case EstimatorHealth::kHealthy: return can::FailsafeReason::kNone;
+      case EstimatorHealth::kUninitialized: return can::FailsafeReason::kEstimatorUninitialized;
+      case EstimatorHealth::kPositionUncertain: return can::FailsafeReason::kPositionUncertain;
+      case EstimatorHealth::kSensorStale:
+      default: {
+        const auto stale = [&h](MeasurementKind k) { return (h.stale_kinds >> est::kind_index(k)) & 1u; };
+        if (stale(MeasurementKind::kPositionNorth) || stale(MeasurementKind::kPositionEast)) {
+          return can::FailsafeReason::kPositionStale;
+        }
+        if (stale(MeasurementKind::kRateOfTurn)) return can::FailsafeReason::kRateOfTurnStale;
+        if (stale(MeasurementKind::kRollRate)) return can::FailsafeReason::kRollRateStale;
+        if (stale(MeasurementKind::kSpeedThroughWater) || stale(MeasurementKind::kLogSurge)) {
+          return can::FailsafeReason::kSpeedStale;
+        }
+        return can::FailsafeReason::kAttitudeStale;
+      }
+    }
   }
 
   void drain(std::int64_t now_ns) {
@@ -179,6 +223,10 @@ class VesselLoop {
       ++counters_.frames_ignored;
       return;
     }
+    if (config_.estimator && id.pgn != can::kPgnSystemTime) {
+      estimator_frame(rx);
+      return;
+    }
     if (can::is_fast_packet(id.pgn)) {
       can::FastPacketReassembler::Completed done{};
       const can::CodecStatus st = reassembler_.push(rx.frame, rx.receive_time_ns, done);
@@ -190,6 +238,21 @@ class VesselLoop {
       return;
     }
     handle_message(id.pgn, rx.frame.data.data(), rx.frame.length, rx.receive_time_ns);
+  }
+
+  /// A sensor frame for the estimator: its measurements, stamped on the estimator's clock.
+  void estimator_frame(const hal::ReceivedFrame& rx) {
+    SensorFrameDecoder::Measurements m{};
+    int count = 0;
+    const double rx_s = 1e-9 * static_cast<double>(rx.receive_time_ns - epoch_ns_);
+    const SensorFrameResult r = decoder_.decode(rx.frame, rx.receive_time_ns, rx_s, m, count);
+    if (r == SensorFrameResult::kDecodeError) ++counters_.decode_errors;
+    if (r == SensorFrameResult::kNotSensor) ++counters_.frames_ignored;
+    for (int i = 0; i < count; ++i) {
+      if (controller_.push_measurement(m[static_cast<std::size_t>(i)]) != est::PushStatus::kAccepted) {
+        ++counters_.measurements_refused;
+      }
+    }
   }
 
   template <class Msg>
@@ -311,6 +374,9 @@ class VesselLoop {
   ctl::VesselController controller_;
   mpc::NeighbourSet neighbours_{};
   can::FastPacketReassembler reassembler_;
+  SensorFrameDecoder decoder_;
+  est::EstimatorHealthReport estimator_health_{};
+  std::int64_t last_cycle_ns_ = 0;
   bool started_ = false;
   std::int64_t epoch_ns_ = 0;
   std::int64_t last_tracking_ns_ = 0;

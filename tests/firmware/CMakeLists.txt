@@ -1,5 +1,6 @@
 usv_add_gtest(test_firmware test_firmware_config.cpp test_failsafe_monitor.cpp test_sensor_inputs.cpp
-              test_vessel_loop.cpp test_wire_values.cpp test_fleet_link_client.cpp test_neighbour_set.cpp)
+              test_vessel_loop.cpp test_wire_values.cpp test_fleet_link_client.cpp test_neighbour_set.cpp
+              test_sensor_model.cpp)
 target_link_libraries(test_firmware PRIVATE usv_firmware usv_sim usv_hal_sim usv_alloc_counter)
 target_compile_definitions(test_firmware PRIVATE USV_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config"
                                             USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"

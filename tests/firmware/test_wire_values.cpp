@@ -26,7 +26,9 @@ static_assert(static_cast<int>(can::FailsafeReason::kNone) == 0 && static_cast<i
               static_cast<int>(can::FailsafeReason::kSensorOutOfRange) == 7 &&
               static_cast<int>(can::FailsafeReason::kLeaderStale) == 8 &&
               static_cast<int>(can::FailsafeReason::kLeaderInvalid) == 9 &&
-              static_cast<int>(can::FailsafeReason::kBusDown) == 10 && can::kFailsafeReasonCount == 11);
+              static_cast<int>(can::FailsafeReason::kBusDown) == 10 &&
+              static_cast<int>(can::FailsafeReason::kEstimatorUninitialized) == 11 &&
+              static_cast<int>(can::FailsafeReason::kPositionUncertain) == 12 && can::kFailsafeReasonCount == 13);
 static_assert(static_cast<int>(qp::QpStatus::kOptimal) == 0 && static_cast<int>(qp::QpStatus::kInfeasible) == 1 &&
               static_cast<int>(qp::QpStatus::kIterationLimit) == 2 && static_cast<int>(qp::QpStatus::kNotConvex) == 3 &&
               static_cast<int>(qp::QpStatus::kInvalid) == 4 && static_cast<int>(qp::QpStatus::kIllConditioned) == 5);

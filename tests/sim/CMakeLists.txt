@@ -26,6 +26,7 @@ if(TARGET usv-fw)
   target_compile_definitions(test_input_refusals PRIVATE USV_SIM_BINARY="${USV_TEST_LAUNCHER}$<TARGET_FILE:usv-sim>"
                                                          USV_FW_BINARY="${USV_TEST_LAUNCHER}$<TARGET_FILE:usv-fw>"
                                                          USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+                                                         USV_SENSORS_DIR="${PROJECT_SOURCE_DIR}/sim_host/sensors"
                                                          USV_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
   add_dependencies(test_input_refusals usv-sim usv-fw)
 endif()

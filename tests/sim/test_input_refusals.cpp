@@ -187,6 +187,34 @@ TEST_F(InputRefusals, LockstepScenarioOutsideTheFirmwareBounds) {
                  {where(file, "period_s") + ": expected a number in [0.01, 1], got '0.005'"}, "lockstep period 0.005");
 }
 
+// Issue 20: a bad sensor profile is refused with its file, line and key; an unknown name too.
+TEST_F(InputRefusals, SensorProfilesUnknownOrOutOfBounds) {
+  expect_refused(run_sim("run --case 1 --method nmpc --sensors rtx"), "usv-sim",
+                 {"--sensors: unknown profile 'rtx'", "ideal, rtk, sbas"}, "unknown profile");
+  const std::string profile = read_all(std::string(USV_SENSORS_DIR) + "/rtk-float-paddle.sensors");
+  const std::filesystem::path bad_rate = with_value(profile, "gnss_position.rate_hz", "0", "rate.sensors");
+  expect_refused(run_sim("run --case 1 --method nmpc --sensors " + bad_rate.string()), "usv-sim",
+                 {where(bad_rate, "gnss_position.rate_hz")}, "rate 0");
+  const std::filesystem::path bad_dropout = with_value(profile, "gnss_position.dropout", "1", "dropout.sensors");
+  expect_refused(run_sim_without_out("sweep --case 1 --runs 2 --sensors " + bad_dropout.string()), "usv-sim",
+                 {where(bad_dropout, "gnss_position.dropout")}, "dropout 1");
+  const std::filesystem::path bad_method = with_value(profile, "gnss_position.method", "rtk", "method.sensors");
+  expect_refused(run_sim("run --case 1 --method nmpc --sensors " + bad_method.string()), "usv-sim",
+                 {where(bad_method, "gnss_position.method")}, "method");
+  const std::filesystem::path no_gnss = write("nognss.sensors", "gnss_position.enabled = false\n");
+  expect_refused(run_sim("run --case 1 --method nmpc --sensors " + no_gnss.string()), "usv-sim",
+                 {where(no_gnss, "gnss_position.enabled")}, "no GNSS");
+  const std::filesystem::path unknown = write("unknown.sensors", "gnss.rate_hz = 10\n");
+  expect_refused(run_sim("run --case 1 --method nmpc --sensors " + unknown.string()), "usv-sim",
+                 {unknown.string() + ":1", "gnss.rate_hz"}, "unknown key");
+  expect_refused(run_sim("run --case 1 --method nmpc --sensors " + (kWork / "absent.sensors").string()), "usv-sim",
+                 {"absent.sensors"}, "missing file");
+  expect_refused(run_sim("run --case 1 --method nmpc --sensors rtk --gnss-outage 10"), "usv-sim",
+                 {"--gnss-outage", "'10'"}, "outage without duration");
+  expect_refused(run_sim("run --case 1 --method nmpc --gnss-outage 10,5"), "usv-sim", {"--gnss-outage", "ideal"},
+                 "outage without sensors");
+}
+
 TEST_F(InputRefusals, UnprintableAndLongValuesAreEscapedAndCut) {
   const Outcome o = run_sim("run --case 1 --method pid --period \"$(printf '\\033[31m\\001')\"");
   expect_refused(o, "usv-sim", {"--period: expected a number in [0.01, 1], got '\\x1B[31m\\x01'"}, "escape bytes");

@@ -42,6 +42,8 @@ const char* to_string(FailsafeReason reason) {
     case FailsafeReason::kLeaderStale: return "leader_stale";
     case FailsafeReason::kLeaderInvalid: return "leader_invalid";
     case FailsafeReason::kBusDown: return "bus_down";
+    case FailsafeReason::kEstimatorUninitialized: return "estimator_uninitialized";
+    case FailsafeReason::kPositionUncertain: return "position_uncertain";
   }
   return "unknown";
 }

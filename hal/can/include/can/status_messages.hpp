@@ -21,9 +21,11 @@ enum class FailsafeReason : std::uint8_t {
   kLeaderStale = 8,
   kLeaderInvalid = 9,
   kBusDown = 10,
+  kEstimatorUninitialized = 11,  ///< the onboard estimator has no estimate yet (docs/estimation.md)
+  kPositionUncertain = 12,       ///< its position 1-sigma is above estimator.position_sigma_limit_m
 };
-inline constexpr std::uint8_t kFailsafeReasonCount = 11;
-static_assert(static_cast<std::uint8_t>(FailsafeReason::kBusDown) + 1 == kFailsafeReasonCount,
+inline constexpr std::uint8_t kFailsafeReasonCount = 13;
+static_assert(static_cast<std::uint8_t>(FailsafeReason::kPositionUncertain) + 1 == kFailsafeReasonCount,
               "kFailsafeReasonCount is one past the last reason");
 
 const char* to_string(ControllerMode mode);
