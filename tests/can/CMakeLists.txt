@@ -6,6 +6,7 @@ usv_add_gtest(test_can
   test_trajectory_codec.cpp
   test_time_codec.cpp
   test_gnss_codec.cpp
+  test_canboat_layouts.cpp
   test_fast_packet.cpp
   test_reassembler.cpp
   test_geodetic.cpp
