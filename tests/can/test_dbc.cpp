@@ -198,6 +198,22 @@ Fields fields_of(const SystemTime& m) {
   if (m.date_days) date = *m.date_days;
   return {{"SID", num(m.sid)}, {"Source", num(m.source)}, {"Date", date}, {"Time", m.time_s}};
 }
+Fields fields_of(const VesselHeading& m) {
+  return {{"SID", num(m.sid)},
+          {"Heading", m.heading_rad},
+          {"Deviation", m.deviation_rad},
+          {"Variation", m.variation_rad},
+          {"Reference", num(m.reference)}};
+}
+Fields fields_of(const CogSogRapid& m) {
+  return {{"SID", num(m.sid)}, {"COGReference", num(m.cog_reference)}, {"COG", m.cog_rad}, {"SOG", m.sog_mps}};
+}
+Fields fields_of(const Speed& m) {
+  return {{"SID", num(m.sid)},
+          {"SpeedWaterReferenced", m.water_mps},
+          {"SpeedGroundReferenced", m.ground_mps},
+          {"SpeedWaterReferencedType", num(m.water_reference_type)}};
+}
 Fields fields_of(const RollRate& m) {
   return {{"ProprietaryHeader", num(kProprietaryHeader)}, {"SID", num(m.sid)}, {"RollRate", m.roll_rate_radps}};
 }
@@ -270,6 +286,10 @@ std::vector<Case> cases() {
           make_case("Rudder", kPgnRudder, RudderOrder{3, 5, 0.3, -0.2}, RudderOrder{}),
           make_case("ThrusterControlStatus", kPgnThrusterControl, thr, ThrusterControl{}),
           make_case("SystemTime", kPgnSystemTime, SystemTime{5, kTimeSourceGlonass, 19783, 45296.789}, SystemTime{}),
+          make_case("VesselHeading", kPgnVesselHeading, VesselHeading{4, 5.5, -0.05, 0.12, kHeadingReferenceMagnetic},
+                    VesselHeading{}),
+          make_case("CogSogRapid", kPgnCogSogRapid, CogSogRapid{6, kHeadingReferenceMagnetic, 2.25, 3.75}, CogSogRapid{}),
+          make_case("Speed", kPgnSpeedWater, Speed{8, 2.5, 2.75, kWaterReferenceDoppler}, Speed{}),
           make_case("UsvRollRate", kPgnRollRate, RollRate{3, -0.3}, RollRate{}),
           make_case("UsvForceCommand", kPgnForceCommand, ForceCommand{17, 25.0, -1.5, 3.25}, ForceCommand{}),
           make_case("UsvControllerStatus", kPgnControllerStatus, st, ControllerStatus{})};
@@ -283,7 +303,7 @@ const Dbc& usv_dbc() {
 TEST(UsvDbc, ReadsAndNamesTheCodecsSingleFrameMessages) {
   const Dbc& dbc = usv_dbc();
   EXPECT_TRUE(dbc.errors.empty()) << dbc.errors.front();
-  ASSERT_EQ(dbc.messages.size(), 9u);
+  ASSERT_EQ(dbc.messages.size(), 12u);
   std::set<std::uint32_t> pgns;
   for (const Case& c : cases()) {
     const DbcMessage* m = dbc.message(c.name);
@@ -297,7 +317,7 @@ TEST(UsvDbc, ReadsAndNamesTheCodecsSingleFrameMessages) {
     pgns.insert(id.pgn);
     for (const DbcSignal& s : m->signals) EXPECT_TRUE(s.intel) << c.name << "." << s.name;
   }
-  EXPECT_EQ(pgns.size(), 9u);
+  EXPECT_EQ(pgns.size(), 12u);
   for (const auto& [key, table] : dbc.values) {
     bool found = false;
     for (const DbcMessage& m : dbc.messages) {
@@ -397,7 +417,7 @@ TEST(UsvDbc, NotAvailableValuesAreListedForEverySignalThatHasThem) {
       EXPECT_GE(s.min, static_cast<double>(bottom_raw(s)) * s.factor + s.offset - 1e-9) << what;
     }
   }
-  EXPECT_EQ(reserving, 23);  // the DBC's VAL_ NotAvailable lines, one per such signal
+  EXPECT_EQ(reserving, 33);  // the DBC's VAL_ NotAvailable lines, one per such signal
   // The lookups keep their own names in the same VAL_ line.
   const DbcMessage* thr = dbc.message("ThrusterControlStatus");
   ASSERT_NE(thr, nullptr);
