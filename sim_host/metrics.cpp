@@ -6,12 +6,58 @@
 
 namespace usv::sim {
 
-VesselMetrics compute_metrics(const std::vector<double>& t_s, const std::vector<double>& e, double band_m) {
+std::optional<double> approach_overshoot_m(const std::vector<Eigen::Vector2d>& error_m) {
+  const std::size_t n = error_m.size();
+  if (n == 0) {
+    return std::nullopt;
+  }
+  std::vector<double> d(n);
+  for (std::size_t k = 0; k < n; ++k) d[k] = error_m[k].norm();
+
+  // Half-way: the first sample at which e is at most half of its largest value so far. A vessel
+  // that never gets there has not reached its target.
+  double peak = 0.0;
+  std::size_t half = n;
+  for (std::size_t k = 0; k < n; ++k) {
+    peak = std::max(peak, d[k]);
+    if (d[k] <= 0.5 * peak) {
+      half = k;
+      break;
+    }
+  }
+  if (half == n) {
+    return 0.0;
+  }
+  // The approach starts at the last local maximum of e before half-way (the first sample if none).
+  std::size_t start = 0;
+  for (std::size_t k = half; k-- > 1;) {
+    if (d[k] >= d[k - 1] && d[k] >= d[k + 1]) {
+      start = k;
+      break;
+    }
+  }
+  if (!(d[start] > 0.0)) {
+    return 0.0;  // at the target: no direction to pass it in
+  }
+  const Eigen::Vector2d approach = error_m[start] / d[start];
+  // s_k = e_vec(t_k) . a, positive on the side the vessel came from. The first excursion to
+  // s <= 0 (the vessel passes its target) lasts until s is positive again.
+  std::size_t k = start + 1;
+  while (k < n && error_m[k].dot(approach) > 0.0) ++k;
+  double depth = 0.0;
+  for (; k < n && error_m[k].dot(approach) <= 0.0; ++k) depth = std::max(depth, -error_m[k].dot(approach));
+  return depth;
+}
+
+VesselMetrics compute_metrics(const std::vector<double>& t_s, const std::vector<Eigen::Vector2d>& error_m,
+                              double band_m) {
   VesselMetrics m;
-  const std::size_t n = e.size();
+  const std::size_t n = error_m.size();
   if (n == 0 || t_s.size() != n) {
     return m;
   }
+  std::vector<double> e(n);
+  for (std::size_t k = 0; k < n; ++k) e[k] = error_m[k].norm();
   double sum_sq = 0.0;
   for (double x : e) {
     sum_sq += x * x;
@@ -43,11 +89,7 @@ VesselMetrics compute_metrics(const std::vector<double>& t_s, const std::vector<
     sum += e[k];
   }
   m.msse_m = sum / static_cast<double>(n - mean_from);
-
-  const auto first_in = std::find_if(e.begin(), e.end(), [band_m](double x) { return x < band_m; });
-  if (first_in != e.end()) {
-    m.overshoot_m = *std::max_element(first_in, e.end());
-  }
+  m.overshoot_m = approach_overshoot_m(error_m);
   return m;
 }
 

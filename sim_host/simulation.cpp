@@ -19,6 +19,19 @@ bool all_finite(const std::array<State, kMaxVessels>& states, int n) {
   }
   return true;
 }
+
+/// Vessel i's error vector Y_i - Y_id at one record in the frame of its reference (docs/metrics.md,
+/// overshoot): the path's tangent for the leader, the leader's heading for a follower (the frame
+/// its slot is fixed in). Same length as the earth-frame error.
+Eigen::Vector2d reference_frame_error(const Scenario& scenario, const StepRecord& rec, std::size_t i) {
+  const Eigen::Vector2d earth = Eigen::Vector2d(rec.state[i][kX], rec.state[i][kY]) - rec.metric_reference_m[i];
+  double heading_rad = rec.state[0][kPsi];
+  if (i == 0) {
+    const Eigen::Vector2d v = evaluate_path(scenario.leader_path, rec.t_s).vel_mps;
+    heading_rad = v.squaredNorm() > 0.0 ? std::atan2(v.y(), v.x()) : 0.0;
+  }
+  return rotation(heading_rad).transpose() * earth;
+}
 }  // namespace
 
 void formation_errors(const Scenario& scenario, double t_s, const std::array<State, kMaxVessels>& states,
@@ -72,10 +85,13 @@ RunResult RunRecorder::finish(std::string method_metrics_json,
   std::vector<double> times;
   times.reserve(result_.records.size());
   for (const StepRecord& rec : result_.records) times.push_back(rec.t_s);
-  std::vector<double> errors(result_.records.size());
+  std::vector<Eigen::Vector2d> errors(result_.records.size());
   for (int i = 0; i < result_.scenario.vessel_count(); ++i) {
-    for (std::size_t k = 0; k < result_.records.size(); ++k) errors[k] = result_.records[k].error_m[static_cast<std::size_t>(i)];
-    result_.metrics[static_cast<std::size_t>(i)] = compute_metrics(times, errors, result_.scenario.band_m);
+    const auto vessel = static_cast<std::size_t>(i);
+    for (std::size_t k = 0; k < result_.records.size(); ++k) {
+      errors[k] = reference_frame_error(result_.scenario, result_.records[k], vessel);
+    }
+    result_.metrics[vessel] = compute_metrics(times, errors, result_.scenario.band_m);
   }
   result_.separation = compute_separation(result_.records, result_.scenario.vessel_count(), result_.scenario.period_s,
                                           safe_distance_m(result_.scenario));
