@@ -8,6 +8,7 @@ target_compile_definitions(test_firmware PRIVATE USV_FIRMWARE_CONFIG_DIR="${PROJ
 
 # Label lockstep, not firmware: whole simulated missions, not unit tests (the aarch64-unit preset).
 usv_add_gtest(test_lockstep LABEL lockstep test_lockstep.cpp test_lockstep_soak.cpp test_hil_native.cpp
+              test_lockstep_sensors.cpp
               test_lockstep_fleet.cpp)
 target_compile_definitions(test_lockstep PRIVATE USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 target_link_libraries(test_lockstep PRIVATE usv_sim usv_alloc_counter)

@@ -330,3 +330,49 @@ TEST(FirmwareConfigFleet, ModelAndReconfigurationKeysAreChecked) {
 
 }  // namespace
 }  // namespace usv::fw
+
+namespace usv::fw::estimator_config_test {
+namespace {
+
+// Issue 20: `estimator = on` and its declarations; the text the simulator writes reads back.
+TEST(FirmwareConfigEstimator, DeclarationsRoundTripAndNeedTheEstimator) {
+  std::string error;
+  const std::optional<FirmwareConfig> off = parse_firmware_config(valid_follower(), "f.conf", error);
+  ASSERT_TRUE(off) << error;
+  EXPECT_FALSE(off->estimator);
+  EXPECT_FALSE(vessel_controller_settings(*off).estimator.has_value());
+  EXPECT_EQ(off->observer_gains.lambda1, ctl::observer_gains_scaled(ctl::kOursObserverGainScale).lambda1);
+
+  SensorDeclarations d;
+  d.gnss_latency_s = 0.07;
+  d.position_sigma_by_method_m[4] = 0.0085;
+  d.heading_sensor = false;
+  d.position_sigma_limit_m = 0.8;
+  const std::optional<FirmwareConfig> on =
+      parse_firmware_config(valid_follower() + estimator_config_text(d), "f.conf", error);
+  ASSERT_TRUE(on) << error;
+  EXPECT_TRUE(on->estimator);
+  EXPECT_EQ(on->sensors.gnss_latency_s, 0.07);
+  EXPECT_EQ(on->sensors.position_sigma_by_method_m, d.position_sigma_by_method_m);
+  EXPECT_FALSE(on->sensors.heading_sensor);
+  const ctl::VesselControllerSettings s = vessel_controller_settings(*on);
+  ASSERT_TRUE(s.estimator.has_value());
+  EXPECT_EQ(s.estimator->position_sigma_limit_m, 0.8);
+  // Without a heading sensor the AHRS yaw is the required heading.
+  EXPECT_FALSE(s.estimator->sensor(est::MeasurementKind::kHeading).required);
+  EXPECT_TRUE(s.estimator->sensor(est::MeasurementKind::kAttitudeYaw).required);
+  // On estimated velocities the observer's default gain is the estimated one.
+  EXPECT_EQ(on->observer_gains.lambda1, ctl::observer_gains_scaled(ctl::kOursObserverGainScaleEstimated).lambda1);
+
+  EXPECT_FALSE(parse_firmware_config(valid_follower() + "estimator.gnss_latency_s = 0.05\n", "f.conf", error));
+  EXPECT_NE(error.find("estimator.gnss_latency_s"), std::string::npos) << error;
+  EXPECT_NE(error.find("needs estimator = on"), std::string::npos) << error;
+  EXPECT_FALSE(parse_firmware_config(valid_follower() + "estimator = on\nestimator.gnss_latency_s = 0.9\n", "f.conf", error));
+  EXPECT_NE(error.find("f.conf:"), std::string::npos) << error;
+  EXPECT_FALSE(parse_firmware_config(
+      valid_follower() + "estimator = on\nestimator.heading = off\nestimator.attitude = off\n", "f.conf", error));
+  EXPECT_NE(error.find("needs a heading"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace usv::fw::estimator_config_test
