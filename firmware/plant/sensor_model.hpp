@@ -52,7 +52,7 @@ struct SensorProfile {
   SensorStreamProfile water_speed{2.0, 0.05, 0.1, 0.0, false};  ///< 128259 paddle wheel, u (m/s)
   SensorStreamProfile speed_log{10.0, 0.02, 0.05, 0.0, false};  ///< 130578 two-axis log, u and v (m/s)
   /// The vessel's estimator: unhealthy when its position 1-sigma exceeds this (m).
-  double position_sigma_limit_m = 0.5;
+  double position_sigma_limit_m = 1.0;
 };
 
 /// The messages a sensor sample becomes.

@@ -48,7 +48,9 @@ struct SensorDeclarations {
   double gnss_rate_hz = 10.0;                  ///< dead reckoning after five periods without a fix
   double gyro_bias_sigma_radps = 0.0035;       ///< initial 1-sigma of each gyro's bias
   double gyro_bias_walk_psd_rad2ps3 = 1e-8;    ///< its random walk
-  double position_sigma_limit_m = 0.5;         ///< health: failsafe above this position 1-sigma
+  /// Health: failsafe above this position 1-sigma (m). 1 m: two vessels at the separation rows'
+  /// 2.5 m, each 1 sigma off towards the other, still keep their 0.5 m half-beams apart.
+  double position_sigma_limit_m = 1.0;
   bool heading_sensor = true;                  ///< 127250 present (else 127257's yaw is required)
   bool attitude_sensor = true;                 ///< 127257
   bool rate_of_turn_sensor = true;             ///< 127251

@@ -1,6 +1,6 @@
 usv_add_gtest(test_sim test_metrics.cpp test_pid_runs.cpp test_result_files.cpp test_nmpc_runs.cpp test_fleet_runs.cpp
               test_link_runs.cpp test_separation_metrics.cpp test_separation_runs.cpp
-              test_scenario_file.cpp)
+              test_scenario_file.cpp test_sensing_runs.cpp)
 target_link_libraries(test_sim PRIVATE usv_sim usv_alloc_counter)
 target_compile_definitions(test_sim PRIVATE USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 
