@@ -129,7 +129,7 @@ void NmpcMethod::after_substep(const std::array<State, kMaxVessels>& states,
 const State* NmpcMethod::estimated_state(int vessel, double t_s, double dt_s, const State& truth) {
   const auto k = static_cast<std::size_t>(vessel);
   ctl::VesselController& c = *controllers_[k];
-  sensing_[k]->deliver(t_s, c);
+  sensing_[k]->decode_into(c);
   const est::EstimatorHealthReport health = dt_s > 0.0 ? c.advance_estimator(dt_s) : c.estimator()->health();
   EstimationStats& st = estimation_[k];
   const est::VesselEkf& ekf = *c.estimator();
@@ -178,8 +178,11 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
   for (int i = 0; i < vessel_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     ctl::VesselController& c = *controllers_[k];
+    if (options_.sensing) sensing_[k]->collect(t_s);
+    if (options_.vessel_step_hook != nullptr) options_.vessel_step_hook(i, true);
     const State* measured = options_.sensing ? estimated_state(i, t_s, dt_s, states[k]) : &states[k];
     if (measured == nullptr) {
+      if (options_.vessel_step_hook != nullptr) options_.vessel_step_hook(i, false);
       // No usable estimate: the failsafe's zero command; nothing is sent on the link.
       if (network_) clients_[k]->receive(now_ns);
       out[k].tau = Input::Zero();
@@ -192,6 +195,7 @@ void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
         !network_ ? c.step(t_s, chi, dt_s, i == 0 ? nullptr : &controllers_[0]->broadcast(), neighbours_of(i, now_ns))
         : i == 0  ? leader_step_on_link(now_ns, chi, dt_s)
                   : follower_step_on_link(i, now_ns, chi, dt_s);
+    if (options_.vessel_step_hook != nullptr) options_.vessel_step_hook(i, false);
     if (network_) {
       fleet::FleetLinkClient& client = *clients_[k];
       if (i == 0) client.send_trajectory(c.broadcast(), now_ns);

@@ -37,6 +37,10 @@ struct NmpcOptions {
   /// Simulated sensors and the onboard estimator (`--sensors PROFILE`, docs/sensing.md): every
   /// vessel steers by its estimator's state. nullopt: by the exact state (`ideal`, the article's).
   std::optional<SensingOptions> sensing;
+  /// Benchmarks: called with (vessel, true) before and (vessel, false) after one vessel's whole
+  /// control step (its frames decoded into the estimator, the estimator, observer and MPC), so
+  /// that callgrind counts that alone (usv-bench-driver --what vessel). nullptr: none.
+  void (*vessel_step_hook)(int vessel, bool before) = nullptr;
 };
 
 /// Per-vessel figures of the estimator against the truth, for metrics.json.

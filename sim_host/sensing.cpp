@@ -221,29 +221,40 @@ VesselSensing::VesselSensing(const SensingOptions& options, int vessel)
   model_.set_gnss_outage(options.gnss_outage_start_s, options.gnss_outage_end_s);
 }
 
-void VesselSensing::deliver(double now_s, ctl::VesselController& controller) {
+void VesselSensing::collect(double now_s) {
   plant::SensorSample sample;
   std::array<hal::CanFrame, plant::kMaxSampleFrames> frames{};
-  fw::SensorFrameDecoder::Measurements measurements{};
   while (model_.pop_received(now_s, sample)) {
     const int n = plant::sensor_sample_frames(sample, kSimulationOrigin, 0x10, sid_, fast_sequence_, frames,
                                               encode_failures_);
     sid_ = static_cast<std::uint8_t>((sid_ + 1) % 250);
     fast_sequence_ = static_cast<std::uint8_t>((fast_sequence_ + 1) & 7);
-    const auto rx_ns = static_cast<std::int64_t>(std::llround(sample.received_s * 1e9));
     for (int i = 0; i < n; ++i) {
-      ++frames_;
-      int count = 0;
-      const fw::SensorFrameResult r =
-          decoder_.decode(frames[static_cast<std::size_t>(i)], rx_ns, sample.received_s, measurements, count);
-      if (r == fw::SensorFrameResult::kDecodeError) ++decode_errors_;
-      for (int k = 0; k < count; ++k) {
-        if (controller.push_measurement(measurements[static_cast<std::size_t>(k)]) != est::PushStatus::kAccepted) {
-          ++pushes_refused_;
-        }
+      if (pending_count_ == kFrameCapacity) {
+        ++frames_lost_;
+        continue;
+      }
+      frames_pending_[static_cast<std::size_t>(pending_count_++)] = {frames[static_cast<std::size_t>(i)], sample.received_s};
+    }
+  }
+}
+
+void VesselSensing::decode_into(ctl::VesselController& controller) {
+  fw::SensorFrameDecoder::Measurements measurements{};
+  for (int i = 0; i < pending_count_; ++i) {
+    const PendingFrame& p = frames_pending_[static_cast<std::size_t>(i)];
+    ++frames_;
+    int count = 0;
+    const auto rx_ns = static_cast<std::int64_t>(std::llround(p.received_s * 1e9));
+    const fw::SensorFrameResult r = decoder_.decode(p.frame, rx_ns, p.received_s, measurements, count);
+    if (r == fw::SensorFrameResult::kDecodeError) ++decode_errors_;
+    for (int k = 0; k < count; ++k) {
+      if (controller.push_measurement(measurements[static_cast<std::size_t>(k)]) != est::PushStatus::kAccepted) {
+        ++pushes_refused_;
       }
     }
   }
+  pending_count_ = 0;
 }
 
 }  // namespace usv::sim

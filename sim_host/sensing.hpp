@@ -52,8 +52,18 @@ class VesselSensing {
 
   /// The truth at t_s (the plant's substeps, increasing).
   void observe(double t_s, const State& chi) { model_.observe(t_s, chi); }
-  /// Every sample received by now_s, encoded and decoded, pushed into the controller's estimator.
-  void deliver(double now_s, ctl::VesselController& controller);
+  /// Every sample received by now_s, encoded and decoded, pushed into the controller's estimator:
+  /// collect() then decode_into().
+  void deliver(double now_s, ctl::VesselController& controller) {
+    collect(now_s);
+    decode_into(controller);
+  }
+  /// The sensors' side: the samples received by now_s encoded into their frames (a frame that
+  /// finds the buffer full is lost and counted).
+  void collect(double now_s);
+  /// The vessel's side: the collected frames decoded and pushed into the controller's estimator.
+  void decode_into(ctl::VesselController& controller);
+  std::uint32_t frames_lost() const { return frames_lost_; }
 
   std::uint32_t frames() const { return frames_; }
   std::uint32_t encode_failures() const { return static_cast<std::uint32_t>(encode_failures_); }
@@ -62,8 +72,16 @@ class VesselSensing {
   const plant::SensorModel& model() const { return model_; }
 
  private:
+  static constexpr int kFrameCapacity = 512;  ///< two 0.2 s periods of every stream at 50 Hz
+  struct PendingFrame {
+    hal::CanFrame frame;
+    double received_s = 0.0;
+  };
   plant::SensorModel model_;
   fw::SensorFrameDecoder decoder_;
+  std::array<PendingFrame, kFrameCapacity> frames_pending_{};
+  int pending_count_ = 0;
+  std::uint32_t frames_lost_ = 0;
   std::uint8_t sid_ = 0;
   std::uint8_t fast_sequence_ = 0;
   std::uint32_t frames_ = 0;

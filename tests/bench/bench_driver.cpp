@@ -1,6 +1,6 @@
 // usv-bench-driver: deterministic cost and memory figures for ./run.sh bench (docs/benchmarks.md).
 //
-//   usv-bench-driver instructions --what {mpc|formation|firmware|fleet2|fleet4|fleet8|sep0|sep2|sep8}
+//   usv-bench-driver instructions --what {mpc|formation|firmware|fleet2|fleet4|fleet8|sep0|sep2|sep8|vessel}
 //       Replays case 3 (bench_harness.hpp) and, under `valgrind --tool=callgrind
 //       --instr-atstart=no --collect-atstart=no`, collects exactly the calls measured:
 //         mpc        every QihMpc<20, 20>::step of the three vessels (3 per control instant)
@@ -8,6 +8,8 @@
 //         firmware   the three fw::VesselApp::step of each cycle on the in-memory bus
 //         sepN       follower 1's QihMpc<20, 20>::step with N neighbours' separation rows
 //                    (bench_harness.hpp separation_neighbours; sep0: an empty set, today's step)
+//         vessel     follower 1's whole step on the rtk sensors: frames decoded, estimator,
+//                    observer, MPC with the separation rows of its two neighbours
 //       Prints {"what": ..., "calls": N}; instructions per call = callgrind's total / N.
 //   usv-bench-driver memory
 //       Stack high-water of the same three workloads, measured by painting the stack of a thread
@@ -25,6 +27,7 @@
 #include "alloc_counter.hpp"
 #include "bench_harness.hpp"
 #include "formation_rig.hpp"
+#include "simulation.hpp"
 #include "hal/simulated_clock.hpp"
 
 namespace {
@@ -154,7 +157,43 @@ struct FirmwareWorkload final : Workload {
   }
 };
 
+// One vessel's whole control step on the `rtk` sensors: follower 1 of case 3 (beside the leader
+// and follower 2, so its MPC has the separation rows of two neighbours) decoding the frames its
+// sensors sent since the last step, its estimator, observer and MPC. The sensors' simulation
+// (the truth sampled and encoded) is outside the measured calls.
+struct VesselWorkload final : Workload {
+  static constexpr int kVessel = 1;
+  static inline void (*before_)() = nullptr;
+  static inline void (*after_)() = nullptr;
+  static inline long calls_ = 0;
+  static void hook(int vessel, bool before) {
+    if (vessel != kVessel) return;
+    if (before) {
+      ++calls_;
+      before_();
+    } else {
+      after_();
+    }
+  }
+  long run(void (*before)(), void (*after)()) override {
+    before_ = before;
+    after_ = after;
+    calls_ = 0;
+    usv::sim::NmpcOptions o = usv::bench::nmpc_options();
+    usv::sim::SensingOptions s;
+    s.profile = *usv::sim::shipped_profile("rtk");
+    o.sensing = s;
+    o.observer_gains = usv::ctl::observer_gains_scaled(usv::ctl::default_observer_gain_scale(o.variant, true));
+    o.vessel_step_hook = &hook;
+    auto method = std::make_unique<usv::sim::NmpcMethod>(o);
+    const usv::sim::RunResult r = usv::sim::run_simulation(formation_run().scenario, *method);
+    if (r.diverged) std::fprintf(stderr, "usv-bench-driver: the vessel workload's run diverged\n");
+    return calls_;
+  }
+};
+
 std::unique_ptr<Workload> make_workload(const std::string& what) {
+  if (what == "vessel") return std::make_unique<VesselWorkload>();
   if (what == "mpc") return std::make_unique<MpcWorkload>();
   if (what == "formation") return std::make_unique<FormationWorkload>();
   if (what == "firmware") return std::make_unique<FirmwareWorkload>();
@@ -174,7 +213,7 @@ int instructions(const std::string& what) {
   (void)formation_calls();  // the recorded run, before instrumentation starts
   std::unique_ptr<Workload> w = make_workload(what);
   if (!w) {
-    std::fprintf(stderr, "usv-bench-driver: --what mpc|formation|firmware|fleet2|fleet4|fleet8|sep0|sep2|sep8\n");
+    std::fprintf(stderr, "usv-bench-driver: --what mpc|formation|firmware|fleet2|fleet4|fleet8|sep0|sep2|sep8|vessel\n");
     return 2;
   }
   CALLGRIND_START_INSTRUMENTATION;
@@ -264,7 +303,7 @@ int main(int argc, char** argv) {
   if (mode == "instructions" && argc == 4 && std::strcmp(argv[2], "--what") == 0) return instructions(argv[3]);
   if (mode == "memory" && argc == 2) return memory();
   std::fprintf(stderr,
-               "usage: usv-bench-driver instructions --what {mpc|formation|firmware|fleet2|fleet4|fleet8|sep0|sep2|sep8}\n"
+               "usage: usv-bench-driver instructions --what {mpc|formation|firmware|fleet2|fleet4|fleet8|sep0|sep2|sep8|vessel}\n"
                "       usv-bench-driver memory\n");
   return 2;
 }

@@ -100,6 +100,15 @@ def main():
         if name in runs:
             separation[n] = {k: counter_stat(name, k)["median"] for k in ("p50_us", "p99_us") if k in runs[name][0]}
     figures["separation_step"] = separation
+    # The estimator's step (issue 20): 10 ms steps of the estimator's test bench, with and
+    # without a GNSS outage (BM_Estimator_Step).
+    estimator = {}
+    for outage in (0, 1):
+        name = f"BM_Estimator_Step/outage:{outage}/manual_time"
+        if name in runs:
+            estimator[f"outage{outage}"] = {k: counter_stat(name, k)["median"] for k in ("p50_us", "p99_us")
+                                            if k in runs[name][0]}
+    figures["estimator_step"] = estimator
     figures["firmware_cycle_p50_us"] = counter_stat("BM_Formation_FirmwareCycle/manual_time", "p50_us")
     figures["firmware_cycle_p99_us"] = counter_stat("BM_Formation_FirmwareCycle/manual_time", "p99_us")
     stages = {}
@@ -157,7 +166,11 @@ def main():
         "separation_step_instructions": {n: round(instr[f"sep{n}"]["per_call"])
                                          for n in ("0", "2", "8") if f"sep{n}" in instr},
         "separation_step_budget_instructions": SEPARATION_BUDGET_INSTRUCTIONS,
+        # One vessel's whole step on the rtk sensors (issue 20): its frames decoded, the
+        # estimator, observer and MPC with two neighbours' rows, beside mpc_step_instructions.
+        "vessel_step_instructions": round(instr["vessel"]["per_call"]) if "vessel" in instr else None,
         "separation_step_us": figures["separation_step"],
+        "estimator_step_us": figures["estimator_step"],
         "loop_wakeup_p99_us": loop["wakeup_latency"]["p99_us"],
         "heap_bytes_after_init": max(memory[w]["heap_bytes_after_init"] for w in ("mpc", "formation", "firmware")),
         "heap_allocations_after_init": max(memory[w]["heap_allocations_after_init"] for w in ("mpc", "formation", "firmware")),

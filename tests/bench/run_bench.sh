@@ -50,7 +50,7 @@ echo "run.sh bench: usv-fw --bench-loop (${LOOP_SLOW} s at 0.1 s, ${LOOP_FAST} s
 "$BIN/usv-fw" --bench-loop --period 0.01 --seconds "$LOOP_FAST" --json >"$OUT/loop_0.01.json"
 
 echo "run.sh bench: instruction counts (valgrind --tool=callgrind)"
-for what in mpc formation firmware fleet2 fleet8 sep0 sep2 sep8; do
+for what in mpc formation firmware fleet2 fleet8 sep0 sep2 sep8 vessel; do
   valgrind --tool=callgrind --instr-atstart=no --collect-atstart=no \
     --callgrind-out-file="$OUT/callgrind_$what.out" "$BIN/usv-bench-driver" instructions --what "$what" \
     >"$OUT/callgrind_$what.json" 2>"$OUT/callgrind_$what.log"
