@@ -358,7 +358,8 @@ int command_sweep(int argc, char** argv) {
       run_sweep(base, method, static_cast<std::uint64_t>(seed), static_cast<int>(runs),
                 static_cast<int>(threads), method_options);
   const std::string json =
-      sweep_summary_json(case_id, method, static_cast<std::uint64_t>(seed), safe_distance_m(base), results);
+      sweep_summary_json(case_id, method, static_cast<std::uint64_t>(seed), safe_distance_m(base), results,
+                         method_options.sensing ? method_options.sensing->name : "ideal");
   if (opts.has("--json")) {
     std::printf("%s\n", json.c_str());
   } else {

@@ -122,7 +122,7 @@ std::string num(double x) {
 }  // namespace
 
 std::string sweep_summary_json(int case_id, const std::string& method, std::uint64_t seed, double safe_distance_m,
-                               const std::vector<SweepRun>& runs) {
+                               const std::vector<SweepRun>& runs, const std::string& sensors) {
   int converged = 0;
   std::string failures;
   for (const SweepRun& r : runs) {
@@ -134,7 +134,7 @@ std::string sweep_summary_json(int case_id, const std::string& method, std::uint
   }
   const double fraction = runs.empty() ? 0.0 : static_cast<double>(converged) / static_cast<double>(runs.size());
   std::string out = "{\"case\": " + std::to_string(case_id) + ", \"method\": \"" + method +
-                    "\", \"seed\": " + std::to_string(seed) + ", \"runs\": " + std::to_string(runs.size()) +
+                    "\", \"sensors\": \"" + sensors + "\", \"seed\": " + std::to_string(seed) + ", \"runs\": " + std::to_string(runs.size()) +
                     ", \"converged_runs\": " + std::to_string(converged) + ", \"converged_fraction\": " + num(fraction) +
                     ", \"msse_m\": {";
   const int vessels = runs.empty() ? 0 : runs.front().vessel_count;

@@ -52,6 +52,6 @@ inline std::uint64_t sweep_link_seed(std::uint64_t seed, int index) { return see
 /// The campaign summary as JSON: runs, converged_fraction, msse_m percentiles per vessel, the
 /// closest approaches against safe_distance_m (separation), failures.
 std::string sweep_summary_json(int case_id, const std::string& method, std::uint64_t seed, double safe_distance_m,
-                               const std::vector<SweepRun>& runs);
+                               const std::vector<SweepRun>& runs, const std::string& sensors = "ideal");
 
 }  // namespace usv::sim

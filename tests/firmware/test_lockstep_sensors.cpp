@@ -77,5 +77,24 @@ TEST(LockstepSensors, CorruptFramesAreRejectedOutliersAndEveryVesselConverges) {
   }
 }
 
+// 20 % of the frames lost both ways, the whole run: a 129029 (7 frames) arrives whole one time in
+// five, its 129025 carries the fix the other times; commands the plant misses are held.
+TEST(LockstepSensors, DroppedFramesLeaveEveryVesselConverged) {
+  const Scenario scenario = *paper_case(1);
+  LockstepOptions options;
+  options.sensing = rtk(1);
+  std::string error;
+  options.faults.push_back(*parse_fault("drop:20", error));
+  LockstepMethod lockstep(options);
+  const RunResult run = run_simulation(scenario, lockstep);
+  ASSERT_FALSE(run.diverged);
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
+    EXPECT_TRUE(run.metrics[i].converged) << kVesselNames[i];
+    EXPECT_LT(run.metrics[i].msse_m, 0.25) << kVesselNames[i];
+    EXPECT_EQ(lockstep.stats(i).failsafe_entries, 0) << kVesselNames[i];
+    EXPECT_GT(lockstep.stats(i).commands_missing, 100) << kVesselNames[i];
+  }
+}
+
 }  // namespace
 }  // namespace usv::sim::lockstep_sensors_test
