@@ -4,5 +4,6 @@
 /// this header to route failures elsewhere (e.g. to a counter on the vessel computer).
 #ifndef USV_ASSERT
 #include <cassert>
-#define USV_ASSERT(cond) assert(cond)
+// A macro, not a function: assert() reports the caller's file and line, and vanishes with NDEBUG.
+#define USV_ASSERT(cond) assert(cond)  // NOLINT(cppcoreguidelines-macro-usage)
 #endif

@@ -1,5 +1,7 @@
 #pragma once
 /// The scalar measurements the estimator fuses: one value of one kind at its measurement time.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace usv::est {
@@ -24,11 +26,13 @@ inline constexpr int kMeasurementKindCount = 12;
 
 /// The kind's name in logs and metrics.json.
 constexpr const char* kind_name(MeasurementKind kind) {
-  constexpr const char* kNames[kMeasurementKindCount] = {
+  constexpr std::array<const char*, kMeasurementKindCount> kNames = {
       "position_north", "position_east", "heading",          "attitude_roll",       "attitude_yaw", "rate_of_turn",
       "roll_rate",      "sog",           "cog",              "speed_through_water", "log_surge",    "log_sway"};
-  const auto i = static_cast<int>(kind);
-  return i < kMeasurementKindCount ? kNames[i] : "unknown";
+  const auto i = static_cast<std::size_t>(kind);
+  const char* name = "unknown";
+  if (i < kNames.size()) name = kNames[i];
+  return name;
 }
 
 /// Index of a kind in per-kind arrays.

@@ -23,16 +23,16 @@ RowMatrix apply_phi(const SparseEntries<kEkfStateDim>& a, double h, const RowMat
 
 }  // namespace
 
-ProcessModel make_process_model(const VesselParams& q, const ProcessNoise& noise) {
+ProcessModel make_process_model(const VesselParams& params, const ProcessNoise& noise) {
   ProcessModel model;
-  model.params = q;
+  model.params = params;
   EkfVector& qc = model.qc_running;
   qc[kX] = noise.position_psd_m2ps;
   qc[kY] = noise.position_psd_m2ps;
-  qc[kU] = noise.surge_force_psd_n2s / (q.m11() * q.m11());
-  qc[kV] = noise.sway_force_psd_n2s / (q.m22() * q.m22());
-  qc[kP] = noise.roll_moment_psd_n2m2s / (q.m33() * q.m33());
-  qc[kR] = noise.yaw_moment_psd_n2m2s / (q.m44() * q.m44());
+  qc[kU] = noise.surge_force_psd_n2s / (params.m11() * params.m11());
+  qc[kV] = noise.sway_force_psd_n2s / (params.m22() * params.m22());
+  qc[kP] = noise.roll_moment_psd_n2m2s / (params.m33() * params.m33());
+  qc[kR] = noise.yaw_moment_psd_n2m2s / (params.m44() * params.m44());
   qc[kBiasP] = noise.roll_gyro_bias_psd_rad2ps3;
   qc[kBiasR] = noise.yaw_gyro_bias_psd_rad2ps3;
   model.force_error_decay_ps = 1.0 / noise.force_error_time_s;
@@ -41,8 +41,8 @@ ProcessModel make_process_model(const VesselParams& q, const ProcessNoise& noise
   model.qc_held = qc;
   model.qc_held[kForceErrorU] = noise.surge_held_drift_psd_n2ps;
   model.qc_held[kForceErrorV] = noise.sway_held_drift_psd_n2ps;
-  model.qc_held[kP] = noise.roll_moment_held_psd_n2m2s / (q.m33() * q.m33());
-  model.qc_held[kR] = noise.yaw_moment_held_psd_n2m2s / (q.m44() * q.m44());
+  model.qc_held[kP] = noise.roll_moment_held_psd_n2m2s / (params.m33() * params.m33());
+  model.qc_held[kR] = noise.yaw_moment_held_psd_n2m2s / (params.m44() * params.m44());
   return model;
 }
 

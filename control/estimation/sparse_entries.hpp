@@ -7,8 +7,10 @@
 
 namespace usv::est {
 
+// Not value-initialized: entries beyond count_ are never read, and one is built per
+// propagation step (zeroing N x N entries there would cost more than the product saves).
 template <int N>
-class SparseEntries {
+class SparseEntries {  // NOLINT(cppcoreguidelines-pro-type-member-init)
  public:
   using RowMajorMatrix = Eigen::Matrix<double, N, N, Eigen::RowMajor>;
   using Vector = Eigen::Matrix<double, N, 1>;

@@ -32,9 +32,8 @@ constexpr bounds::Range kSigmaLimitM{0.0, 1000.0, true, false};
 constexpr std::array<const char*, 4> kEstimatorSensorKeys = {"estimator.heading", "estimator.attitude",
                                                             "estimator.rate_of_turn", "estimator.roll_rate"};
 
-std::vector<EstimatorKey> estimator_keys(SensorDeclarations* d) {
-  SensorDeclarations none;
-  SensorDeclarations& x = d != nullptr ? *d : none;
+/// The keys and where each value goes in x.
+std::vector<EstimatorKey> estimator_keys(SensorDeclarations& x) {
   return {{"estimator.gnss_latency_s", &x.gnss_latency_s, kSensorLatencyS},
           {"estimator.gnss_rate_hz", &x.gnss_rate_hz, kSensorRateHz},
           {"estimator.position_sigma_gnss_m", &x.position_sigma_by_method_m[1], kSensorSigma},
@@ -110,7 +109,8 @@ std::set<std::string> known_keys() {
                                 "rt.cpu",
                                 "can.max_frames_per_cycle",
                                 "estimator"};
-  for (const EstimatorKey& k : estimator_keys(nullptr)) keys.insert(k.key);
+  SensorDeclarations defaults;
+  for (const EstimatorKey& k : estimator_keys(defaults)) keys.insert(k.key);
   for (const char* k : kEstimatorSensorKeys) keys.insert(k);
   const std::set<std::string> model = cfg::vessel_param_keys("model.");
   keys.insert(model.begin(), model.end());
@@ -224,7 +224,7 @@ void read_link(cfg::KeyValueFile& f, FirmwareConfig& c) {
 
 void read_estimator(cfg::KeyValueFile& f, FirmwareConfig& c) {
   read_bool(f, "estimator", c.estimator);
-  for (const EstimatorKey& k : estimator_keys(&c.sensors)) {
+  for (const EstimatorKey& k : estimator_keys(c.sensors)) {
     if (f.failed()) return;
     if (f.has(k.key) && !c.estimator) {
       f.fail(k.key, "needs estimator = on");
@@ -237,6 +237,10 @@ void read_estimator(cfg::KeyValueFile& f, FirmwareConfig& c) {
   for (std::size_t i = 0; i < kEstimatorSensorKeys.size() && !f.failed(); ++i) read_bool(f, kEstimatorSensorKeys[i], *fitted[i]);
   if (!f.failed() && c.estimator && !c.sensors.heading_sensor && !c.sensors.attitude_sensor) {
     f.fail("estimator.heading", "the estimator needs a heading: 127250 or 127257");
+  }
+  // On estimated velocities the observer's default gain is lower (docs/sensing.md).
+  if (!f.failed() && c.estimator && !f.has("observer.gain_scale")) {
+    c.observer_gains = ctl::observer_gains_scaled(ctl::default_observer_gain_scale(c.control.variant, true));
   }
 }
 
@@ -335,16 +339,13 @@ std::optional<FirmwareConfig> parse_firmware_config(const std::string& text, con
   }
   if (!f.failed()) read_link(f, c);
   if (!f.failed()) read_estimator(f, c);
-  if (!f.failed() && !f.has("observer.gain_scale")) {
-    c.observer_gains = ctl::observer_gains_scaled(ctl::default_observer_gain_scale(c.control.variant, c.estimator));
-  }
   return f.finish(std::move(c), error);
 }
 
 std::string estimator_config_text(const SensorDeclarations& declarations) {
   SensorDeclarations d = declarations;
   std::string text = "estimator = on\n";
-  for (const EstimatorKey& k : estimator_keys(&d)) text += k.key + " = " + cfg::exact_text(*k.value) + "\n";
+  for (const EstimatorKey& k : estimator_keys(d)) text += k.key + " = " + cfg::exact_text(*k.value) + "\n";
   const std::array<bool, 4> fitted = {d.heading_sensor, d.attitude_sensor, d.rate_of_turn_sensor, d.roll_rate_sensor};
   for (std::size_t i = 0; i < kEstimatorSensorKeys.size(); ++i) {
     text += std::string(kEstimatorSensorKeys[i]) + " = " + (fitted[i] ? "on" : "off") + "\n";

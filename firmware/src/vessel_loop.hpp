@@ -189,7 +189,7 @@ class VesselLoop {
       case EstimatorHealth::kPositionUncertain: return can::FailsafeReason::kPositionUncertain;
       case EstimatorHealth::kSensorStale:
       default: {
-        const auto stale = [&h](MeasurementKind k) { return (h.stale_kinds >> est::kind_index(k)) & 1u; };
+        const auto stale = [&h](MeasurementKind k) { return ((h.stale_kinds >> est::kind_index(k)) & 1u) != 0u; };
         if (stale(MeasurementKind::kPositionNorth) || stale(MeasurementKind::kPositionEast)) {
           return can::FailsafeReason::kPositionStale;
         }
