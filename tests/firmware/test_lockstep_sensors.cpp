@@ -21,6 +21,27 @@ SensingOptions rtk(std::uint64_t seed) {
 
 std::uint64_t allocations() { return usv::test::allocation_count(); }
 
+/// Case 1 in lock-step on the rtk sensors (seed 1) with one fault the whole run: every vessel
+/// converges without failsafe, within 0.25 m of MSSE.
+void expect_converged_through(const char* fault, LockstepMethod& lockstep) {
+  const Scenario scenario = *paper_case(1);
+  const RunResult run = run_simulation(scenario, lockstep);
+  ASSERT_FALSE(run.diverged) << fault;
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
+    EXPECT_TRUE(run.metrics[i].converged) << fault << ", " << kVesselNames[i];
+    EXPECT_LT(run.metrics[i].msse_m, 0.25) << fault << ", " << kVesselNames[i];
+    EXPECT_EQ(lockstep.stats(i).failsafe_entries, 0) << fault << ", " << kVesselNames[i];
+  }
+}
+
+LockstepOptions rtk_with_fault(const char* fault) {
+  LockstepOptions options;
+  options.sensing = rtk(1);
+  std::string error;
+  options.faults.push_back(*parse_fault(fault, error));
+  return options;
+}
+
 TEST(LockstepSensors, MatchesTheOfflineRtkRunWithoutFailsafeOrHeap) {
   const Scenario scenario = *paper_case(1);
   MethodOptions offline_options;
@@ -55,18 +76,9 @@ TEST(LockstepSensors, MatchesTheOfflineRtkRunWithoutFailsafeOrHeap) {
 // One bit flipped in 5 % of the frames to the vessels, the whole run: outliers for the gates
 // (and for the GNSS clock), not emergencies.
 TEST(LockstepSensors, CorruptFramesAreRejectedOutliersAndEveryVesselConverges) {
-  const Scenario scenario = *paper_case(1);
-  LockstepOptions options;
-  options.sensing = rtk(1);
-  std::string error;
-  options.faults.push_back(*parse_fault("corrupt:5", error));
-  LockstepMethod lockstep(options);
-  const RunResult run = run_simulation(scenario, lockstep);
-  ASSERT_FALSE(run.diverged);
+  LockstepMethod lockstep(rtk_with_fault("corrupt:5"));
+  expect_converged_through("corrupt:5", lockstep);
   for (int i = 0; i < kPaperCaseVessels; ++i) {
-    EXPECT_TRUE(run.metrics[i].converged) << kVesselNames[i];
-    EXPECT_LT(run.metrics[i].msse_m, 0.25) << kVesselNames[i];
-    EXPECT_EQ(lockstep.stats(i).failsafe_entries, 0) << kVesselNames[i];
     const est::VesselEkf& ekf = *lockstep.app(i).loop().controller().estimator();
     std::uint32_t rejected = 0;
     for (int k = 0; k < est::kMeasurementKindCount; ++k) {
@@ -80,18 +92,9 @@ TEST(LockstepSensors, CorruptFramesAreRejectedOutliersAndEveryVesselConverges) {
 // 20 % of the frames lost both ways, the whole run: a 129029 (7 frames) arrives whole one time in
 // five, its 129025 carries the fix the other times; commands the plant misses are held.
 TEST(LockstepSensors, DroppedFramesLeaveEveryVesselConverged) {
-  const Scenario scenario = *paper_case(1);
-  LockstepOptions options;
-  options.sensing = rtk(1);
-  std::string error;
-  options.faults.push_back(*parse_fault("drop:20", error));
-  LockstepMethod lockstep(options);
-  const RunResult run = run_simulation(scenario, lockstep);
-  ASSERT_FALSE(run.diverged);
+  LockstepMethod lockstep(rtk_with_fault("drop:20"));
+  expect_converged_through("drop:20", lockstep);
   for (int i = 0; i < kPaperCaseVessels; ++i) {
-    EXPECT_TRUE(run.metrics[i].converged) << kVesselNames[i];
-    EXPECT_LT(run.metrics[i].msse_m, 0.25) << kVesselNames[i];
-    EXPECT_EQ(lockstep.stats(i).failsafe_entries, 0) << kVesselNames[i];
     EXPECT_GT(lockstep.stats(i).commands_missing, 100) << kVesselNames[i];
   }
 }
