@@ -135,7 +135,7 @@ def main():
         cpu += 1
 
     instr = {}
-    for what in ("mpc", "formation", "firmware", "fleet2", "fleet8", "sep0", "sep2", "sep8"):
+    for what in ("mpc", "formation", "firmware", "fleet2", "fleet8", "sep0", "sep2", "sep8", "vessel"):
         if not os.path.exists(os.path.join(out, f"callgrind_{what}.json")):
             continue
         calls = load(os.path.join(out, f"callgrind_{what}.json"))["calls"]
