@@ -68,7 +68,7 @@ constexpr const char* kRunUsage =
     "  --variant V    nmpc only: ours (default) or article, the article's literal choices (docs/mpc.md)\n"
     "  --no-observer  nmpc only: run without the disturbance observer (d_hat = 0)\n"
     "  --observer-gain X  nmpc only: observer gains lambda1, lambda2 = X times Table 2's, X in [0.001, 100]\n"
-    "                 (default: 3 ours, 1 article)\n"
+    "                 (default: 3 ours, 1.5 ours with --sensors, 1 article)\n"
     "  --dump-qp FILE nmpc only: write every QP solved, in the text format of docs/qp.md\n"
     "  --link SPEC    nmpc only: the leader's trajectory and every vessel's beacon go through the\n"
     "                 authenticated fleet link, impaired as SPEC says (docs/link.md): 'ideal', or\n"
