@@ -53,6 +53,7 @@ void VesselController::restart(const State& chi) {
 
 bool VesselController::start_estimator(double time_s) {
   observer_holding_ = false;
+  estimator_dead_reckoning_ = false;
   return ekf_ && ekf_->reset(time_s);
 }
 
@@ -65,11 +66,13 @@ est::EstimatorHealthReport VesselController::advance_estimator(double dt_s) {
   // d_hat of the observer as the MPC uses it: the filter's process model takes it as an input.
   const Disturbance d_hat = settings_.use_observer ? observer_.estimate() : Disturbance::Zero();
   ekf_->step(dt_s, tau_prev_, d_hat);
-  return ekf_->health();
+  const est::EstimatorHealthReport health = ekf_->health();
+  estimator_dead_reckoning_ = health.dead_reckoning;
+  return health;
 }
 
 void VesselController::update_observer(const State& chi, double dt_s) {
-  const bool dead_reckoning = ekf_ && ekf_->health().dead_reckoning;
+  const bool dead_reckoning = estimator_dead_reckoning_;
   if (!restarted_) {
     if (dead_reckoning || observer_holding_) {
       observer_.hold(chi);

@@ -157,7 +157,10 @@ class VesselController {
   std::uint32_t non_finite_commands_ = 0;
 
   std::optional<est::VesselEkf> ekf_;
-  bool observer_holding_ = false;  ///< the estimator dead-reckoned at its last advance
+  bool observer_holding_ = false;  ///< the estimator dead-reckoned at the previous step
+  /// The health of the last advance_estimator() said dead reckoning (kept so that the step
+  /// after it does not assess the health a second time).
+  bool estimator_dead_reckoning_ = false;
 
   /// The observer's update of a step at chi: held while the estimator dead-reckons and on the
   /// step after (re-anchored at the corrected velocities), else the article's update.
