@@ -46,6 +46,7 @@ void NmpcMethod::reset(const Scenario& scenario) {
     controllers_[k] = std::make_unique<ctl::VesselController>(vessel_controller_settings(scenario, i, options_));
     stats_[k] = NmpcStats{};
     estimation_[k] = EstimationStats{};
+    last_truth_[k] = EstimatedTruth{};
     sensing_[k].reset();
     tracking_[k] = false;
     ever_tracked_[k] = false;
@@ -139,6 +140,7 @@ const State* NmpcMethod::estimated_state(int vessel, double t_s, double dt_s, co
     e[kPsi] = wrap_angle_rad(e[kPsi]);
     for (int j = 0; j < kStateDim; ++j) st.squared_error_sum[static_cast<std::size_t>(j)] += e[j] * e[j];
   }
+  record_nees(vessel, t_s, truth);
   st.dead_reckoning_steps += health.dead_reckoning ? 1 : 0;
   const SensingOptions& sensing = *options_.sensing;
   if (sensing.has_outage() && t_s >= sensing.gnss_outage_start_s && t_s < sensing.gnss_outage_end_s + 1e-9) {
@@ -163,6 +165,26 @@ const State* NmpcMethod::estimated_state(int vessel, double t_s, double dt_s, co
   tracking_[k] = true;
   ever_tracked_[k] = true;
   return &ekf.state();
+}
+
+void NmpcMethod::record_nees(int vessel, double t_s, const State& truth) {
+  const auto k = static_cast<std::size_t>(vessel);
+  const est::VesselEkf& ekf = *controllers_[k]->estimator();
+  EstimatedTruth& last = last_truth_[k];
+  // The horizon lags the present by the fusion delay, one control period here: the truth at the
+  // previous step is the truth at the horizon.
+  if (ekf.initialized() && last.t_s >= kNeesFromS && std::abs(ekf.horizon_time_s() - last.t_s) < 1e-6) {
+    EstimationStats& st = estimation_[k];
+    st.nees.push_back(est::estimated_states_nees(ekf.horizon_state(), ekf.horizon_covariance(), last.truth));
+    est::EstimatedVector e = ekf.horizon_state().head<est::kEstimatedDim>() - last.truth;
+    e[kPsi] = wrap_angle_rad(e[kPsi]);
+    for (int j = 0; j < est::kEstimatedDim; ++j) {
+      st.normalized_squared_error_sum[static_cast<std::size_t>(j)] += e[j] * e[j] / ekf.horizon_covariance()(j, j);
+    }
+  }
+  last.t_s = t_s;
+  last.truth.head<kStateDim>() = truth;
+  last.truth.tail<2>() = sensing_[k]->model().gyro_bias_radps();
 }
 
 void NmpcMethod::step(double t_s, const std::array<State, kMaxVessels>& states,
@@ -328,6 +350,20 @@ std::string NmpcMethod::estimation_metrics_json(const std::array<std::string, kM
                   st.failsafe_steps, st.failsafe_entries, st.failsafe_steps_in_run, st.first_failsafe_s,
                   st.dead_reckoning_steps, s.frames(), s.model().samples_dropped(), s.decode_errors());
     json += buf;
+    double nees_sum = 0.0;
+    for (double x : st.nees) nees_sum += x;
+    const double samples = static_cast<double>(std::max<std::size_t>(st.nees.size(), 1));
+    std::snprintf(buf, sizeof buf, ", \"nees_mean\": %.6g, \"nees_samples\": %zu, \"mean_squared_error_over_variance\": {",
+                  nees_sum / samples, st.nees.size());
+    json += buf;
+    static constexpr std::array<const char*, est::kEstimatedDim> kEstimatedNames = {
+        "x", "y", "phi", "psi", "u", "v", "p", "r", "gyro_bias_p", "gyro_bias_r"};
+    for (int j = 0; j < est::kEstimatedDim; ++j) {
+      std::snprintf(buf, sizeof buf, "%s\"%s\": %.4g", j == 0 ? "" : ", ", kEstimatedNames[static_cast<std::size_t>(j)],
+                    st.normalized_squared_error_sum[static_cast<std::size_t>(j)] / samples);
+      json += buf;
+    }
+    json += "}";
     if (options_.sensing->has_outage()) {
       std::snprintf(buf, sizeof buf,
                     ", \"outage_end_position_error_m\": %.6g, \"outage_end_position_sigma_m\": %.6g, "

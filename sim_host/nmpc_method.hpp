@@ -4,8 +4,10 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "controller/vessel_controller.hpp"
+#include "estimation/consistency.hpp"
 #include "fleet_link_client.hpp"
 #include "neighbour_set.hpp"
 #include "formation_method.hpp"
@@ -55,7 +57,16 @@ struct EstimationStats {
   double outage_end_position_error_m = -1.0;  ///< |position error| at the GNSS outage's end
   double outage_max_position_sigma_m = 0.0;   ///< largest position 1-sigma during the outage
   double outage_end_position_sigma_m = -1.0;
+  /// NEES of the horizon estimate against the truth at its time, every control step from
+  /// kNeesFromS (the filter's start-up excluded), in step order.
+  std::vector<double> nees;
+  /// Over the same samples: the sum of e_i^2 / P_ii per estimated state (which states the filter
+  /// is too sure or too unsure of).
+  std::array<double, est::kEstimatedDim> normalized_squared_error_sum{};
 };
+
+/// The first time (s) whose NEES is recorded: the filter has converged from its first fixes.
+inline constexpr double kNeesFromS = 10.0;
 
 using ctl::kOursObserverGainScale;
 
@@ -118,11 +129,21 @@ class NmpcMethod final : public FormationMethod {
   /// With sensors: delivers vessel i's measurements, advances its estimator and returns the state
   /// it steers by, or nullptr when the estimate is not usable (the failsafe: zero command).
   const State* estimated_state(int vessel, double t_s, double dt_s, const State& truth);
+  /// Appends vessel i's NEES at the horizon when the truth of its time is kept, then keeps the
+  /// truth of t_s (after the estimator's advance of this step).
+  void record_nees(int vessel, double t_s, const State& truth);
   std::string estimation_metrics_json(const std::array<std::string, kMaxVessels>& names) const;
 
   NmpcOptions options_;
   std::array<std::unique_ptr<VesselSensing>, kMaxVessels> sensing_;
   std::array<EstimationStats, kMaxVessels> estimation_{};
+  /// The truth of the 10 estimated states at the last control step, for the NEES at the next
+  /// one, when the fusion horizon has reached that time.
+  struct EstimatedTruth {
+    double t_s = -1.0;
+    est::EstimatedVector truth = est::EstimatedVector::Zero();
+  };
+  std::array<EstimatedTruth, kMaxVessels> last_truth_{};
   std::array<bool, kMaxVessels> tracking_{};
   std::array<bool, kMaxVessels> ever_tracked_{};
   double substep_base_s_ = 0.0;

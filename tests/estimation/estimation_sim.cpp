@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/angles.hpp"
+#include "estimation/consistency.hpp"
 #include "model/vessel_model.hpp"
 
 namespace usv::est::test {
@@ -235,10 +236,7 @@ double chi_square_quantile(double p, double k) {
 }
 
 double nees(const EkfVector& estimate, const EkfMatrix& covariance, const EkfVector& truth) {
-  Eigen::Matrix<double, kEstimatedDim, 1> e = (estimate - truth).head<kEstimatedDim>();
-  e[kPsi] = wrap_angle_rad(e[kPsi]);
-  const Eigen::Matrix<double, kEstimatedDim, kEstimatedDim> p = covariance.topLeftCorner<kEstimatedDim, kEstimatedDim>();
-  return e.dot(p.ldlt().solve(e));
+  return estimated_states_nees(estimate, covariance, truth.head<kEstimatedDim>());
 }
 
 }  // namespace usv::est::test

@@ -37,6 +37,11 @@ TEST_P(SensingCase, EveryVesselConvergesOnTheEstimate) {
     // The estimate against the truth: centimetres, not the sensors' metres of a bad wiring.
     EXPECT_LT(std::sqrt(st.squared_error_sum[kX] / st.steps), 0.03) << kVesselNames[i];
     EXPECT_LT(std::sqrt(st.squared_error_sum[kPsi] / st.steps), 0.01) << kVesselNames[i];
+    // The NEES at every step from kNeesFromS to the end (the horizon one period behind), each a
+    // finite, positive number.
+    EXPECT_EQ(st.nees.size(), static_cast<std::size_t>(std::lround((scenario.duration_s - kNeesFromS) / scenario.period_s)))
+        << kVesselNames[i];
+    for (double x : st.nees) ASSERT_TRUE(std::isfinite(x) && x > 0.0) << kVesselNames[i];
   }
 }
 
