@@ -9,6 +9,7 @@
 #include "controller/leader_broadcast.hpp"
 #include "controller/reference_builder.hpp"
 #include "formation/formation_geometry.hpp"
+#include "formation/path_time_shift.hpp"
 #include "formation/tracking_differentiator.hpp"
 #include "formation/transition_reference.hpp"
 
@@ -34,6 +35,7 @@ class LeaderController {
     first_ = true;
     references_shared_ = true;
     transition_ = TransitionReference();
+    shift_ = PathTimeShift();
     differentiator_.reset(chi0[kPsi], 0.0);
     mpc_.reset();
   }
@@ -53,12 +55,23 @@ class LeaderController {
     std::array<PathKinematics, Np + 1> path = true_path;
     bool in_transition = false;
     if (ours) {
-      if (!transition_.active(t_s) && distance_m > transition_.settings().trigger_distance_m) {
-        transition_.start(t_s, pos, true_path[0], true_path[0].vel_mps);
+      const bool active = transition_.active(t_s) || shift_.active(t_s);
+      if (!active && distance_m > transition_.settings().trigger_distance_m) {
+        // The gap along the path is closed by a time shift, which keeps the path's heading; the
+        // rest, across it, by the transition reference about the shifted point.
+        const double speed_mps = true_path[0].vel_mps.norm();
+        const double along_m =
+            speed_mps > 1e-6 ? (pos - true_path[0].pos_m).dot(true_path[0].vel_mps) / speed_mps : 0.0;
+        shift_.start(t_s, along_m, speed_mps);
+        const PathKinematics shifted = shift_.apply(t_s, settings_.leader_path);
+        transition_.start(t_s, pos, shifted, shifted.vel_mps);
       }
-      in_transition = transition_.active(t_s);
+      in_transition = transition_.active(t_s) || shift_.active(t_s);
       if (in_transition) {
-        for (int s = 0; s <= Np; ++s) path[s] = transition_.apply(t_s + s * h, true_path[s]);
+        for (int s = 0; s <= Np; ++s) {
+          const double ts = t_s + s * h;
+          path[s] = transition_.apply(ts, shift_.active(ts) ? shift_.apply(ts, settings_.leader_path) : true_path[s]);
+        }
       }
     }
     if (in_transition) references_shared_ = false;
@@ -164,6 +177,7 @@ class LeaderController {
   DesiredStateGenerator true_generator_;
   Mpc mpc_;
   TransitionReference transition_;
+  PathTimeShift shift_;
   TrackingDifferentiator differentiator_;
   typename Mpc::Reference ref_{};
   std::array<State, Np + 2> previous_states_{};

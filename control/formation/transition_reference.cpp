@@ -13,6 +13,7 @@ void TransitionReference::start(double t_s, const Eigen::Vector2d& vessel_pos_m,
   ++activations_;
   t_on_s_ = t_s;
   if (!(distance0_m_ > 1e-9)) {
+    profile_ = TrapezoidProfile();
     duration_s_ = 0.0;
     return;
   }
@@ -27,39 +28,16 @@ void TransitionReference::start(double t_s, const Eigen::Vector2d& vessel_pos_m,
       speed = std::min(speed, (1.0 - settings_.min_along_speed_fraction) * nominal / along);
     }
   }
-  if (distance0_m_ < speed * speed / accel) {
-    speed = std::sqrt(distance0_m_ * accel);  // triangular profile
-  }
-  speed_mps_ = speed;
-  accel_mps2_ = accel;
-  accel_time_s_ = speed / accel;
-  duration_s_ = distance0_m_ / speed + accel_time_s_;
+  profile_.set(distance0_m_, speed, accel);
+  duration_s_ = profile_.duration_s();
 }
 
 void TransitionReference::profile(double tau_s, double& d_m, double& d_rate_mps, double& d_accel_mps2) const {
-  const double vc = speed_mps_;
-  const double ac = accel_mps2_;
-  const double t1 = accel_time_s_;
-  const double total = duration_s_;
-  if (!started_ || tau_s >= total) {
+  if (!started_) {
     d_m = d_rate_mps = d_accel_mps2 = 0.0;
-  } else if (tau_s <= 0.0) {
-    d_m = distance0_m_;
-    d_rate_mps = d_accel_mps2 = 0.0;
-  } else if (tau_s < t1) {
-    d_m = distance0_m_ - 0.5 * ac * tau_s * tau_s;
-    d_rate_mps = -ac * tau_s;
-    d_accel_mps2 = -ac;
-  } else if (tau_s <= total - t1) {
-    d_m = distance0_m_ - 0.5 * ac * t1 * t1 - vc * (tau_s - t1);
-    d_rate_mps = -vc;
-    d_accel_mps2 = 0.0;
-  } else {
-    const double rest = total - tau_s;
-    d_m = 0.5 * ac * rest * rest;
-    d_rate_mps = -ac * rest;
-    d_accel_mps2 = ac;
+    return;
   }
+  profile_.at(tau_s, d_m, d_rate_mps, d_accel_mps2);
 }
 
 PathKinematics TransitionReference::apply(double t_s, const PathKinematics& desired) const {

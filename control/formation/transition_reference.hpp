@@ -2,6 +2,7 @@
 #include <Eigen/Core>
 
 #include "formation/path_kinematics.hpp"
+#include "formation/trapezoid_profile.hpp"
 
 namespace usv {
 
@@ -49,9 +50,7 @@ class TransitionReference {
   int activations_ = 0;
   double t_on_s_ = 0.0;
   double distance0_m_ = 0.0;
-  double speed_mps_ = 0.0;
-  double accel_mps2_ = 0.0;
-  double accel_time_s_ = 0.0;
+  TrapezoidProfile profile_;
   double duration_s_ = 0.0;
   Eigen::Vector2d direction_ = Eigen::Vector2d::Zero();
 };
