@@ -7,10 +7,13 @@
 namespace usv {
 
 FollowerReference::FollowerReference(const FollowerReferenceSettings& settings)
-    : settings_(settings), differentiator_(settings.td_speed_factor_radps, settings.step_s) {}
+    : settings_(settings),
+      differentiator_(settings.td_speed_factor_radps, settings.step_s),
+      switch_(HeadingSwitchSettings{settings.td_trigger_m, settings.td_hysteresis_m, settings.td_blend_m}) {}
 
 void FollowerReference::reset(double leader_heading_rad) {
   differentiator_.reset(leader_heading_rad, 0.0);
+  switch_.reset();
   filter_started_ = false;
 }
 
@@ -23,16 +26,29 @@ PathKinematics FollowerReference::step(const LeaderObservation& leader) {
   pose.motion.acc_mps2 = earth_acceleration_mps2(chi, chi_dot);
   const double raw_heading = chi[kPsi];
   const TrackingDifferentiator::Output smoothed = differentiator_.step(raw_heading);
-  used_smoothed_ = use_smoothed_heading(leader.distance_to_desired_m, settings_.td_trigger_m);
-  if (used_smoothed_) {
+  smoothed_weight_ = switch_.step(leader.distance_to_desired_m);
+  // psi' = r cos(phi); psi'' = r' cos(phi) - r p sin(phi).
+  const double raw_rate = chi[kR] * std::cos(chi[kPhi]);
+  const double raw_accel = chi_dot[kR] * std::cos(chi[kPhi]) - chi[kR] * chi[kP] * std::sin(chi[kPhi]);
+  const double w = smoothed_weight_;
+  if (settings_.rates_from_differentiator) {
+    pose.heading_rad = raw_heading + w * wrap_angle_rad(smoothed.heading_rad - raw_heading);
+    pose.heading_rate_radps = smoothed.rate_radps;
+    pose.heading_accel_radps2 = smoothed.accel_radps2;
+  } else if (w >= 1.0) {
     pose.heading_rad = unwrap_near_rad(smoothed.heading_rad, raw_heading);
     pose.heading_rate_radps = smoothed.rate_radps;
     pose.heading_accel_radps2 = smoothed.accel_radps2;
-  } else {
-    // psi' = r cos(phi); psi'' = r' cos(phi) - r p sin(phi).
+  } else if (w <= 0.0) {
     pose.heading_rad = raw_heading;
-    pose.heading_rate_radps = chi[kR] * std::cos(chi[kPhi]);
-    pose.heading_accel_radps2 = chi_dot[kR] * std::cos(chi[kPhi]) - chi[kR] * chi[kP] * std::sin(chi[kPhi]);
+    pose.heading_rate_radps = raw_rate;
+    pose.heading_accel_radps2 = raw_accel;
+  } else {
+    // A convex mix along the short arc; the weight's own rate is left out of the derivatives
+    // (it moves with the leader's error, slowly against the heading terms).
+    pose.heading_rad = raw_heading + w * wrap_angle_rad(smoothed.heading_rad - raw_heading);
+    pose.heading_rate_radps = w * smoothed.rate_radps + (1.0 - w) * raw_rate;
+    pose.heading_accel_radps2 = w * smoothed.accel_radps2 + (1.0 - w) * raw_accel;
   }
   PathKinematics slot = formation_slot(pose, settings_.offset_body_m);
   const double tc = settings_.acceleration_filter_s;

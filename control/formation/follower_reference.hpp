@@ -2,6 +2,7 @@
 #include <Eigen/Core>
 
 #include "formation/formation_geometry.hpp"
+#include "formation/heading_switch.hpp"
 #include "formation/tracking_differentiator.hpp"
 #include "model/vessel_types.hpp"
 
@@ -19,6 +20,12 @@ struct FollowerReferenceSettings {
   Eigen::Vector2d offset_body_m = Eigen::Vector2d::Zero();  ///< L_j in the leader's body frame
   double td_speed_factor_radps = 1.0;                        ///< alpha of the tracking differentiator
   double td_trigger_m = 0.1;                                 ///< beta of Eq. 9
+  double td_hysteresis_m = 0.0;  ///< HeadingSwitchSettings::hysteresis_m (0: the article's rule)
+  double td_blend_m = 0.0;       ///< HeadingSwitchSettings::blend_m (0: no ramp)
+  /// Heading rate and acceleration of the slot from the differentiator even while the raw heading
+  /// places it (false: the measured r and r', as Eq. 9 reads). The measured r' carries every yaw
+  /// input increment of the leader, |L| r' of it reaching the slot's acceleration.
+  bool rates_from_differentiator = false;
   double step_s = 0.1;                                       ///< control period h
   /// Time constant of the two cascaded first-order low-pass filters on the slot acceleration
   /// (0: none). The leader's measured acceleration jumps with every input increment; without a
@@ -27,7 +34,8 @@ struct FollowerReferenceSettings {
 };
 
 /// A follower's slot Y_jd = Y_l + R(psi) L_j, with psi the leader's heading smoothed by the
-/// tracking differentiator while the leader is outside the beta band and the raw heading inside.
+/// tracking differentiator while the leader is outside the beta band and the raw heading inside
+/// (Eq. 9; softened by the hysteresis or the blend of HeadingSwitch when their widths are set).
 class FollowerReference {
  public:
   explicit FollowerReference(const FollowerReferenceSettings& settings);
@@ -38,8 +46,10 @@ class FollowerReference {
   /// The slot kinematics at this step; advances the differentiator by one step.
   PathKinematics step(const LeaderObservation& leader);
 
-  /// Whether the last step used the smoothed heading.
-  bool used_smoothed_heading() const { return used_smoothed_; }
+  /// Whether the last step used the smoothed heading (with a weight above zero).
+  bool used_smoothed_heading() const { return smoothed_weight_ > 0.0; }
+  /// The weight in [0, 1] of the smoothed heading at the last step (1 = smoothed only).
+  double smoothed_heading_weight() const { return smoothed_weight_; }
 
   const FollowerReferenceSettings& settings() const { return settings_; }
   /// A changed slot (a formation change): the next step() places the follower there.
@@ -48,7 +58,8 @@ class FollowerReference {
  private:
   FollowerReferenceSettings settings_;
   TrackingDifferentiator differentiator_;
-  bool used_smoothed_ = false;
+  HeadingSwitch switch_;
+  double smoothed_weight_ = 0.0;
   bool filter_started_ = false;
   Eigen::Vector2d acc_stage1_mps2_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d acc_stage2_mps2_ = Eigen::Vector2d::Zero();
