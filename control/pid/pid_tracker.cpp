@@ -53,17 +53,25 @@ Input PidTracker::step(const State& chi, const Input& tau_prev, const DesiredSta
 
   const Input command(tau_u, tau_p, tau_r);
   Input tau = apply_input_limits(limits_, command, tau_prev);
-  const Input clipped = (tau - command).cwiseAbs();
-  constexpr double kSaturated = 1e-9;
-  if (clipped[kTauU] < kSaturated) {
+  // Conditional integration: an integrator is frozen only while its channel is clipped and its
+  // error would drive the command further into the clip (tau - command > 0: clipped from below).
+  // Freezing on any clip locks an integral that itself holds the command at a bound: a follower
+  // then sat at tau_u = 0 for seconds while falling behind its slot.
+  const Input clipped = tau - command;
+  const auto may_integrate = [](double clip, double error) {
+    constexpr double kSaturated = 1e-9;
+    return !((clip > kSaturated && error < 0.0) || (clip < -kSaturated && error > 0.0));
+  };
+  if (may_integrate(clipped[kTauU], speed_error)) {
     surge_integral_m_ += h * speed_error;
   }
   const double los_rate = g.lookahead_m * cross_m / (g.lookahead_m * g.lookahead_m + los_cross * los_cross);
   los_integral_m_ = std::clamp(los_integral_m_ + h * los_rate, -g.los_integral_limit_m, g.los_integral_limit_m);
-  if (clipped[kTauR] < kSaturated) {
+  if (may_integrate(clipped[kTauR], heading_error)) {
     heading_integral_rads_ += h * heading_error;
   }
-  if (clipped[kTauP] < kSaturated) {
+  // The roll integral enters with a minus sign: a positive roll lowers tau_p.
+  if (may_integrate(clipped[kTauP], -chi[kPhi])) {
     roll_integral_rads_ += h * chi[kPhi];
   }
   return tau;

@@ -48,5 +48,41 @@ TEST(PidTracker, ResetMakesItBehaveLikeAFreshTracker) {
   EXPECT_EQ(after_reset, from_fresh);
 }
 
+
+TEST(PidTracker, IntegratorFreezesOnlyWhenItsErrorPushesFurtherIntoTheClip) {
+  // A vessel 0.2 m/s slower than desired on its desired point: the surge error is positive.
+  const VesselParams params;
+  const PidGains gains;
+  const InputLimits limits;
+  const DesiredState desired = desired_on_a_line();
+  State chi = desired.chi;
+  chi[kU] -= 0.2;
+  // From 25 N the next command may be 15-35 N: inside every bound for the commands compared below.
+  const Input unclipped_prev(25.0, desired.tau[kTauP], desired.tau[kTauR]);
+  PidTracker fresh(params, gains, limits, 0.1);
+  const Input reference = PidTracker(fresh).step(chi, unclipped_prev, desired);
+  ASSERT_TRUE(within_input_limits(limits, reference, unclipped_prev, 0.0));
+
+  // Held from above by the increment bound (previous input 0 N, command ~ 20 N): the positive
+  // error would push further up, so the integral stays; the next free command is a fresh one's.
+  PidTracker held_low(params, gains, limits, 0.1);
+  for (int k = 0; k < 50; ++k) {
+    const Input tau = held_low.step(chi, Input(0.0, desired.tau[kTauP], desired.tau[kTauR]), desired);
+    ASSERT_NEAR(tau[kTauU], limits.dtau_max[kTauU], 1e-12) << k;
+  }
+  EXPECT_NEAR(held_low.step(chi, unclipped_prev, desired)[kTauU], reference[kTauU], 1e-9);
+
+  // Held from below (previous input 50 N): the positive error pulls the command back up, so it
+  // integrates; the integral then raises the free command above a fresh tracker's.
+  PidTracker held_high(params, gains, limits, 0.1);
+  for (int k = 0; k < 30; ++k) {
+    const Input tau = held_high.step(chi, Input(50.0, desired.tau[kTauP], desired.tau[kTauR]), desired);
+    ASSERT_NEAR(tau[kTauU], 50.0 - limits.dtau_max[kTauU], 1e-12) << k;
+  }
+  // 30 steps of 0.1 s at 0.2 m/s: integral 0.6 m, times ki m11.
+  EXPECT_NEAR(held_high.step(chi, unclipped_prev, desired)[kTauU] - reference[kTauU],
+              gains.surge_ki_ps2 * params.m11() * 0.6, 1e-6);
+}
+
 }  // namespace
 }  // namespace usv
