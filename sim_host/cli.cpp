@@ -1,5 +1,6 @@
 #include "cli.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -104,14 +105,18 @@ constexpr const char* kPaperUsage =
     "  --no-plots     write the data and tables only\n";
 
 constexpr const char* kTuneUsage =
-    "usage: usv-sim tune-pid [--iterations N] [--seed S] [--period S]\n"
+    "usage: usv-sim tune-pid [--iterations N] [--seed S] [--period S] [--search SET] [--set LIST] [--threads T]\n"
     "\n"
     "  Random search ((1+1) evolution strategy) of the PID gains from the shipped defaults over the\n"
-    "  three cases; prints the best gains as JSON. Objective: docs/pid.md.\n"
-    "  --iterations N   candidate gain sets to try (default 400)\n"
+    "  three cases; prints the best gains as JSON and their figures per vessel. Objective: docs/pid.md.\n"
+    "  --iterations N   candidate gain sets to try (default 400; 0: evaluate the start only)\n"
     "  --seed S         random seed (default 1)\n"
-    "  --period S       control period h in [0.01, 1] s (default 0.1)\n";
-
+    "  --period S       control period h in [0.01, 1] s (default 0.1)\n"
+    "  --search SET     gains to move: all (default), leader, followers (followers' trackers and slot reference)\n"
+    "  --set LIST       start from the shipped gains with NAME=VALUE[,NAME=VALUE...] changed; NAME as in\n"
+    "                   the printed JSON (leader.surge_kp_ps, follower.lookahead_m, heading_switch_blend_m, ...),\n"
+    "                   VALUE a finite number >= 0. A switch width that is 0 at the start is not searched.\n"
+    "  --threads T      1 (default) or 2: the three cases of one evaluation on T threads\n";
 
 int command_run(int argc, char** argv) {
   Options opts;
@@ -373,7 +378,8 @@ int command_sweep(int argc, char** argv) {
 
 int command_tune(int argc, char** argv) {
   Options opts;
-  if (auto err = parse_options(argc, argv, 2, {"--iterations", "--seed", "--period"}, {"--help", "-h"}, opts)) {
+  if (auto err = parse_options(argc, argv, 2, {"--iterations", "--seed", "--period", "--search", "--set", "--threads"},
+                               {"--help", "-h"}, opts)) {
     return usage_error(*err, kTuneUsage);
   }
   if (opts.has("--help") || opts.has("-h")) {
@@ -399,9 +405,62 @@ int command_tune(int argc, char** argv) {
       return value_error(*err);
     }
   }
-  const PidTuningResult result = tune_pid_gains(PidGains{}, settings, true);
-  std::printf("best objective %.4f after %d evaluations\n%s\n", result.objective, result.evaluations,
+  if (opts.has("--search")) {
+    const std::string& set = opts.values.at("--search");
+    if (set == "all") {
+      settings.search = PidSearchSet::kAll;
+    } else if (set == "leader") {
+      settings.search = PidSearchSet::kLeader;
+    } else if (set == "followers") {
+      settings.search = PidSearchSet::kFollowers;
+    } else {
+      return value_error("--search: expected all, leader or followers, got '" + set + "'");
+    }
+  }
+  if (opts.has("--threads")) {
+    if (auto err = parse_count("--threads", opts.values.at("--threads"), bounds::IntRange{1, 2}, value)) {
+      return value_error(*err);
+    }
+    settings.threads = static_cast<int>(value);
+  }
+  PidFormationGains start;
+  if (opts.has("--set")) {
+    const std::string& list = opts.values.at("--set");
+    std::size_t pos = 0;
+    while (pos <= list.size()) {
+      const std::size_t comma = std::min(list.find(',', pos), list.size());
+      const std::string item = list.substr(pos, comma - pos);
+      const std::size_t eq = item.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        return value_error("--set: expected NAME=VALUE, got '" + item + "'");
+      }
+      const std::string name = item.substr(0, eq);
+      double v = 0.0;
+      if (auto err = parse_real("--set " + name, item.substr(eq + 1), bounds::Range{0.0, 1e6}, v)) {
+        return value_error(*err);
+      }
+      if (!set_pid_gain(start, name, v)) {
+        return value_error("--set: unknown gain '" + name + "' (names as in the printed JSON)");
+      }
+      pos = comma + 1;
+    }
+  }
+  const PidTuningResult result = tune_pid_gains(start, settings, true);
+  std::printf("best objective %.4f after %d evaluations\n%s\n", result.best.objective, result.evaluations,
               pid_gains_json(result.gains).c_str());
+  for (int k = 0; k < 9; ++k) {
+    const VesselMetrics& m = result.best.metrics[static_cast<std::size_t>(k)];
+    const int c = k / 3 + 1;
+    char conv[32];
+    if (m.converged) {
+      std::snprintf(conv, sizeof conv, "%.1f", *m.convergence_s);
+    } else {
+      std::snprintf(conv, sizeof conv, "never");
+    }
+    std::printf("case %d %-9s MSSE %.3f m  RMSE %.3f m  conv. %s s (article %.1f, limit %.2f)  overshoot %.3f m\n", c,
+                kVesselNames[k % 3], m.msse_m, m.rmse_m, conv, article_pid_convergence_s(c, k % 3),
+                1.5 * article_pid_convergence_s(c, k % 3), m.overshoot_m.value_or(0.0));
+  }
   return 0;
 }
 

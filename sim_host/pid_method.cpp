@@ -5,7 +5,7 @@
 
 namespace usv::sim {
 
-PidMethod::PidMethod(const PidGains& gains) : gains_(gains) {}
+PidMethod::PidMethod(const PidFormationGains& gains) : gains_(gains) {}
 
 void PidMethod::reset(const Scenario& scenario) {
   scenario_ = scenario;
@@ -16,7 +16,7 @@ void PidMethod::reset(const Scenario& scenario) {
   for (auto& f : follower_refs_) f.reset();
   for (int i = 0; i < scenario.vessel_count(); ++i) {
     generators_[i].emplace(scenario.vessels[i]);
-    trackers_[i].emplace(scenario.vessels[i], gains_, limits, scenario.period_s);
+    trackers_[i].emplace(scenario.vessels[i], i == 0 ? gains_.leader : gains_.follower, limits, scenario.period_s);
   }
   for (int j = 0; j < scenario.followers; ++j) {
     FollowerReferenceSettings settings;
@@ -24,6 +24,9 @@ void PidMethod::reset(const Scenario& scenario) {
     settings.td_speed_factor_radps = scenario.td_speed_factor_radps;
     settings.td_trigger_m = scenario.td_trigger_m;
     settings.step_s = scenario.period_s;
+    settings.td_hysteresis_m = gains_.heading_switch_hysteresis_m;
+    settings.td_blend_m = gains_.heading_switch_blend_m;
+    settings.rates_from_differentiator = gains_.slot_rates_from_differentiator;
     settings.acceleration_filter_s = gains_.slot_acceleration_filter_s;
     follower_refs_[j].emplace(settings);
     follower_refs_[j]->reset(scenario.initial_states[0][kPsi]);

@@ -10,10 +10,11 @@
 namespace usv::sim {
 
 /// Method 2: every vessel runs a PidTracker; the leader tracks its path, the followers their slots
-/// about the leader's measured pose, rotated with the tracking-differentiated heading (Eq. 7-9).
+/// about the leader's measured pose, rotated with the tracking-differentiated heading (Eq. 7-9,
+/// the switch softened as PidFormationGains says).
 class PidMethod final : public FormationMethod {
  public:
-  explicit PidMethod(const PidGains& gains = {});
+  explicit PidMethod(const PidFormationGains& gains = {});
   std::string name() const override { return "pid"; }
   bool has_disturbance_estimate() const override { return false; }
   void reset(const Scenario& scenario) override;
@@ -21,7 +22,7 @@ class PidMethod final : public FormationMethod {
             const std::array<Input, kMaxVessels>& applied, std::array<VesselCommand, kMaxVessels>& out) override;
 
  private:
-  PidGains gains_;
+  PidFormationGains gains_;
   Scenario scenario_;
   bool first_step_ = true;
   std::array<std::optional<DesiredStateGenerator>, kMaxVessels> generators_;

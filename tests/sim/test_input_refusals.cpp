@@ -175,6 +175,16 @@ TEST_F(InputRefusals, EveryCommandThatWritesAFolderChecksFirst) {
                  {"--dump-qp: '" + (kWork / "no").string() + "' is not a folder"}, "--dump-qp");
   expect_refused(run_sim_without_out("tune-pid --period 1e-9"), "usv-sim", {"--period: expected a number in [0.01, 1]"},
                  "tune-pid");
+  expect_refused(run_sim_without_out("tune-pid --search everything"), "usv-sim",
+                 {"--search: expected all, leader or followers, got 'everything'"}, "tune-pid --search");
+  expect_refused(run_sim_without_out("tune-pid --threads 3"), "usv-sim", {"--threads: expected a whole number in [1, 2]"},
+                 "tune-pid --threads");
+  expect_refused(run_sim_without_out("tune-pid --set follower.nosuch_gain=1"), "usv-sim",
+                 {"--set: unknown gain 'follower.nosuch_gain'"}, "tune-pid --set name");
+  expect_refused(run_sim_without_out("tune-pid --set heading_switch_blend_m=-1"), "usv-sim",
+                 {"--set heading_switch_blend_m: expected a number in [0, 1000000]"}, "tune-pid --set value");
+  expect_refused(run_sim_without_out("tune-pid --set leader.surge_kp_ps"), "usv-sim", {"--set: expected NAME=VALUE"},
+                 "tune-pid --set form");
   expect_refused(run_sim("run --case 1 --method nmpc --sweep-seed 1 --sweep-index 1e3"), "usv-sim",
                  {"--sweep-index: expected a whole number in [0, 100000000], got '1e3'"}, "--sweep-index");
 }
