@@ -57,7 +57,7 @@ CaseScore score_case(const PidFormationGains& gains, double period_s, int case_i
     out.metrics[static_cast<std::size_t>(i)] = m;
     const double conv = m.converged ? *m.convergence_s : s.duration_s + 100.0;
     const double late_s = std::max(0.0, conv - 1.5 * article_pid_convergence_s(case_id, i));
-    out.score += 5.0 * m.msse_m + m.rmse_m + 0.02 * conv + 0.2 * late_s;
+    out.score += 5.0 * m.msse_m + m.rmse_m + 0.02 * conv + 1.0 * late_s;
   }
   return out;
 }
@@ -119,7 +119,7 @@ PidTuningResult tune_pid_gains(const PidFormationGains& start, const PidTuningSe
       sigma = std::min(sigma * 1.5, 1.0);
       if (verbose) {
         std::printf("iteration %d: objective %.4f (sigma %.3f)\n", it, eval.objective, sigma);
-        std::fflush(stdout);
+        (void)std::fflush(stdout);
       }
     } else {
       sigma = std::max(sigma * std::pow(1.5, -0.25), 0.05);
@@ -155,9 +155,9 @@ bool set_pid_gain(PidFormationGains& gains, const std::string& name, double valu
 std::string pid_gains_json(const PidFormationGains& gains) {
   std::string out = "{";
   const auto add = [&out](const std::string& name, double value) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "%s\"%s\": %.6g", out.size() > 1 ? ", " : "", name.c_str(), value);
-    out += buf;
+    std::array<char, 128> buf{};
+    (void)std::snprintf(buf.data(), buf.size(), "%s\"%s\": %.6g", out.size() > 1 ? ", " : "", name.c_str(), value);
+    out += buf.data();
   };
   for (std::size_t k = 0; k < kTrackerGains.size(); ++k) add(std::string("leader.") + kTrackerNames[k], gains.leader.*kTrackerGains[k]);
   for (std::size_t k = 0; k < kTrackerGains.size(); ++k) add(std::string("follower.") + kTrackerNames[k], gains.follower.*kTrackerGains[k]);

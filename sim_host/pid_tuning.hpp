@@ -39,7 +39,7 @@ struct PidTuningResult {
 double article_pid_convergence_s(int case_id, int vessel);
 
 /// The objective the search minimizes over the article's three cases and all vessels (docs/pid.md):
-/// sum over vessels of 5 MSSE (m) + RMSE (m) + 0.02 t_c (s) + 0.2 max(0, t_c - 1.5 t_article) (s),
+/// sum over vessels of 5 MSSE (m) + RMSE (m) + 0.02 t_c (s) + max(0, t_c - 1.5 t_article) (s),
 /// t_c the convergence time, a never-converged vessel counted as converging 100 s after the end of
 /// its run; a diverged run scores 1e6. t_article is the article's Method 2 convergence time.
 PidEvaluation evaluate_pid_gains(const PidFormationGains& gains, double period_s, int threads = 1);
