@@ -32,9 +32,9 @@ TEST(PidTracker, ResetMakesItBehaveLikeAFreshTracker) {
   PidTracker used(params, gains, limits, 0.1);
   Input tau = desired.tau;
   for (int k = 0; k < 100; ++k) {
-    const Input next = used.step(chi, tau, desired);
-    ASSERT_TRUE(within_input_limits(limits, next, tau, 1e-12)) << k;
-    tau = next;
+    const Input tau_prev = tau;
+    tau = used.step(chi, tau_prev, desired);
+    ASSERT_TRUE(within_input_limits(limits, tau, tau_prev, 1e-12)) << k;
   }
   PidTracker fresh(params, gains, limits, 0.1);
   const Input from_fresh = fresh.step(chi, tau, desired);
@@ -52,7 +52,9 @@ TEST(PidTracker, ResetMakesItBehaveLikeAFreshTracker) {
 TEST(PidTracker, IntegratorFreezesOnlyWhenItsErrorPushesFurtherIntoTheClip) {
   // A vessel 0.2 m/s slower than desired on its desired point: the surge error is positive.
   const VesselParams params;
-  const PidGains gains;
+  PidGains gains;  // fixed here so that the commands below stay clear of the 15-35 N window's edges
+  gains.surge_kp_ps = 0.6;
+  gains.surge_ki_ps2 = 0.8;
   const InputLimits limits;
   const DesiredState desired = desired_on_a_line();
   State chi = desired.chi;
@@ -75,13 +77,13 @@ TEST(PidTracker, IntegratorFreezesOnlyWhenItsErrorPushesFurtherIntoTheClip) {
   // Held from below (previous input 50 N): the positive error pulls the command back up, so it
   // integrates; the integral then raises the free command above a fresh tracker's.
   PidTracker held_high(params, gains, limits, 0.1);
-  for (int k = 0; k < 30; ++k) {
+  for (int k = 0; k < 20; ++k) {
     const Input tau = held_high.step(chi, Input(50.0, desired.tau[kTauP], desired.tau[kTauR]), desired);
     ASSERT_NEAR(tau[kTauU], 50.0 - limits.dtau_max[kTauU], 1e-12) << k;
   }
-  // 30 steps of 0.1 s at 0.2 m/s: integral 0.6 m, times ki m11.
+  // 20 steps of 0.1 s at 0.2 m/s: integral 0.4 m, times ki m11.
   EXPECT_NEAR(held_high.step(chi, unclipped_prev, desired)[kTauU] - reference[kTauU],
-              gains.surge_ki_ps2 * params.m11() * 0.6, 1e-6);
+              gains.surge_ki_ps2 * params.m11() * 0.4, 1e-6);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "article_reference.hpp"
 #include "formation/input_limits.hpp"
 #include "pid_method.hpp"
 #include "simulation.hpp"
@@ -33,16 +34,21 @@ TEST_P(PidCase, CompletesWithFiniteOutputsAndEveryInputInsideItsLimits) {
   }
 }
 
-TEST_P(PidCase, LeaderConvergesAndHoldsItsPathAtTheArticlesMethod2Level) {
-  // The baseline must be a working controller: the leader enters the 0.5 m band and its mean
-  // steady error stays within the range the article reports for Method 2 (0.14-0.29 m) plus margin.
-  // (Followers: see docs/pid.md; case 2's follower2 does not converge with the shipped gains.)
-  const Scenario scenario = *paper_case(GetParam());
+TEST_P(PidCase, EveryVesselConvergesWithinOneAndAHalfTimesTheArticlesMethod2Time) {
+  // Issue 21: a baseline as strong as the article's PID. Every vessel enters the 0.5 m band and
+  // stays, within 1.5 x the article's Method 2 convergence time, and its mean steady error stays
+  // at the article's Method 2 level (0.14-0.54 m) or below, with margin.
+  const int case_id = GetParam();
+  const Scenario scenario = *paper_case(case_id);
   PidMethod method;
   const RunResult run = run_simulation(scenario, method);
-  EXPECT_TRUE(run.metrics[0].converged);
-  EXPECT_LT(run.metrics[0].msse_m, 0.35);
-  EXPECT_LT(*run.metrics[0].convergence_s, 60.0);
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
+    const VesselMetrics& m = run.metrics[static_cast<std::size_t>(i)];
+    const double limit_s = 1.5 * article_figures(case_id, "pid", i)->convergence_s;
+    ASSERT_TRUE(m.converged) << kVesselNames[i];
+    EXPECT_LE(*m.convergence_s, limit_s) << kVesselNames[i];
+    EXPECT_LT(m.msse_m, 0.35) << kVesselNames[i];
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperCases, PidCase, ::testing::Values(1, 2, 3));
