@@ -1,6 +1,7 @@
 #include "cli.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -451,14 +452,11 @@ int command_tune(int argc, char** argv) {
   for (int k = 0; k < 9; ++k) {
     const VesselMetrics& m = result.best.metrics[static_cast<std::size_t>(k)];
     const int c = k / 3 + 1;
-    char conv[32];
-    if (m.converged) {
-      std::snprintf(conv, sizeof conv, "%.1f", *m.convergence_s);
-    } else {
-      std::snprintf(conv, sizeof conv, "never");
-    }
+    std::array<char, 32> conv{};
+    (void)std::snprintf(conv.data(), conv.size(), "%.1f", m.converged ? *m.convergence_s : 0.0);
     std::printf("case %d %-9s MSSE %.3f m  RMSE %.3f m  conv. %s s (article %.1f, limit %.2f)  overshoot %.3f m\n", c,
-                kVesselNames[k % 3], m.msse_m, m.rmse_m, conv, article_pid_convergence_s(c, k % 3),
+                kVesselNames[k % 3], m.msse_m, m.rmse_m, m.converged ? conv.data() : "never",
+                article_pid_convergence_s(c, k % 3),
                 1.5 * article_pid_convergence_s(c, k % 3), m.overshoot_m.value_or(0.0));
   }
   return 0;
