@@ -5,7 +5,7 @@ add_library(usv_sim STATIC
   article_reference.cpp result_files.cpp plotting.cpp pid_tuning.cpp sweep.cpp scenario_file.cpp cli.cpp
   cli_common.cpp cli_lockstep.cpp firmware_configs.cpp lockstep_faults.cpp lockstep_method.cpp lockstep_soak.cpp
   hil_runner.cpp status_records.cpp link_metrics.cpp link_attacker.cpp link_sweep.cpp
-  hil_cli.cpp sensing.cpp)
+  hil_cli.cpp sensing.cpp sample_publisher.cpp)
 target_include_directories(usv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(usv_sim PUBLIC usv_control usv_firmware usv_fleet usv_plant usv_can usv_hal_sim Threads::Threads PRIVATE usv_hal_linux usv_qp_io usv_warnings)

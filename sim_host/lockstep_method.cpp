@@ -128,15 +128,8 @@ void LockstepMethod::reset(const Scenario& scenario) {
     held_tau_[static_cast<std::size_t>(i)] = Input::Zero();
     last_mode_[static_cast<std::size_t>(i)] = can::ControllerMode::kStartup;
     stats_[static_cast<std::size_t>(i)] = LockstepVesselStats{};
-    sensor_models_[static_cast<std::size_t>(i)].reset();
-    if (options_.sensing) {
-      // The same sensors, seeds and truth as the offline run's (VesselSensing).
-      auto model = std::make_unique<plant::SensorModel>(options_.sensing->profile, options_.sensing->seed, i);
-      model->set_gnss_outage(options_.sensing->gnss_outage_start_s, options_.sensing->gnss_outage_end_s);
-      model->observe(0.0, scenario.initial_states[static_cast<std::size_t>(i)]);
-      sensor_models_[static_cast<std::size_t>(i)] = std::move(model);
-    }
   }
+  if (options_.sensing) samples_.reset(*options_.sensing, scenario);
   substep_base_s_ = 0.0;
   substep_count_ = 0;
 }
@@ -147,30 +140,26 @@ void LockstepMethod::after_substep(const std::array<State, kMaxVessels>& states,
   ++substep_count_;
   const double t_s = substep_base_s_ + substep_count_ * dt_s;
   clock_.set_ns(to_ns(t_s));
-  for (int i = 0; i < scenario_.vessel_count(); ++i) {
-    sensor_models_[static_cast<std::size_t>(i)]->observe(t_s, states[static_cast<std::size_t>(i)]);
-  }
+  samples_.observe(t_s, states);
   publish_samples(t_s, states);
 }
 
 void LockstepMethod::publish_samples(double t_s, const std::array<State, kMaxVessels>& /*states*/) {
-  plant::SensorSample sample;
-  for (int i = 0; i < scenario_.vessel_count(); ++i) {
-    plant::SensorModel& model = *sensor_models_[static_cast<std::size_t>(i)];
-    while (model.pop_received(t_s, sample)) {
-      bool lost = false;
-      for (const LockstepFault& f : options_.faults) {
-        if (!active(f, sample.measured_s, i)) continue;
-        const bool gnss = sample.message == plant::SensorMessage::kGnssPosition ||
-                          sample.message == plant::SensorMessage::kPositionRapid ||
-                          sample.message == plant::SensorMessage::kCogSog;
-        const bool attitude = sample.message == plant::SensorMessage::kHeading ||
-                              sample.message == plant::SensorMessage::kAttitude;
-        lost = lost || (f.kind == FaultKind::kGnssOutage && gnss) || (f.kind == FaultKind::kAttitudeOutage && attitude);
-      }
-      if (!lost) buses_->plant(i).publish_sample(i, sample);
+  const auto withhold = [this](int i, const plant::SensorSample& sample) {
+    const bool gnss = sample.message == plant::SensorMessage::kGnssPosition ||
+                      sample.message == plant::SensorMessage::kPositionRapid ||
+                      sample.message == plant::SensorMessage::kCogSog;
+    const bool attitude =
+        sample.message == plant::SensorMessage::kHeading || sample.message == plant::SensorMessage::kAttitude;
+    for (const LockstepFault& f : options_.faults) {
+      if (!active(f, sample.measured_s, i)) continue;
+      if ((f.kind == FaultKind::kGnssOutage && gnss) || (f.kind == FaultKind::kAttitudeOutage && attitude)) return true;
     }
-  }
+    return false;
+  };
+  samples_.publish_received(
+      t_s, [this](int i) -> plant::PlantBus& { return buses_->plant(i); }, withhold,
+      [](int, const plant::SensorSample&, int) {});
 }
 
 bool LockstepMethod::active(const LockstepFault& f, double t_s, int vessel) const {
@@ -360,7 +349,9 @@ std::string LockstepMethod::extra_metrics_json(const std::array<std::string, kMa
   }
   std::string estimation;
   if (options_.sensing) {
-    estimation = ", \"sensors\": \"" + options_.sensing->name + "\", \"estimation\": {";
+    estimation = ", \"sensors\": \"" + options_.sensing->name + "\", \"sensor_seed\": " +
+                 std::to_string(options_.sensing->seed) + ", \"sensing\": {" + samples_.counters_json(names) +
+                 "}, \"estimation\": {";
     for (int i = 0; i < scenario_.vessel_count(); ++i) {
       const fw::VesselLoop& loop = apps_[static_cast<std::size_t>(i)]->loop();
       std::snprintf(buf, sizeof buf, "%s\"%s\": {\"measurements_refused\": %u, ", i == 0 ? "" : ", ",

@@ -16,6 +16,7 @@
 #include "link_attacker.hpp"
 #include "lockstep_faults.hpp"
 #include "plant_bus.hpp"
+#include "sample_publisher.hpp"
 #include "sensing.hpp"
 #include "separate_buses.hpp"
 #include "status_records.hpp"
@@ -97,7 +98,7 @@ class LockstepMethod final : public FormationMethod {
   std::array<can::ControllerMode, kMaxVessels> last_mode_{};
   std::array<LockstepVesselStats, kMaxVessels> stats_{};
   std::vector<StatusRecord> history_;
-  std::array<std::unique_ptr<plant::SensorModel>, kMaxVessels> sensor_models_;
+  SamplePublisher samples_;  ///< with --sensors: every vessel's sensor samples onto its bus
   double substep_base_s_ = 0.0;
   int substep_count_ = 0;
 };
