@@ -9,6 +9,7 @@
 #include "cli_lockstep.hpp"
 #include "common/input_bounds.hpp"
 #include "firmware_configs.hpp"
+#include "hil_runner.hpp"
 #include "key_value_file.hpp"
 #include "lockstep_method.hpp"
 #include "lockstep_soak.hpp"
@@ -56,9 +57,14 @@ constexpr const char* kLockstepUsage =
 
 constexpr const char* kFirmwareConfigUsage =
     "usage: usv-sim firmware-config {--case {1|2|3} | --scenario FILE} --vessel {0..N} [--variant {ours|article}]\n"
+    "                               [--sensors P [--hil]]\n"
     "\n"
     "  Prints the usv-fw configuration of one vessel of a case or scenario (the files in\n"
-    "  firmware/config/); N is the scenario's number of followers.\n";
+    "  firmware/config/); N is the scenario's number of followers.\n"
+    "  --sensors P    add estimator = on and the estimator.* keys of sensor profile P (rtk, sbas or a\n"
+    "                 profile file; docs/sensing.md), as usv-sim lockstep --sensors P configures them\n"
+    "  --hil          for usv-sim hil --sensors P: each declared latency less the HIL's 10 ms\n"
+    "                 publication lead (docs/hil.md)\n";
 
 }  // namespace
 
@@ -194,7 +200,8 @@ void set_allocation_counter(std::uint64_t (*count)()) { g_allocation_count = cou
 
 int command_firmware_config(int argc, char** argv) {
   Options opts;
-  if (auto err = parse_options(argc, argv, 2, {"--case", "--scenario", "--vessel", "--variant"}, {"--help", "-h"}, opts)) {
+  if (auto err = parse_options(argc, argv, 2, {"--case", "--scenario", "--vessel", "--variant", "--sensors"},
+                               {"--help", "-h", "--hil"}, opts)) {
     return usage_error(*err, kFirmwareConfigUsage);
   }
   if (opts.has("--help") || opts.has("-h")) {
@@ -218,7 +225,17 @@ int command_firmware_config(int argc, char** argv) {
     }
     article = variant == "article";
   }
-  std::fputs(firmware_config_text(scenario, static_cast<int>(vessel), article).c_str(), stdout);
+  std::optional<SensingOptions> sensing;
+  if (auto err = sensing_from_options(opts, sensing)) return value_error(*err);
+  if (opts.has("--sensors") && !sensing) return value_error("--sensors ideal needs no estimator keys: leave it out");
+  if (opts.has("--hil") && !sensing) return value_error("--hil needs --sensors P");
+  std::string text = firmware_config_text(scenario, static_cast<int>(vessel), article);
+  if (opts.has("--hil")) {
+    text = hil_firmware_config_text(scenario, static_cast<int>(vessel), sensing);
+  } else if (sensing) {
+    text += fw::estimator_config_text(declarations_for(sensing->profile));
+  }
+  std::fputs(text.c_str(), stdout);
   return 0;
 }
 

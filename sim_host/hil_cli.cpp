@@ -18,6 +18,7 @@ namespace {
 constexpr const char* kHilUsage =
     "usage: usv-sim hil --can IFACE[,IFACE...] {--case {1|2|3} | --scenario FILE} [--duration S] [--out DIR]\n"
     "                   [--band M] [--command-timeout S] [--wait-leader S] [--quiet]\n"
+    "                   [--sensors P [--sensor-seed S] [--gnss-outage START,DURATION]]\n"
     "\n"
     "  Hardware-in-the-loop on SocketCAN (docs/hil.md): integrates the plants in real time (RK4\n"
     "  substeps as offline), publishes each vessel's sensor frames at 10 Hz and its GNSS time at 1 Hz\n"
@@ -33,6 +34,14 @@ constexpr const char* kHilUsage =
     "  --command-timeout S  a command older than this is replaced by zero (default 0.5)\n"
     "  --wait-leader S      give up when the leader has sent no status frame after S (default 60)\n"
     "  --quiet              do not print the table\n"
+    "  --sensors P          the vessels' simulated sensors (docs/sensing.md): ideal (default: the exact\n"
+    "                       state at 10 Hz), rtk, sbas or a profile file; each sample goes out on its\n"
+    "                       vessel's bus at the 10 ms tick it is received, from the offline run's\n"
+    "                       sensor model and seeds. The usv-fw need estimator = on with the profile's\n"
+    "                       keys: usv-sim firmware-config ... --sensors P --hil writes them\n"
+    "  --sensor-seed S      the sensors' random sequence, 0 to 2147483647 (default 1)\n"
+    "  --gnss-outage START,DURATION  every vessel's GNSS (position, COG, SOG) silent from START s for\n"
+    "                       DURATION s (needs --sensors other than ideal)\n"
     "  Exit status: 0 done, 1 diverged or write error, 2 bad arguments or CAN interface missing/down.\n";
 
 }  // namespace
@@ -41,7 +50,7 @@ int command_hil(int argc, char** argv) {
   Options opts;
   if (auto err = parse_options(argc, argv, 2,
                                {"--can", "--case", "--scenario", "--out", "--duration", "--band", "--command-timeout",
-                                "--wait-leader"},
+                                "--wait-leader", "--sensors", "--sensor-seed", "--gnss-outage"},
                                {"--help", "-h", "--quiet"}, opts)) {
     return usage_error(*err, kHilUsage);
   }
@@ -68,6 +77,7 @@ int command_hil(int argc, char** argv) {
       return value_error(*err);
     }
   }
+  if (auto err = sensing_from_options(opts, options.sensing)) return value_error(*err);
   // The interfaces are inputs too: the output folder is created only once they are open.
   std::string error;
   std::vector<std::string> names;

@@ -1,5 +1,6 @@
 #include "hil_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -17,8 +18,10 @@
 #include "simulation.hpp"
 #include "hal/monotonic_clock.hpp"
 #include "hal/socketcan_bus.hpp"
+#include "key_value_file.hpp"
 #include "model/vessel_model.hpp"
 #include "plant_bus.hpp"
+#include "sample_publisher.hpp"
 #include "separate_buses.hpp"
 
 namespace usv::sim {
@@ -37,6 +40,27 @@ double realtime_s() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// A sample's PGN and the names of its values a and b (nullptr: none), for the truth file.
+struct SampleFields {
+  std::uint32_t pgn;
+  const char* a;
+  const char* b;
+};
+SampleFields sample_fields(plant::SensorMessage m) {
+  switch (m) {
+    case plant::SensorMessage::kPositionRapid: return {can::kPgnPositionRapid, "x_m", "y_m"};
+    case plant::SensorMessage::kGnssPosition: return {can::kPgnGnssPositionData, "x_m", "y_m"};
+    case plant::SensorMessage::kCogSog: return {can::kPgnCogSogRapid, "cog_rad", "sog_mps"};
+    case plant::SensorMessage::kHeading: return {can::kPgnVesselHeading, "heading_rad", nullptr};
+    case plant::SensorMessage::kAttitude: return {can::kPgnAttitude, "yaw_rad", "roll_rad"};
+    case plant::SensorMessage::kRateOfTurn: return {can::kPgnRateOfTurn, "rate_radps", nullptr};
+    case plant::SensorMessage::kRollRate: return {can::kPgnRollRate, "roll_rate_radps", nullptr};
+    case plant::SensorMessage::kWaterSpeed: return {can::kPgnSpeedWater, "water_mps", nullptr};
+    case plant::SensorMessage::kSpeedLog: return {can::kPgnSpeedComponents, "water_longitudinal_mps", "water_transverse_mps"};
+  }
+  return {0, "a", "b"};
 }
 
 struct LatestCommand {
@@ -74,6 +98,7 @@ class HilLoop {
     lead_ns_ = static_cast<std::int64_t>(std::llround(options.publish_lead_s * 1e9));
     timeout_ns_ = static_cast<std::int64_t>(std::llround(options.command_timeout_s * 1e9));
     states_ = scenario.initial_states;
+    if (options.sensing) samples_.reset(*options.sensing, scenario);
     next_pub_tick_.fill(0);
     last_pub_tick_.fill(std::numeric_limits<long>::min() / 2);
     timed_out_.fill(false);
@@ -107,6 +132,34 @@ class HilLoop {
     row(can::kPgnSpeedComponents, p.fast_sequence, "water_transverse_mps", v.sway_mps);
     row(can::kPgnSpeedComponents, p.fast_sequence, "ground_longitudinal_mps", v.surge_mps);
     row(can::kPgnSpeedComponents, p.fast_sequence, "ground_transverse_mps", v.sway_mps);
+  }
+
+  bool sensing() const { return samples_.active(); }
+
+  /// With --sensors: the truth at tick (after the first) and every sample received by then on its
+  /// vessel's bus, each field into the truth file.
+  void publish_samples(long tick) {
+    const double t_s = static_cast<double>(tick) * dt_s_;
+    if (tick > 0) samples_.observe(t_s, states_);
+    const double wall = realtime_s();
+    samples_.publish_received(
+        t_s, [this](int i) -> plant::PlantBus& { return plant(i); },
+        [](int, const plant::SensorSample&) { return false; },
+        [&](int i, const plant::SensorSample& sample, int /*frames*/) {
+          ++c_.vessels[static_cast<std::size_t>(i)].sensor_messages;
+          const SampleFields f = sample_fields(sample.message);
+          truth_.push_back(HilTruthRow{t_s, wall, sensor_address(i), f.pgn, -1, f.a, sample.a});
+          if (f.b != nullptr) truth_.push_back(HilTruthRow{t_s, wall, sensor_address(i), f.pgn, -1, f.b, sample.b});
+        });
+  }
+
+  /// With --sensors: ", \"sensors\": ..., \"sensor_seed\": ..., \"sensing\": {...}" for metrics.json.
+  std::string sensing_json(const HilOptions& options) const {
+    if (!options.sensing || !samples_.active()) return "";
+    std::array<std::string, kMaxVessels> names;
+    for (int i = 0; i < n_; ++i) names[static_cast<std::size_t>(i)] = kVesselNames[static_cast<std::size_t>(i)];
+    return ", \"sensors\": \"" + options.sensing->name + "\", \"sensor_seed\": " +
+           std::to_string(options.sensing->seed) + ", \"sensing\": {" + samples_.counters_json(names) + "}";
   }
 
   /// Each vessel's GNSS time on its bus, once a second of the clock (the first call included).
@@ -204,6 +257,8 @@ class HilLoop {
   const std::array<Input, kMaxVessels>& applied() const { return applied_; }
 
  private:
+  SamplePublisher samples_;
+
   plant::PlantBus& plant(int vessel) {
     return *plants_[static_cast<std::size_t>(plant_of_[static_cast<std::size_t>(vessel)])];
   }
@@ -365,7 +420,11 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, const HilBuses
   // Reserved up front (sensor messages at 10 Hz, ten truth rows each; status frames at 10 Hz):
   // with the waiting phase and some slack.
   const std::size_t publications = static_cast<std::size_t>(steps + 1 + 10 * options.wait_leader_s) * static_cast<std::size_t>(scenario.vessel_count()) * 2;
-  truth.reserve(publications * 10);
+  // With --sensors: every stream's samples, two fields each (about 110 samples/s per rtk vessel).
+  const std::size_t sample_rows = options.sensing ? static_cast<std::size_t>(scenario.duration_s + 1.0) * 500 *
+                                                        static_cast<std::size_t>(scenario.vessel_count())
+                                                  : 0;
+  truth.reserve(publications * 10 + sample_rows);
   status.reserve(publications);
   c.vessel_count = scenario.vessel_count();
   HilLoop loop(scenario, options, buses, clock, c, truth, status);
@@ -390,7 +449,9 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, const HilBuses
       return false;
     }
     loop.publish_time_if_due();
-    if (now >= next_pub_ns) {
+    // With --sensors nothing is measured before time 0 (as offline): the controllers start on the
+    // first samples.
+    if (!loop.sensing() && now >= next_pub_ns) {
       for (int i = 0; i < scenario.vessel_count(); ++i) loop.publish(i, 0.0);
       next_pub_ns += loop.h_ns();
     }
@@ -428,7 +489,11 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, const HilBuses
         }
       }
       loop.publish_time_if_due();
-      loop.publish_due(tick);
+      if (loop.sensing()) {
+        loop.publish_samples(tick);
+      } else {
+        loop.publish_due(tick);
+      }
       loop.integrate(tick, disturbance);
       for (const State& st : loop.states()) {
         if (!st.allFinite() && !done) {
@@ -446,8 +511,21 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, const HilBuses
   c.max_latency_s = 1e-9 * static_cast<double>(ts.max_latency_ns);
   c.mean_latency_s = ts.cycles > 0 ? 1e-9 * static_cast<double>(ts.total_latency_ns) / static_cast<double>(ts.cycles) : 0.0;
   c.wall_duration_s = 1e-9 * static_cast<double>(clock.now_ns() - epoch_ns);
-  result = recorder.finish(hil_metrics_json(options, c), {});
+  result = recorder.finish(hil_metrics_json(options, c) + loop.sensing_json(options), {});
   return true;
+}
+
+std::string hil_firmware_config_text(const Scenario& scenario, int vessel, const std::optional<SensingOptions>& sensing,
+                                     double publish_lead_s) {
+  std::string text = firmware_config_text(scenario, vessel);
+  if (!sensing) return text;
+  fw::SensorDeclarations d = declarations_for(sensing->profile);
+  for (double* latency_s : {&d.gnss_latency_s, &d.heading_latency_s, &d.attitude_latency_s, &d.rate_of_turn_latency_s,
+                            &d.roll_rate_latency_s, &d.water_speed_latency_s, &d.log_latency_s}) {
+    *latency_s = std::max(0.0, *latency_s - publish_lead_s);
+  }
+  return text + "\n# usv-sim hil --sensors " + sensing->name + ": the onboard estimator; latencies less the HIL's " +
+         "publication lead (" + cfg::exact_text(publish_lead_s) + " s, docs/hil.md)\n" + fw::estimator_config_text(d);
 }
 
 std::string hil_metrics_json(const HilOptions& options, const HilCounters& c) {

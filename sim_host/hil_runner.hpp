@@ -5,12 +5,14 @@
 /// an offline run's.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hal/can_bus.hpp"
 #include "hal/clock.hpp"
 #include "lockstep_method.hpp"
+#include "sensing.hpp"
 #include "simulation.hpp"
 
 namespace usv::hal {
@@ -19,11 +21,19 @@ class SocketCanBus;
 
 namespace usv::sim {
 
+/// How long before a vessel's expected wake-up its sensors go out (docs/hil.md, "Publication
+/// phase"); the firmware's clock runs this far behind the plants' (simulation time 0 is this long
+/// before the leader's first cycle).
+inline constexpr double kHilPublishLeadS = 0.01;
+
 struct HilOptions {
   std::string interface_name;       ///< as given: one interface, or one per vessel, comma-separated
   double command_timeout_s = 0.5;   ///< a vessel's command older than this is replaced by zero
   double wait_leader_s = 60.0;      ///< how long to wait for the leader's first status frame
-  double publish_lead_s = 0.01;     ///< sensors go out this long before a vessel's expected wake-up
+  double publish_lead_s = kHilPublishLeadS;  ///< sensors go out this long before a vessel's expected wake-up
+  /// --sensors: each vessel's simulated sensor samples at the substep they are received, instead
+  /// of the exact state at 10 Hz.
+  std::optional<SensingOptions> sensing;
   bool quiet = false;
 };
 
@@ -48,7 +58,7 @@ struct HilVesselCounters {
   std::array<long, can::kFailsafeReasonCount> reason_frames{};
   long timeout_instants = 0;       ///< control instants at which the command had timed out (zero applied)
   long timeout_entries = 0;
-  long sensor_messages = 0;
+  long sensor_messages = 0;        ///< exact-state publications, or with --sensors the samples
 };
 
 struct HilCounters {
@@ -106,6 +116,14 @@ bool run_hil(const Scenario& scenario, const HilOptions& options, const HilBuses
 bool run_hil_on_socketcan(const Scenario& scenario, const HilOptions& options,
                           const std::vector<hal::SocketCanBus*>& sockets, RunResult& result, HilCounters& counters,
                           std::vector<HilTruthRow>& truth, std::vector<StatusRecord>& status, std::string& error);
+
+/// Vessel `vessel`'s usv-fw configuration for a HIL run: firmware_config_text, and with sensing
+/// `estimator = on` with the profile's declarations, each latency less publish_lead_s (at least 0):
+/// frames reach the bus at the substep they are received, but the firmware's clock runs
+/// publish_lead_s behind the plants', so stamped with the profile's latency a sample would seem
+/// measured publish_lead_s early.
+std::string hil_firmware_config_text(const Scenario& scenario, int vessel, const std::optional<SensingOptions>& sensing,
+                                     double publish_lead_s = kHilPublishLeadS);
 
 /// The counters as the ", \"hil\": {...}" tail of metrics.json.
 std::string hil_metrics_json(const HilOptions& options, const HilCounters& counters);

@@ -8,9 +8,11 @@
 #include <memory>
 
 #include "firmware_configs.hpp"
+#include "formation_method.hpp"
 #include "hil_runner.hpp"
 #include "lockstep_method.hpp"
 #include "nmpc_method.hpp"
+#include "sensing.hpp"
 #include "separate_buses.hpp"
 #include "simulation.hpp"
 #include "vessel_app.hpp"
@@ -142,6 +144,79 @@ TEST(HilNative, ThreeVesselApplicationsHoldTheFormationThroughTheHilLoopAsOfflin
   // Every publication is in the truth file: ten fields, three vessels, 10 Hz, waiting phase too.
   EXPECT_GE(truth.size(), static_cast<std::size_t>(10 * kPaperCaseVessels * (expected + 1)));
   EXPECT_GE(status.size(), static_cast<std::size_t>(kPaperCaseVessels * expected));
+}
+
+// --sensors rtk: the HIL plant publishes the simulated sensors' samples per 10 ms tick (the
+// lock-step publisher), every application steers by its estimator on the configuration of
+// `usv-sim firmware-config --sensors rtk --hil`: the offline rtk run's MSSE within 0.01 m (issue
+// 20's criterion, the VM test's too), no failsafe, the standard sensor set only.
+TEST(HilNative, OnTheRtkSensorsEveryVesselMatchesTheOfflineRtkRunWithoutFailsafe) {
+  Scenario scenario = *paper_case(3);
+  scenario.duration_s = 40.0;  // as the VM's sensors run
+  SensingOptions sensing;
+  sensing.name = "rtk";
+  sensing.profile = *shipped_profile("rtk");
+  sensing.seed = 3;
+  FleetClock clock;
+  plant::SeparateBusesOptions bus_options;
+  bus_options.vessels = kPaperCaseVessels;
+  auto buses = std::make_unique<plant::SeparateBuses>(clock, bus_options);
+  std::array<std::unique_ptr<fw::VesselApp>, kMaxVessels> apps;
+  std::array<std::unique_ptr<MemoryHilBus>, kMaxVessels> hil_buses;
+  HilBuses hil_bus_of{};
+  constexpr std::int64_t kSecondNs = 1'000'000'000;
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
+    std::string error;
+    const auto config = fw::parse_firmware_config(hil_firmware_config_text(scenario, i, sensing), "hil-native", error);
+    ASSERT_TRUE(config) << error;
+    ASSERT_TRUE(config->estimator);
+    apps[static_cast<std::size_t>(i)] = fw::VesselApp::create(*config, buses->vessel_bus(i), buses->vessel_clock(i),
+                                                              &buses->vessel_link(i), &buses->key());
+    hil_buses[static_cast<std::size_t>(i)] =
+        std::make_unique<MemoryHilBus>(buses->bus_network(i).endpoint(plant::SeparateBuses::kPlantEndpoint));
+    hil_bus_of[static_cast<std::size_t>(i)] = hil_buses[static_cast<std::size_t>(i)].get();
+    clock.add(i, apps[static_cast<std::size_t>(i)].get(), i == 0 ? 2 * kSecondNs : kSecondNs + 3'000'000 * i,
+              static_cast<std::int64_t>(config->control.period_s * 1e9));
+  }
+  HilOptions options;
+  options.interface_name = "memory";
+  options.sensing = sensing;
+  RunResult hil;
+  HilCounters counters;
+  std::vector<HilTruthRow> truth;
+  std::vector<StatusRecord> status;
+  std::string error;
+  ASSERT_TRUE(run_hil(scenario, options, hil_bus_of, clock, hil, counters, truth, status, error)) << error;
+
+  MethodOptions offline_options;
+  offline_options.sensing = sensing;
+  const RunResult offline = run_simulation(scenario, *make_method("nmpc", offline_options));
+
+  ASSERT_FALSE(hil.diverged);
+  EXPECT_EQ(counters.frames_rejected, 0);
+  EXPECT_EQ(counters.sensor_encode_failures, 0);
+  for (int i = 0; i < kPaperCaseVessels; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_TRUE(hil.metrics[k].converged) << kVesselNames[i];
+    EXPECT_NEAR(hil.metrics[k].msse_m, offline.metrics[k].msse_m, 0.01) << kVesselNames[i];
+    EXPECT_EQ(counters.vessels[k].failsafe_entries, 0) << kVesselNames[i];
+    EXPECT_EQ(counters.vessels[k].failsafe_status_frames, 0) << kVesselNames[i];
+    EXPECT_EQ(apps[k]->counters().failsafe_entries, 0u) << kVesselNames[i];
+    EXPECT_EQ(apps[k]->counters().decode_errors, 0u) << kVesselNames[i];
+    EXPECT_EQ(apps[k]->loop().counters().measurements_refused, 0u) << kVesselNames[i];
+    const est::VesselEkf& ekf = *apps[k]->loop().controller().estimator();
+    EXPECT_GT(ekf.counters(est::MeasurementKind::kPositionNorth).fused, 350u) << kVesselNames[i];
+    EXPECT_EQ(ekf.counters(est::MeasurementKind::kLogSurge).fused, 0u) << kVesselNames[i];
+    EXPECT_EQ(ekf.counters(est::MeasurementKind::kSpeedThroughWater).fused, 0u) << kVesselNames[i];
+  }
+  // The standard set on the buses: 129029 and the rest, never 130578 or 128259.
+  std::size_t gnss_rows = 0;
+  for (const HilTruthRow& r : truth) {
+    EXPECT_NE(r.pgn, 130578u);
+    EXPECT_NE(r.pgn, 128259u);
+    gnss_rows += r.pgn == 129029u ? 1 : 0;
+  }
+  EXPECT_GT(gnss_rows, static_cast<std::size_t>(2 * kPaperCaseVessels * 350));
 }
 
 }  // namespace
