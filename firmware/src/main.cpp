@@ -161,6 +161,31 @@ void print_link_counters(const usv::fleet::FleetLinkClient& link, const usv::fw:
                      static_cast<unsigned long long>(link.counters().trajectories_taken), c.degraded_cycles);
 }
 
+/// With `estimator = on`, one line of the estimator's counters at exit (docs/hil.md: the HIL test
+/// reads it): totals over every measurement kind, the filter's own, and the fused count of the
+/// kinds the standard sensor set must (position, COG) and must not (the logs) have fed it.
+void print_estimator_counters(const usv::est::VesselEkf& ekf, const usv::fw::LoopCounters& c) {
+  using usv::est::MeasurementKind;
+  unsigned long long fused = 0, rejected = 0, resets = 0, refused = 0;
+  for (int m = 0; m < usv::est::kMeasurementKindCount; ++m) {
+    const usv::est::KindCounters& k = ekf.counters(static_cast<MeasurementKind>(m));
+    fused += k.fused;
+    rejected += k.rejected_by_gate;
+    resets += k.resets;
+    refused += k.refused_invalid + k.refused_too_old + k.refused_future + k.refused_buffer_full;
+  }
+  const auto fused_of = [&ekf](MeasurementKind k) { return static_cast<unsigned long long>(ekf.counters(k).fused); };
+  (void)std::fprintf(stderr,
+                     "usv-fw: estimator fused=%llu rejected_by_gate=%llu resets=%llu refused=%llu initializations=%u "
+                     "divergence_resets=%u measurements_refused=%u position_north_fused=%llu cog_fused=%llu "
+                     "speed_through_water_fused=%llu log_surge_fused=%llu log_sway_fused=%llu\n",
+                     fused, rejected, resets, refused, ekf.filter_counters().initializations,
+                     ekf.filter_counters().divergence_resets, c.measurements_refused,
+                     fused_of(MeasurementKind::kPositionNorth), fused_of(MeasurementKind::kCourseOverGround),
+                     fused_of(MeasurementKind::kSpeedThroughWater), fused_of(MeasurementKind::kLogSurge),
+                     fused_of(MeasurementKind::kLogSway));
+}
+
 /// The lines usv-fw prints at exit (logs and the HIL test, docs/hil.md): the loop, the SocketCAN
 /// driver and the fleet link.
 void print_exit_report(const usv::fw::VesselApp& app, const usv::hal::LoopTimer& timer,
@@ -178,6 +203,7 @@ void print_exit_report(const usv::fw::VesselApp& app, const usv::hal::LoopTimer&
                      c.failsafe_entries, b.sent, b.received, b.tx_busy, b.tx_errors, b.rx_errors, b.reopen_attempts,
                      static_cast<long long>(timer.stats().max_latency_ns));
   if (const auto& link = app.loop().link()) print_link_counters(*link, c);
+  if (const usv::est::VesselEkf* ekf = app.loop().controller().estimator()) print_estimator_counters(*ekf, c);
 }
 
 }  // namespace
