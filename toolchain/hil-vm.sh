@@ -3,6 +3,7 @@
 #
 #   toolchain/hil-vm.sh --bin DIR --out DIR [--work DIR] [--kernel-dir DIR] [--duration S]
 #                       [--error-duration S] [--no-error-tests] [--netem SPEC|none] [--accel-only]
+#                       [--sensors-duration S] [--sensor-seed N]
 #
 # Builds an initramfs (busybox-static, usv-sim and usv-fw from --bin with the shared libraries ldd
 # names, ip, tc, candump, cansend, cangen, the kernel modules can, can-raw, can-dev, vcan, sch_tbf,
@@ -11,12 +12,15 @@
 # vessel), makes a fresh fleet key (/cfg/fleet.key, 32 random bytes, mode 600, never printed), puts
 # `tc qdisc add dev lo root netem SPEC` on the loopback interface that carries the fleet link
 # (default SPEC: "delay 100ms loss 10%"; none: no qdisc), logs each bus with candump -L, runs
-# usv-sim hil --case 3 --can vcan0,vcan1,vcan2 and usv-fw i on vcan<i>, then (netem removed) a
-# second, shorter run with the SocketCAN error checks (queue full and interface down/up on every
+# usv-sim hil --case 3 --can vcan0,vcan1,vcan2 and usv-fw i on vcan<i>, then (netem removed) the
+# sensors run (usv-sim hil --sensors rtk --sensor-seed N, the usv-fw with their estimators, from
+# usv-sim firmware-config --sensors rtk --hil; --sensors-duration 0: none), then a
+# shorter run with the SocketCAN error checks (queue full and interface down/up on every
 # bus, wrong DLC on vcan1). The results come out over the second serial port as base64 of a tar.gz
 # and land in --out:
 #   main/{timeseries.csv,metrics.json,status.csv,hil_truth.csv,candump{0,1,2}.log,usv-sim.log,fw*.log,
 #         *.rc,alive.txt,netem.txt,ping.txt,key.txt}
+#   sensors/{...as main, candump{0,1,2}.log holding 126992, 130578 and 128259 only...}
 #   errors/{...same but the candump logs...,events.txt,probe.txt}
 #   console.log (the VM's console), timings.txt
 # Accelerator: KVM when a short probe boot under KVM reaches /init, else TCG; one line says which
@@ -30,7 +34,7 @@ set -euo pipefail
 die() { echo "hil-vm: $*" >&2; exit 1; }
 skip() { echo "hil-vm: SKIP: $*" >&2; exit 77; }
 
-bin="" out="" work="" kdir="" duration=40 error_duration=30 error_tests=1 accel_only=0
+bin="" out="" work="" kdir="" duration=40 error_duration=30 error_tests=1 accel_only=0 sensors_duration=40 sensor_seed=3
 netem="delay 100ms loss 10%"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -40,6 +44,8 @@ while [ $# -gt 0 ]; do
     --duration) duration=$2; shift 2 ;;
     --error-duration) error_duration=$2; shift 2 ;;
     --no-error-tests) error_tests=0; shift ;;
+    --sensors-duration) sensors_duration=$2; shift 2 ;;
+    --sensor-seed) sensor_seed=$2; shift 2 ;;
     --netem) netem=$2; shift 2 ;;
     --kernel-dir) kdir=$2; shift 2 ;;
     --accel-only) accel_only=1; shift ;;
@@ -59,7 +65,7 @@ case "$accel_request" in auto|tcg|kvm) ;; *) echo "hil-vm: HIL_ACCEL must be aut
 case "$netem" in
   *[!A-Za-z0-9%.\ ]*|'') echo "hil-vm: --netem: letters, digits, '.', '%' and spaces only (e.g. 'delay 100ms loss 10%'), or none" >&2; exit 2 ;;
 esac
-for v in duration error_duration; do
+for v in duration error_duration sensors_duration sensor_seed; do
   case "${!v}" in ''|*[!0-9]*) echo "hil-vm: --${v/_/-} must be whole seconds, got '${!v}'" >&2; exit 2 ;; esac
 done
 [ -n "$bin" ] && [ -n "$out" ] || { echo "hil-vm: --bin DIR and --out DIR are required (--help)" >&2; exit 2; }
@@ -101,7 +107,7 @@ build_initramfs() {
   # Reused from an earlier run in the same WORK when nothing it is made of has changed.
   local stamp
   stamp=$(cat "$0" "$bin/usv-sim" "$bin/usv-fw" "$busybox_bin" "$here"/firmware/config/case3/vessel*.conf |
-    md5sum | cut -d' ' -f1)-$kver-$duration-$error_duration-$error_tests-$(echo "$netem" | tr -c 'A-Za-z0-9%.\n' _)
+    md5sum | cut -d' ' -f1)-$kver-$duration-$error_duration-$error_tests-$sensors_duration-$sensor_seed-$(echo "$netem" | tr -c 'A-Za-z0-9%.\n' _)
   if [ -f "$work/initramfs.gz" ] && [ "$(cat "$work/initramfs.stamp" 2>/dev/null)" = "$stamp" ]; then
     initramfs_built=1; return 0
   fi
@@ -138,11 +144,20 @@ for m in net/can/can net/can/can-raw drivers/net/can/dev/can-dev drivers/net/can
   esac
 done
 for i in 0 1 2; do cp "$here/firmware/config/case3/vessel$i.conf" "$root/cfg/"; done
+# The sensors run's configurations: estimator = on with the rtk profile's keys, written by the
+# usv-sim being tested (its latencies less the HIL's publication lead: docs/hil.md).
+mkdir -p "$root/cfg/rtk"
+for i in 0 1 2; do
+  "$bin/usv-sim" firmware-config --case 3 --vessel $i --sensors rtk --hil >"$root/cfg/rtk/vessel$i.conf" ||
+    die "usv-sim firmware-config --sensors rtk --hil failed"
+done
 cat >"$root/init" <<EOF
 #!/bin/sh
 DURATION=$duration
 ERROR_DURATION=$error_duration
 ERROR_TESTS=$error_tests
+SENSORS_DURATION=$sensors_duration
+SENSOR_SEED=$sensor_seed
 NETEM="$netem"
 EOF
 cat >>"$root/init" <<'EOF'
@@ -168,30 +183,37 @@ done
 # The fleet key: made fresh at every boot, 32 random bytes, private from its creation (umask 077,
 # then mode 600), never printed; the configurations name it fleet.key, beside them in /cfg.
 (umask 077 && head -c 32 /dev/urandom >/cfg/fleet.key) && chmod 600 /cfg/fleet.key || echo "HIL: the key file could not be made"
+# The sensors run's configurations expect it beside them too.
+(umask 077 && cp /cfg/fleet.key /cfg/rtk/fleet.key) && chmod 600 /cfg/rtk/fleet.key || echo "HIL: the key file could not be copied"
 
-# run NAME SIM_DURATION [nolog]: usv-sim hil on vcan0,vcan1,vcan2 and usv-fw i on vcan<i>, results
-# in /out/NAME; each bus logged by candump unless nolog (the errors run: nothing reads its logs,
-# and three candumps formatting the three cangen floods cost the emulated CPU ticks)
+# run NAME SIM_DURATION [nolog|FILTER] [CFG_DIR] [USV_SIM_ARGS]: usv-sim hil on vcan0,vcan1,vcan2 and
+# usv-fw i on vcan<i> (configuration CFG_DIR/vessel<i>.conf, default /cfg), results in /out/NAME;
+# each bus logged by candump unless nolog (the errors run: nothing reads its logs, and three
+# candumps formatting the three cangen floods cost the emulated CPU ticks); FILTER: candump's
+# filters (",ID:MASK,...": the sensors run logs only the PGNs it checks, the samples' 350 frames/s
+# per bus are not formatted)
 start_run() {
   d=/out/$1
+  cfg=${4:-/cfg}
   mkdir -p $d
-  stat -c '%a %s' /cfg/fleet.key >$d/key.txt  # its mode and size, never its bytes
+  stat -c '%a %s' $cfg/fleet.key >$d/key.txt  # its mode and size, never its bytes
+  cp $cfg/vessel0.conf $cfg/vessel1.conf $cfg/vessel2.conf $d/  # what the usv-fw ran with (no key)
   CD0="" CD1="" CD2=""
   if [ "$3" != nolog ]; then
     for i in 0 1 2; do
-      candump -L vcan$i >$d/candump$i.log 2>$d/candump$i.err &
+      candump -L vcan$i$3 >$d/candump$i.log 2>$d/candump$i.err &
       eval CD$i=\$!
     done
   fi
-  usv-sim hil --can vcan0,vcan1,vcan2 --case 3 --duration $2 --out $d >$d/usv-sim.log 2>&1 &
+  usv-sim hil --can vcan0,vcan1,vcan2 --case 3 --duration $2 --out $d $5 >$d/usv-sim.log 2>&1 &
   SIM=$!
   sleep 1
-  usv-fw --can vcan1 --vessel 1 --config /cfg/vessel1.conf >$d/fw1.log 2>&1 &
+  usv-fw --can vcan1 --vessel 1 --config $cfg/vessel1.conf >$d/fw1.log 2>&1 &
   F1=$!
-  usv-fw --can vcan2 --vessel 2 --config /cfg/vessel2.conf >$d/fw2.log 2>&1 &
+  usv-fw --can vcan2 --vessel 2 --config $cfg/vessel2.conf >$d/fw2.log 2>&1 &
   F2=$!
   sleep 1
-  usv-fw --can vcan0 --vessel 0 --config /cfg/vessel0.conf >$d/fw0.log 2>&1 &
+  usv-fw --can vcan0 --vessel 0 --config $cfg/vessel0.conf >$d/fw0.log 2>&1 &
   F0=$!
   echo "HIL: run $1 started at $(cut -d' ' -f1 /proc/uptime) s"
 }
@@ -228,6 +250,15 @@ finish_run main
 echo "after" >>/out/main/netem.txt
 /usr/sbin/tc -s qdisc show dev lo >>/out/main/netem.txt
 [ "$NETEM" != none ] && /usr/sbin/tc qdisc del dev lo root
+
+# The sensors run (no netem: it is about the sensing; offline the link is ideal): the simulated rtk
+# sensors' samples on each bus, each usv-fw on its estimator. candump logs only 126992 (the
+# control: it must be there), 130578 and 128259 (they must not: the standard sensor set).
+if [ "$SENSORS_DURATION" -gt 0 ]; then
+  start_run sensors $SENSORS_DURATION ,01F01000:03FFFF00,01FE1200:03FFFF00,01F50300:03FFFF00 /cfg/rtk \
+    "--sensors rtk --sensor-seed $SENSOR_SEED"
+  finish_run sensors
+fi
 
 if [ "$ERROR_TESTS" = 1 ]; then
   d=/out/errors
@@ -371,7 +402,7 @@ echo "hil-vm: accelerator $accel ($accel_why)"
 # --- boot ----------------------------------------------------------------------------------------
 build_initramfs
 rm -f "$out/console.log" "$work/data.b64"
-budget=$((duration + error_duration + 240))
+budget=$((duration + error_duration + sensors_duration + 240))
 t0=$(date +%s.%N)
 st=0
 run_vm "$accel" "" "$out/console.log" "$work/data.b64" "$budget" "$silence_s" || st=$?

@@ -1,8 +1,8 @@
 # Hardware-in-the-loop on real SocketCAN inside a QEMU virtual machine (docs/hil.md), label hil.
 # Release builds only: the VM emulates the CPU (TCG), so a sanitizer build would not keep real time,
-# and one VM run per `./run.sh test` is enough. hil_vm_boot runs the VM (a 40 s formation run and a
-# 30 s run with the SocketCAN error checks); the three checks read its results and report SKIPPED
-# when it was skipped (no qemu, no kernel package).
+# and one VM run per `./run.sh test` is enough. hil_vm_boot runs the VM (a 40 s formation run, a
+# 40 s run on simulated rtk sensors and a 30 s run with the SocketCAN error checks); the four checks
+# read its results and report SKIPPED when it was skipped (no qemu, no kernel package).
 if(USV_SANITIZE OR CMAKE_CROSSCOMPILING)
   return()
 endif()
@@ -16,6 +16,9 @@ add_test(NAME hil_accel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_accel.sh $<TARG
          ${hil_out}/accel ${hil_out}/work/kernel)
 add_test(NAME hil_formation COMMAND ${hil_check} formation --results ${hil_out} --offline ${hil_out}/offline)
 add_test(NAME hil_socketcan_errors COMMAND ${hil_check} errors --results ${hil_out})
+# hil_sensors: the VM's sensors run (usv-sim hil --sensors rtk, every usv-fw on its estimator and
+# the standard sensor set) against the offline rtk run of the same seed (docs/hil.md).
+add_test(NAME hil_sensors COMMAND ${hil_check} sensors --results ${hil_out} --offline ${hil_out}/offline-rtk)
 add_test(NAME hil_canboat COMMAND ${hil_check} canboat --results ${hil_out}
          --analyzer ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/.bin/analyzerjs)
 # The canboat check of our proprietary frames and 128006 on a log of our own encoder's frames
@@ -29,5 +32,5 @@ set_tests_properties(hil_canboat_sample PROPERTIES LABELS hil TIMEOUT 120)
 set_tests_properties(hil_vm_boot PROPERTIES LABELS hil TIMEOUT 400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 set_tests_properties(hil_accel PROPERTIES LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
                      DEPENDS hil_vm_boot)
-set_tests_properties(hil_formation hil_socketcan_errors hil_canboat PROPERTIES
+set_tests_properties(hil_formation hil_socketcan_errors hil_sensors hil_canboat PROPERTIES
                      LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77 DEPENDS hil_vm_boot)

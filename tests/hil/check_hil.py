@@ -2,6 +2,7 @@
 """Checks of the HIL virtual machine's results (docs/hil.md). Standard library only.
 
   check_hil.py formation --results DIR --offline DIR [--duration 40] [--window 20] [--tolerance 0.05]
+  check_hil.py sensors   --results DIR --offline DIR [--duration 40] [--tolerance 0.01]
   check_hil.py errors    --results DIR
   check_hil.py canboat   --results DIR --analyzer PATH [--manufacturer N]
   check_hil.py canboat-sample (--sample PROGRAM | --log FILE) --analyzer PATH [--manufacturer N]
@@ -269,6 +270,103 @@ def formation(a):
             print("  info  " + line)
         else:
             check(abs(diff) <= a.tolerance, line + f" (|.| <= {a.tolerance} m)")
+
+# The standard sensor set (docs/sensing.md): no two-axis log (130578), no paddle wheel (128259).
+NOT_STANDARD = {130578: "two-axis speed log", 128259: "water speed (paddle wheel)"}
+ESTIMATOR_ON = "estimator = on"
+
+
+def sensors(a):
+    """The sensors run (usv-sim hil --sensors rtk): every vessel's MSSE within --tolerance of the
+    offline `usv-sim run --sensors rtk` of the same seed, case and duration; every usv-fw on its
+    estimator, never in failsafe; nothing of the log sensors on any bus (candump, filtered on
+    126992, 130578 and 128259, and the simulator's truth file)."""
+    d = os.path.join(a.results, "sensors")
+    need_results(a.results)
+    if not os.path.isdir(d):
+        print("SKIP: the VM ran without the sensors run (--sensors-duration 0)")
+        sys.exit(SKIP)
+    print(f"HIL sensors run ({d}) against the offline rtk run ({a.offline})")
+    check(read(os.path.join(d, "usv-sim.rc")).strip() == "0", "usv-sim hil --sensors exited 0")
+    m = json.loads(read(os.path.join(d, "metrics.json")))
+    o = json.loads(read(os.path.join(a.offline, "metrics.json")))
+    hil = m["hil"]
+    expected = round(a.duration / m["period_s"])
+    check(m.get("sensors") == o.get("sensors") == "rtk" and m.get("sensor_seed") == o.get("sensor_seed") is not None,
+          f"the same sensors and seed: HIL {m.get('sensors')} seed {m.get('sensor_seed')}, offline "
+          f"{o.get('sensors')} seed {o.get('sensor_seed')}")
+    check(abs(m["duration_s"] - o["duration_s"]) < 1e-9 and m.get("case") == o.get("case"),
+          f"the same case and duration ({m.get('case')}, {m['duration_s']} s; offline {o.get('case')}, "
+          f"{o['duration_s']} s)")
+    alive = read(os.path.join(d, "alive.txt")).split("\n")
+    for i in range(3):
+        name = VESSELS[i]
+        log = read(os.path.join(d, f"fw{i}.log"))
+        c = fw_counters(log)
+        est = fw_counters(log, "estimator")
+        check(f"fw{i} alive" in alive and read(os.path.join(d, f"fw{i}.rc")).strip() == "0",
+              f"usv-fw {i} ran the whole run and exited 0 on SIGTERM")
+        conf = read(os.path.join(d, f"vessel{i}.conf"))
+        check(ESTIMATOR_ON in conf.split("\n"), f"usv-fw {i}'s configuration (the VM's copy) has {ESTIMATOR_ON}")
+        check(bool(est) and est.get("position_north_fused", 0) > 0.9 * expected and est.get("cog_fused", 0) > 0,
+              f"usv-fw {i} steered by its estimator: " + " ".join(f"{k}={v}" for k, v in est.items()))
+        check(est.get("log_surge_fused", 1) == 0 and est.get("log_sway_fused", 1) == 0 and
+              est.get("speed_through_water_fused", 1) == 0 and est.get("divergence_resets", 1) == 0,
+              f"usv-fw {i}: nothing of the logs fused (130578 {est.get('log_surge_fused')}/{est.get('log_sway_fused')}, "
+              f"128259 {est.get('speed_through_water_fused')}), no divergence reset ({est.get('divergence_resets')})")
+        check(c.get("failsafe_entries", 1) == 0 and c.get("decode_errors", 1) == 0,
+              f"usv-fw {i}: {c.get('failsafe_entries')} failsafe entries, {c.get('decode_errors')} decode errors, "
+              f"{c.get('cycles')} cycles")
+        vs = hil["vessels"][name]
+        check(vs["failsafe_entries"] == 0 and vs["failsafe_status_frames"] == 0 and
+              vs["commands_accepted"] >= 0.95 * expected,
+              f"{name}: no failsafe on the bus ({vs['failsafe_entries']} entries, {vs['failsafe_status_frames']} "
+              f"status frames, reasons {vs['failsafe_reason_frames']}); {vs['commands_accepted']} commands (>= 95 % "
+              f"of {expected})")
+        s_ = m.get("sensing", {}).get(name, {})
+        check(s_.get("samples_published", 0) > 100 * a.duration and s_.get("queue_overflows", 1) == 0,
+              f"{name}: {s_.get('samples_published')} sensor samples published ({s_.get('frames_sent')} frames), "
+              f"queue overflows {s_.get('queue_overflows')}")
+    check(hil["frames_rejected"] == 0 and hil["sensor_encode_failures"] == 0,
+          f"no frame rejected ({hil['frames_rejected']}), no sample the codec could not encode "
+          f"({hil['sensor_encode_failures']})")
+    # The bus: candump on each vcan<i> kept 126992, 130578 and 128259 (kernel filters); 126992 at
+    # 1 Hz shows the filter passes what it should.
+    for i, path in enumerate(candump_logs(d)):
+        counts = {}
+        with open(path) as f:
+            for line in f:
+                mm = CANDUMP_BUS_LINE.match(line)
+                if mm:
+                    pgn = pgn_of(int(mm.group(3), 16))
+                    counts[pgn] = counts.get(pgn, 0) + 1
+        check(counts.get(126992, 0) >= 0.8 * a.duration and not any(counts.get(p, 0) for p in NOT_STANDARD),
+              f"vcan{i}: 126992 {counts.get(126992, 0)} frames (>= {0.8 * a.duration:.0f}: the filter works), "
+              + ", ".join(f"{p} ({n}) {counts.get(p, 0)}" for p, n in NOT_STANDARD.items()))
+    published = {}
+    for r in csv.DictReader(open(os.path.join(d, "hil_truth.csv"))):
+        published[int(r["pgn"])] = published.get(int(r["pgn"]), 0) + 1
+    print("  info  truth rows per PGN: " + ", ".join(f"{p} {n}" for p, n in sorted(published.items())))
+    check(not any(published.get(p, 0) for p in NOT_STANDARD) and all(
+          published.get(p, 0) > 0 for p in (129025, 129029, 129026, 127250, 127257, 127251, 0xFF10)),
+          "the simulator published the standard set (129025, 129029, 129026, 127250, 127257, 127251, roll rate) "
+          "and no 130578 or 128259")
+    print(f"  info  ticks {hil['ticks']}, overruns {hil['overruns']}, missed ticks {hil['missed_ticks']} "
+          f"({100 * hil['missed_ticks'] / max(hil['ticks'], 1):.1f} %), max latency {hil['max_latency_s'] * 1e3:.1f} ms")
+    start = a.duration - a.window
+    h, nh = window_mean_error(os.path.join(d, "timeseries.csv"), start)
+    w, nw = window_mean_error(os.path.join(a.offline, "timeseries.csv"), start)
+    offline = {v["name"]: v for v in o["vessels"]}
+    for v in m["vessels"]:
+        ov = offline[v["name"]]
+        diff = v["msse_m"] - ov["msse_m"]
+        extra = ""
+        if h is not None and w is not None and nh == nw:
+            extra = f"; over t >= {start:g} s HIL {h[v['name']]:.4f} m, offline {w[v['name']]:.4f} m ({h[v['name']] - w[v['name']]:+.4f})"
+        check(v["converged"] and abs(diff) <= a.tolerance,
+              f"{v['name']}: MSSE HIL {v['msse_m']:.4f} m, offline {ov['msse_m']:.4f} m, difference {diff:+.4f} m "
+              f"(|.| <= {a.tolerance} m; converged {v['converged']} at {v['convergence_s']}, offline "
+              f"{ov['convergence_s']}){extra}")
 
 
 def errors(a):
@@ -615,7 +713,7 @@ def canboat(a):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("what", choices=["formation", "errors", "canboat", "canboat-sample"])
+    ap.add_argument("what", choices=["formation", "sensors", "errors", "canboat", "canboat-sample"])
     ap.add_argument("--results")
     ap.add_argument("--sample")
     ap.add_argument("--log")
@@ -624,12 +722,14 @@ def main():
     ap.add_argument("--analyzer")
     ap.add_argument("--duration", type=float, default=40.0)
     ap.add_argument("--window", type=float, default=20.0)
-    ap.add_argument("--tolerance", type=float, default=0.05)
+    ap.add_argument("--tolerance", type=float)
     a = ap.parse_args()
     if (a.what == "canboat-sample") != ((a.sample is None) != (a.log is None)) or (
             a.what != "canboat-sample" and not a.results):
         ap.error("canboat-sample needs one of --sample, --log; the others need --results")
-    {"formation": formation, "errors": errors, "canboat": canboat, "canboat-sample": canboat_sample}[a.what](a)
+    if a.tolerance is None:  # formation: with the link's delay and loss; sensors: issue 20's criterion
+        a.tolerance = 0.01 if a.what == "sensors" else 0.05
+    {"formation": formation, "sensors": sensors, "errors": errors, "canboat": canboat, "canboat-sample": canboat_sample}[a.what](a)
     print("PASS" if not failures else f"FAILED: {len(failures)} check(s)")
     sys.exit(1 if failures else 0)
 
