@@ -267,6 +267,13 @@ int main(int argc, char** argv) {
                                   usv::can::kPgnSpeedComponents, usv::can::kPgnRollRate,
                                   usv::can::kPgnSystemTime};
   for (std::uint32_t pgn : wanted) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
+  // The estimator's sensor set besides (docs/sensing.md): 129029 with the fix type, COG and SOG,
+  // the compass, the paddle wheel. Without them the kernel filter drops them before the decoder.
+  if (config->estimator) {
+    const std::array<std::uint32_t, 4> estimator_pgns = {usv::can::kPgnGnssPositionData, usv::can::kPgnCogSogRapid,
+                                                         usv::can::kPgnVesselHeading, usv::can::kPgnSpeedWater};
+    for (std::uint32_t pgn : estimator_pgns) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
+  }
   usv::hal::SocketCanBus bus;
   if (!bus.open(iface, can_options, error)) return value_error(error);
   if (use_link) {

@@ -3,6 +3,7 @@
 /// loop"): drain and decode the vessel's own bus, the fleet link, assemble the state, failsafe,
 /// observer, desired trajectory, one MPC step (or the degraded hold), commands, the leader's
 /// trajectory and every vessel's beacon on the link, status. No heap, no exceptions, bounded.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -173,12 +174,21 @@ class VesselLoop {
   can::FailsafeReason estimate(std::int64_t now_ns, State& chi) {
     const double dt_s = 1e-9 * static_cast<double>(now_ns - last_cycle_ns_);
     last_cycle_ns_ = now_ns;
-    const est::EstimatorHealthReport health =
-        dt_s > 0.0 ? controller_.advance_estimator(dt_s) : controller_.estimator()->health();
+    // A late cycle (a slow step or wake-up) is advanced in steps no longer than the filter takes:
+    // it refuses a longer one, and its clock would then stay behind the loop's for good, every
+    // later measurement (stamped on the loop's clock) from its future. At most kMaxCatchUpSteps:
+    // after a longer stall the state is stale anyway and the health says so.
+    const double max_step_s = controller_.estimator()->settings().max_step_s;
+    const int steps = dt_s > max_step_s ? std::min(kMaxCatchUpSteps, static_cast<int>(std::ceil(dt_s / max_step_s))) : 1;
+    est::EstimatorHealthReport health = controller_.estimator()->health();
+    for (int k = 0; k < steps && dt_s > 0.0; ++k) health = controller_.advance_estimator(std::min(dt_s / steps, max_step_s));
     chi = controller_.estimator()->state();
     estimator_health_ = health;
     return failsafe_reason(health);
   }
+
+  /// The estimator steps of one late cycle at most (25 x 0.2 s: a 5 s stall).
+  static constexpr int kMaxCatchUpSteps = 25;
 
   static can::FailsafeReason failsafe_reason(const est::EstimatorHealthReport& h) {
     using est::EstimatorHealth;
