@@ -80,6 +80,7 @@ class VesselLoop {
       if (config_.estimator) controller_.start_estimator(0.0);
     }
     ++counters_.cycles;
+    if (config_.estimator) catch_up_estimator(start_ns);
     drain(start_ns);
     // The link starts with the first GNSS time: datagrams carry it, and the first sequence number
     // is taken from it (link::sequence_start_from_gnss).
@@ -174,14 +175,7 @@ class VesselLoop {
   can::FailsafeReason estimate(std::int64_t now_ns, State& chi) {
     const double dt_s = 1e-9 * static_cast<double>(now_ns - last_cycle_ns_);
     last_cycle_ns_ = now_ns;
-    // A late cycle (a slow step or wake-up) is advanced in steps no longer than the filter takes:
-    // it refuses a longer one, and its clock would then stay behind the loop's for good, every
-    // later measurement (stamped on the loop's clock) from its future. At most kMaxCatchUpSteps:
-    // after a longer stall the state is stale anyway and the health says so.
-    const double max_step_s = controller_.estimator()->settings().max_step_s;
-    const int steps = dt_s > max_step_s ? std::min(kMaxCatchUpSteps, static_cast<int>(std::ceil(dt_s / max_step_s))) : 1;
-    est::EstimatorHealthReport health = controller_.estimator()->health();
-    for (int k = 0; k < steps && dt_s > 0.0; ++k) health = controller_.advance_estimator(std::min(dt_s / steps, max_step_s));
+    const est::EstimatorHealthReport health = advance_estimator_by(dt_s);
     chi = controller_.estimator()->state();
     estimator_health_ = health;
     return failsafe_reason(health);
@@ -189,6 +183,30 @@ class VesselLoop {
 
   /// The estimator steps of one late cycle at most (25 x 0.2 s: a 5 s stall).
   static constexpr int kMaxCatchUpSteps = 25;
+
+  /// Advances the estimator by dt_s in steps no longer than the filter takes (a late cycle: a
+  /// slow step or wake-up): it refuses a longer one, and its clock would then stay behind the
+  /// loop's for good, every later measurement (stamped on the loop's clock) from its future. At
+  /// most kMaxCatchUpSteps: after a longer stall the state is stale anyway and the health says so.
+  est::EstimatorHealthReport advance_estimator_by(double dt_s) {
+    const double max_step_s = controller_.estimator()->settings().max_step_s;
+    const int steps = dt_s > max_step_s ? std::min(kMaxCatchUpSteps, static_cast<int>(std::ceil(dt_s / max_step_s))) : 1;
+    est::EstimatorHealthReport health = controller_.estimator()->health();
+    for (int k = 0; k < steps && dt_s > 0.0; ++k) health = controller_.advance_estimator(std::min(dt_s / steps, max_step_s));
+    return health;
+  }
+
+  /// Before the drain of a late cycle: the frames it brings are stamped up to now, further ahead
+  /// of the estimator (still at the last cycle) than it takes (max_future_s). So it is first
+  /// advanced to one period before now; what is then older than its fusion window is refused as
+  /// too old (stale by then), the freshest period is fused as in any cycle.
+  void catch_up_estimator(std::int64_t now_ns) {
+    const double gap_s = 1e-9 * static_cast<double>(now_ns - last_cycle_ns_);
+    if (gap_s <= controller_.estimator()->settings().max_future_s) return;
+    const double catch_up_s = gap_s - config_.control.period_s;
+    (void)advance_estimator_by(catch_up_s);
+    last_cycle_ns_ += static_cast<std::int64_t>(std::llround(catch_up_s * 1e9));
+  }
 
   static can::FailsafeReason failsafe_reason(const est::EstimatorHealthReport& h) {
     using est::EstimatorHealth;

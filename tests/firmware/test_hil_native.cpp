@@ -36,6 +36,10 @@ class FleetClock final : public hal::Clock {
       if (next->next_ns > now_ns_) now_ns_ = next->next_ns;
       next->app->step();
       next->next_ns += next->period_ns;
+      // A stalled process (a slow step, a late wake-up) runs its next cycle only after the stall.
+      if (next->next_ns > next->stall_at_ns && next->next_ns < next->stall_at_ns + next->stall_ns) {
+        next->next_ns = next->stall_at_ns + next->stall_ns;
+      }
     }
     if (deadline_ns > now_ns_) now_ns_ = deadline_ns;
   }
@@ -43,12 +47,19 @@ class FleetClock final : public hal::Clock {
   void add(int i, fw::VesselApp* app, std::int64_t start_ns, std::int64_t period_ns) {
     processes_[static_cast<std::size_t>(i)] = Process{app, start_ns, period_ns};
   }
+  /// Vessel `i` runs no cycle in (at_ns, at_ns + stall_ns).
+  void stall(int i, std::int64_t at_ns, std::int64_t stall_ns) {
+    processes_[static_cast<std::size_t>(i)].stall_at_ns = at_ns;
+    processes_[static_cast<std::size_t>(i)].stall_ns = stall_ns;
+  }
 
  private:
   struct Process {
     fw::VesselApp* app = nullptr;
     std::int64_t next_ns = 0;
     std::int64_t period_ns = 0;
+    std::int64_t stall_at_ns = 0;
+    std::int64_t stall_ns = 0;
   };
   std::int64_t now_ns_ = 0;
   std::array<Process, kMaxVessels> processes_{};
@@ -146,77 +157,117 @@ TEST(HilNative, ThreeVesselApplicationsHoldTheFormationThroughTheHilLoopAsOfflin
   EXPECT_GE(status.size(), static_cast<std::size_t>(kPaperCaseVessels * expected));
 }
 
-// --sensors rtk: the HIL plant publishes the simulated sensors' samples per 10 ms tick (the
-// lock-step publisher), every application steers by its estimator on the configuration of
-// `usv-sim firmware-config --sensors rtk --hil`: the offline rtk run's MSSE within 0.01 m (issue
-// 20's criterion, the VM test's too), no failsafe, the standard sensor set only.
-TEST(HilNative, OnTheRtkSensorsEveryVesselMatchesTheOfflineRtkRunWithoutFailsafe) {
+/// Case 3 for 40 s through the HIL loop on the rtk sensors (seed 3), every application on the
+/// configuration of `usv-sim firmware-config --sensors rtk --hil`, started in the VM's order.
+struct RtkHil {
   Scenario scenario = *paper_case(3);
-  scenario.duration_s = 40.0;  // as the VM's sensors run
   SensingOptions sensing;
-  sensing.name = "rtk";
-  sensing.profile = *shipped_profile("rtk");
-  sensing.seed = 3;
   FleetClock clock;
-  plant::SeparateBusesOptions bus_options;
-  bus_options.vessels = kPaperCaseVessels;
-  auto buses = std::make_unique<plant::SeparateBuses>(clock, bus_options);
+  std::unique_ptr<plant::SeparateBuses> buses;
   std::array<std::unique_ptr<fw::VesselApp>, kMaxVessels> apps;
   std::array<std::unique_ptr<MemoryHilBus>, kMaxVessels> hil_buses;
-  HilBuses hil_bus_of{};
-  constexpr std::int64_t kSecondNs = 1'000'000'000;
-  for (int i = 0; i < kPaperCaseVessels; ++i) {
-    std::string error;
-    const auto config = fw::parse_firmware_config(hil_firmware_config_text(scenario, i, sensing), "hil-native", error);
-    ASSERT_TRUE(config) << error;
-    ASSERT_TRUE(config->estimator);
-    apps[static_cast<std::size_t>(i)] = fw::VesselApp::create(*config, buses->vessel_bus(i), buses->vessel_clock(i),
-                                                              &buses->vessel_link(i), &buses->key());
-    hil_buses[static_cast<std::size_t>(i)] =
-        std::make_unique<MemoryHilBus>(buses->bus_network(i).endpoint(plant::SeparateBuses::kPlantEndpoint));
-    hil_bus_of[static_cast<std::size_t>(i)] = hil_buses[static_cast<std::size_t>(i)].get();
-    clock.add(i, apps[static_cast<std::size_t>(i)].get(), i == 0 ? 2 * kSecondNs : kSecondNs + 3'000'000 * i,
-              static_cast<std::int64_t>(config->control.period_s * 1e9));
-  }
-  HilOptions options;
-  options.interface_name = "memory";
-  options.sensing = sensing;
   RunResult hil;
   HilCounters counters;
   std::vector<HilTruthRow> truth;
-  std::vector<StatusRecord> status;
+  static constexpr std::int64_t kSecondNs = 1'000'000'000;
+  static constexpr std::int64_t kLeaderStartNs = 2 * kSecondNs;
+
+  RtkHil() {
+    scenario.duration_s = 40.0;  // as the VM's sensors run
+    sensing.name = "rtk";
+    sensing.profile = *shipped_profile("rtk");
+    sensing.seed = 3;
+    plant::SeparateBusesOptions bus_options;
+    bus_options.vessels = kPaperCaseVessels;
+    buses = std::make_unique<plant::SeparateBuses>(clock, bus_options);
+    for (int i = 0; i < kPaperCaseVessels; ++i) {
+      std::string error;
+      const auto config = fw::parse_firmware_config(hil_firmware_config_text(scenario, i, sensing), "hil-native", error);
+      EXPECT_TRUE(config && config->estimator) << error;
+      if (!config) return;
+      apps[static_cast<std::size_t>(i)] = fw::VesselApp::create(*config, buses->vessel_bus(i), buses->vessel_clock(i),
+                                                                &buses->vessel_link(i), &buses->key());
+      hil_buses[static_cast<std::size_t>(i)] =
+          std::make_unique<MemoryHilBus>(buses->bus_network(i).endpoint(plant::SeparateBuses::kPlantEndpoint));
+      clock.add(i, apps[static_cast<std::size_t>(i)].get(), i == 0 ? kLeaderStartNs : kSecondNs + 3'000'000 * i,
+                static_cast<std::int64_t>(config->control.period_s * 1e9));
+    }
+  }
+
+  bool run(std::string& error) {
+    HilBuses hil_bus_of{};
+    for (int i = 0; i < kPaperCaseVessels; ++i) hil_bus_of[static_cast<std::size_t>(i)] = hil_buses[static_cast<std::size_t>(i)].get();
+    HilOptions options;
+    options.interface_name = "memory";
+    options.sensing = sensing;
+    std::vector<StatusRecord> status;
+    return run_hil(scenario, options, hil_bus_of, clock, hil, counters, truth, status, error);
+  }
+};
+
+// --sensors rtk: the HIL plant publishes the simulated sensors' samples per 10 ms tick (the
+// lock-step publisher), every application steers by its estimator: the offline rtk run's MSSE
+// within 0.01 m (issue 20's criterion, the VM test's too), no failsafe, the standard sensor set.
+TEST(HilNative, OnTheRtkSensorsEveryVesselMatchesTheOfflineRtkRunWithoutFailsafe) {
+  RtkHil rig;
   std::string error;
-  ASSERT_TRUE(run_hil(scenario, options, hil_bus_of, clock, hil, counters, truth, status, error)) << error;
-
+  ASSERT_TRUE(rig.run(error)) << error;
   MethodOptions offline_options;
-  offline_options.sensing = sensing;
-  const RunResult offline = run_simulation(scenario, *make_method("nmpc", offline_options));
+  offline_options.sensing = rig.sensing;
+  const RunResult offline = run_simulation(rig.scenario, *make_method("nmpc", offline_options));
 
-  ASSERT_FALSE(hil.diverged);
-  EXPECT_EQ(counters.frames_rejected, 0);
-  EXPECT_EQ(counters.sensor_encode_failures, 0);
+  ASSERT_FALSE(rig.hil.diverged);
+  EXPECT_EQ(rig.counters.frames_rejected, 0);
+  EXPECT_EQ(rig.counters.sensor_encode_failures, 0);
   for (int i = 0; i < kPaperCaseVessels; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    EXPECT_TRUE(hil.metrics[k].converged) << kVesselNames[i];
-    EXPECT_NEAR(hil.metrics[k].msse_m, offline.metrics[k].msse_m, 0.01) << kVesselNames[i];
-    EXPECT_EQ(counters.vessels[k].failsafe_entries, 0) << kVesselNames[i];
-    EXPECT_EQ(counters.vessels[k].failsafe_status_frames, 0) << kVesselNames[i];
-    EXPECT_EQ(apps[k]->counters().failsafe_entries, 0u) << kVesselNames[i];
-    EXPECT_EQ(apps[k]->counters().decode_errors, 0u) << kVesselNames[i];
-    EXPECT_EQ(apps[k]->loop().counters().measurements_refused, 0u) << kVesselNames[i];
-    const est::VesselEkf& ekf = *apps[k]->loop().controller().estimator();
+    EXPECT_TRUE(rig.hil.metrics[k].converged) << kVesselNames[i];
+    EXPECT_NEAR(rig.hil.metrics[k].msse_m, offline.metrics[k].msse_m, 0.01) << kVesselNames[i];
+    EXPECT_EQ(rig.counters.vessels[k].failsafe_entries, 0) << kVesselNames[i];
+    EXPECT_EQ(rig.counters.vessels[k].failsafe_status_frames, 0) << kVesselNames[i];
+    const fw::VesselApp& app = *rig.apps[k];
+    EXPECT_EQ(app.counters().failsafe_entries, 0u) << kVesselNames[i];
+    EXPECT_EQ(app.counters().decode_errors, 0u) << kVesselNames[i];
+    EXPECT_EQ(app.loop().counters().measurements_refused, 0u) << kVesselNames[i];
+    const est::VesselEkf& ekf = *app.loop().controller().estimator();
     EXPECT_GT(ekf.counters(est::MeasurementKind::kPositionNorth).fused, 350u) << kVesselNames[i];
     EXPECT_EQ(ekf.counters(est::MeasurementKind::kLogSurge).fused, 0u) << kVesselNames[i];
     EXPECT_EQ(ekf.counters(est::MeasurementKind::kSpeedThroughWater).fused, 0u) << kVesselNames[i];
   }
   // The standard set on the buses: 129029 and the rest, never 130578 or 128259.
   std::size_t gnss_rows = 0;
-  for (const HilTruthRow& r : truth) {
+  for (const HilTruthRow& r : rig.truth) {
     EXPECT_NE(r.pgn, 130578u);
     EXPECT_NE(r.pgn, 128259u);
     gnss_rows += r.pgn == 129029u ? 1 : 0;
   }
   EXPECT_GT(gnss_rows, static_cast<std::size_t>(2 * kPaperCaseVessels * 350));
+}
+
+// A late cycle (the VM's emulated CPU: MPC steps up to 0.5 s) is longer than the estimator's
+// largest step (0.2 s). The loop advances the estimator in steps it takes, so its clock stays the
+// loop's and the measurements stamped on that clock keep being fused (a refused step used to
+// leave the estimator behind for good, every later measurement from its future).
+TEST(HilNative, AnEstimatorKeepsItsClockThroughALateCycle) {
+  RtkHil rig;
+  // The leader runs no cycle for 0.45 s from 10 s into the mission.
+  rig.clock.stall(0, RtkHil::kLeaderStartNs + 10 * RtkHil::kSecondNs, 450'000'000);
+  std::string error;
+  ASSERT_TRUE(rig.run(error)) << error;
+  ASSERT_FALSE(rig.hil.diverged);
+  const fw::VesselApp& leader = *rig.apps[0];
+  const est::VesselEkf& ekf = *leader.loop().controller().estimator();
+  EXPECT_EQ(ekf.filter_counters().steps_refused, 0u);
+  // What queued up during the stall may be older than the fusion window (refused as too old);
+  // nothing after it is from the estimator's future.
+  std::uint32_t from_the_future = 0;
+  for (int k = 0; k < est::kMeasurementKindCount; ++k) {
+    from_the_future += ekf.counters(static_cast<est::MeasurementKind>(k)).refused_future;
+  }
+  EXPECT_EQ(from_the_future, 0u);
+  EXPECT_GT(ekf.counters(est::MeasurementKind::kPositionNorth).fused, 340u);
+  EXPECT_TRUE(rig.hil.metrics[0].converged);
+  EXPECT_EQ(leader.loop().estimator_health().status, est::EstimatorHealth::kHealthy);
 }
 
 }  // namespace
