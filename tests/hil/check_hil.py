@@ -2,7 +2,7 @@
 """Checks of the HIL virtual machine's results (docs/hil.md). Standard library only.
 
   check_hil.py formation --results DIR --offline DIR [--duration 40] [--window 20] [--tolerance 0.05]
-  check_hil.py sensors   --results DIR --offline DIR [--duration 40] [--tolerance 0.01]
+  check_hil.py sensors   --results DIR --offline DIR [--duration 40] [--window 20] [--tolerance 0.01]
   check_hil.py errors    --results DIR
   check_hil.py canboat   --results DIR --analyzer PATH [--manufacturer N]
   check_hil.py canboat-sample (--sample PROGRAM | --log FILE) --analyzer PATH [--manufacturer N]
@@ -274,6 +274,9 @@ def formation(a):
 # The standard sensor set (docs/sensing.md): no two-axis log (130578), no paddle wheel (128259).
 NOT_STANDARD = {130578: "two-axis speed log", 128259: "water speed (paddle wheel)"}
 ESTIMATOR_ON = "estimator = on"
+# The rtk profile's streams (sim_host/sensing.cpp, plant::SensorProfile): position 10 Hz (129029
+# and 129025: two samples), COG/SOG 10, heading 10, attitude 20, rate of turn 20, roll rate 20.
+RTK_SAMPLES_PER_S = 100
 
 
 def sensors(a):
@@ -324,9 +327,10 @@ def sensors(a):
               f"status frames, reasons {vs['failsafe_reason_frames']}); {vs['commands_accepted']} commands (>= 95 % "
               f"of {expected})")
         s_ = m.get("sensing", {}).get(name, {})
-        check(s_.get("samples_published", 0) > 100 * a.duration and s_.get("queue_overflows", 1) == 0,
-              f"{name}: {s_.get('samples_published')} sensor samples published ({s_.get('frames_sent')} frames), "
-              f"queue overflows {s_.get('queue_overflows')}")
+        check(s_.get("samples_published", 0) >= 0.95 * RTK_SAMPLES_PER_S * a.duration and
+              s_.get("queue_overflows", 1) == 0,
+              f"{name}: {s_.get('samples_published')} sensor samples published ({s_.get('frames_sent')} frames; >= 95 % "
+              f"of the rtk profile's {RTK_SAMPLES_PER_S} a second), queue overflows {s_.get('queue_overflows')}")
     check(hil["frames_rejected"] == 0 and hil["sensor_encode_failures"] == 0,
           f"no frame rejected ({hil['frames_rejected']}), no sample the codec could not encode "
           f"({hil['sensor_encode_failures']})")
@@ -353,20 +357,26 @@ def sensors(a):
           "and no 130578 or 128259")
     print(f"  info  ticks {hil['ticks']}, overruns {hil['overruns']}, missed ticks {hil['missed_ticks']} "
           f"({100 * hil['missed_ticks'] / max(hil['ticks'], 1):.1f} %), max latency {hil['max_latency_s'] * 1e3:.1f} ms")
+    # The MSSE as hil_formation takes it: the mean error over t >= duration - window (20 s), the
+    # same samples in both runs. metrics.json's msse_m starts at each run's convergence instant,
+    # so it holds a different stretch of the approach in each, whose length under the emulated
+    # CPU depends on how late the first MPC steps were (docs/hil.md, "Sensors run, measured"):
+    # reported beside it, not checked.
     start = a.duration - a.window
     h, nh = window_mean_error(os.path.join(d, "timeseries.csv"), start)
     w, nw = window_mean_error(os.path.join(a.offline, "timeseries.csv"), start)
+    if not check(h is not None and w is not None and nh == nw, f"same window t >= {start:g} s: {nh} vs {nw} samples"):
+        return
     offline = {v["name"]: v for v in o["vessels"]}
     for v in m["vessels"]:
         ov = offline[v["name"]]
-        diff = v["msse_m"] - ov["msse_m"]
-        extra = ""
-        if h is not None and w is not None and nh == nw:
-            extra = f"; over t >= {start:g} s HIL {h[v['name']]:.4f} m, offline {w[v['name']]:.4f} m ({h[v['name']] - w[v['name']]:+.4f})"
+        diff = h[v["name"]] - w[v["name"]]
         check(v["converged"] and abs(diff) <= a.tolerance,
-              f"{v['name']}: MSSE HIL {v['msse_m']:.4f} m, offline {ov['msse_m']:.4f} m, difference {diff:+.4f} m "
-              f"(|.| <= {a.tolerance} m; converged {v['converged']} at {v['convergence_s']}, offline "
-              f"{ov['convergence_s']}){extra}")
+              f"{v['name']}: MSSE over t >= {start:g} s HIL {h[v['name']]:.4f} m, offline {w[v['name']]:.4f} m, "
+              f"difference {diff:+.4f} m (|.| <= {a.tolerance} m; converged {v['converged']})")
+        print(f"  info  {v['name']}: metrics.json msse_m (from each run's convergence instant: HIL "
+              f"{v['convergence_s']} s, offline {ov['convergence_s']} s) HIL {v['msse_m']:.4f} m, offline "
+              f"{ov['msse_m']:.4f} m, difference {v['msse_m'] - ov['msse_m']:+.4f} m")
 
 
 def errors(a):

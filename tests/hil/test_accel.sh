@@ -33,7 +33,7 @@ rc() { [ "$(cat "$out/$1.rc")" = "$2" ]; }
 took_at_most() { [ "$(cat "$out/$1.s")" -le "$2" ]; }
 
 echo "no /dev/kvm: TCG"
-vm none HIL_KVM_DEVICE="$out/absent" -- --accel-only --duration 5 --no-error-tests
+vm none HIL_KVM_DEVICE="$out/absent" -- --accel-only --duration 5 --sensors-duration 0 --no-error-tests
 check "exit 0, 'accelerator tcg (no ...)'" eval 'rc none 0 && has none "accelerator tcg (no $out/absent)"'
 [ "$(cat "$out/none.rc")" = 77 ] && { echo "SKIP: the kernel package cannot be had"; exit 77; }
 
@@ -46,19 +46,19 @@ vm bogus HIL_ACCEL=bogus -- --accel-only
 check "exit 2, one line naming the value" eval 'rc bogus 2 && has bogus "HIL_ACCEL must be auto, tcg or kvm, got .bogus."'
 
 echo "a /dev/kvm that hangs: the probe falls back to TCG and says why"
-vm hang HIL_KVM_DEVICE="$dev" FAKE_KVM=hang HIL_KVM_PROBE_S=8 -- --accel-only --duration 5 --no-error-tests
+vm hang HIL_KVM_DEVICE="$dev" FAKE_KVM=hang HIL_KVM_PROBE_S=8 -- --accel-only --duration 5 --sensors-duration 0 --no-error-tests
 check "exit 0, 'accelerator tcg (... did not reach /init in 8 s ... Probing EDD ...)'" \
   eval 'rc hang 0 && has hang "accelerator tcg (.* did not reach /init in 8 s (last console line: Probing EDD"'
 check "decided within the probe limit ($(cat "$out/hang.s") s <= 20 s, initramfs included)" took_at_most hang 20
 
 echo "HIL_ACCEL=kvm on a hanging KVM: the watchdog stops the VM early, with the console tail"
-vm watchdog HIL_KVM_DEVICE="$dev" HIL_ACCEL=kvm FAKE_KVM=hang HIL_SILENCE_S=6 -- --duration 5 --no-error-tests
+vm watchdog HIL_KVM_DEVICE="$dev" HIL_ACCEL=kvm FAKE_KVM=hang HIL_SILENCE_S=6 -- --duration 5 --sensors-duration 0 --no-error-tests
 check "exit 1, 'the VM hung: no console output for 6 s', console tail with 'Probing EDD'" \
   eval 'rc watchdog 1 && has watchdog "the VM hung: no console output for 6 s" && has watchdog "| Probing EDD"'
 check "stopped after $(cat "$out/watchdog.s") s (<= 30 s, not the 285 s budget)" took_at_most watchdog 30
 
 echo "a KVM that passes the probe (it is chosen) and hangs in the run: the run is done again under TCG"
-vm retry HIL_KVM_DEVICE="$dev" FAKE_KVM=hang-after-probe HIL_SILENCE_S=10 HIL_KVM_PROBE_S=60 -- --duration 5 --no-error-tests
+vm retry HIL_KVM_DEVICE="$dev" FAKE_KVM=hang-after-probe HIL_SILENCE_S=10 HIL_KVM_PROBE_S=60 -- --duration 5 --sensors-duration 0 --no-error-tests
 check "'accelerator kvm (a probe boot under KVM reached /init ...)'" \
   has retry "accelerator kvm (a probe boot under KVM reached /init in"
 check "exit 0, 'again under TCG', results out, timings say tcg" \
