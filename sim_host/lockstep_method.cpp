@@ -1,5 +1,6 @@
 #include "lockstep_method.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -151,11 +152,10 @@ void LockstepMethod::publish_samples(double t_s, const std::array<State, kMaxVes
                       sample.message == plant::SensorMessage::kCogSog;
     const bool attitude =
         sample.message == plant::SensorMessage::kHeading || sample.message == plant::SensorMessage::kAttitude;
-    for (const LockstepFault& f : options_.faults) {
-      if (!active(f, sample.measured_s, i)) continue;
-      if ((f.kind == FaultKind::kGnssOutage && gnss) || (f.kind == FaultKind::kAttitudeOutage && attitude)) return true;
-    }
-    return false;
+    return std::ranges::any_of(options_.faults, [&](const LockstepFault& f) {
+      return active(f, sample.measured_s, i) &&
+             ((f.kind == FaultKind::kGnssOutage && gnss) || (f.kind == FaultKind::kAttitudeOutage && attitude));
+    });
   };
   samples_.publish_received(
       t_s, [this](int i) -> plant::PlantBus& { return buses_->plant(i); }, withhold,

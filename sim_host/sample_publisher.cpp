@@ -24,16 +24,16 @@ void SamplePublisher::observe(double t_s, const std::array<State, kMaxVessels>& 
 
 std::string SamplePublisher::counters_json(const std::array<std::string, kMaxVessels>& names) const {
   std::string json;
-  char buf[320];
+  std::array<char, 320> buf{};
   for (int i = 0; i < vessels_; ++i) {
     const SamplePublisherCounters& c = counters_[static_cast<std::size_t>(i)];
     const plant::SensorModel& m = *models_[static_cast<std::size_t>(i)];
-    std::snprintf(buf, sizeof buf,
+    (void)std::snprintf(buf.data(), buf.size(),
                   "%s\"%s\": {\"samples_published\": %ld, \"samples_withheld\": %ld, \"frames_sent\": %ld, "
                   "\"samples_dropped\": %u, \"queue_overflows\": %u}",
                   i == 0 ? "" : ", ", names[static_cast<std::size_t>(i)].c_str(), c.samples_published,
                   c.samples_withheld, c.frames_sent, m.samples_dropped(), m.queue_overflows());
-    json += buf;
+    json += buf.data();
   }
   return json;
 }

@@ -161,12 +161,32 @@ void print_link_counters(const usv::fleet::FleetLinkClient& link, const usv::fw:
                      static_cast<unsigned long long>(link.counters().trajectories_taken), c.degraded_cycles);
 }
 
+/// The kernel filters: the PGNs the vessel reads.
+usv::hal::SocketCanOptions can_options_for(const usv::fw::FirmwareConfig& config) {
+  usv::hal::SocketCanOptions can_options;
+  const std::array<std::uint32_t, 6> wanted = {usv::can::kPgnPositionRapid, usv::can::kPgnAttitude, usv::can::kPgnRateOfTurn,
+                                  usv::can::kPgnSpeedComponents, usv::can::kPgnRollRate,
+                                  usv::can::kPgnSystemTime};
+  for (std::uint32_t pgn : wanted) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
+  // The estimator's sensor set besides (docs/sensing.md): 129029 with the fix type, COG and SOG,
+  // the compass, the paddle wheel. Without them the kernel filter drops them before the decoder.
+  if (config.estimator) {
+    const std::array<std::uint32_t, 4> estimator_pgns = {usv::can::kPgnGnssPositionData, usv::can::kPgnCogSogRapid,
+                                                         usv::can::kPgnVesselHeading, usv::can::kPgnSpeedWater};
+    for (std::uint32_t pgn : estimator_pgns) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
+  }
+  return can_options;
+}
+
 /// With `estimator = on`, one line of the estimator's counters at exit (docs/hil.md: the HIL test
 /// reads it): totals over every measurement kind, the filter's own, and the fused count of the
 /// kinds the standard sensor set must (position, COG) and must not (the logs) have fed it.
 void print_estimator_counters(const usv::est::VesselEkf& ekf, const usv::fw::LoopCounters& c) {
   using usv::est::MeasurementKind;
-  unsigned long long fused = 0, rejected = 0, resets = 0, refused = 0;
+  unsigned long long fused = 0;
+  unsigned long long rejected = 0;
+  unsigned long long resets = 0;
+  unsigned long long refused = 0;
   for (int m = 0; m < usv::est::kMeasurementKindCount; ++m) {
     const usv::est::KindCounters& k = ekf.counters(static_cast<MeasurementKind>(m));
     fused += k.fused;
@@ -262,18 +282,7 @@ int main(int argc, char** argv) {
   usv::hal::UdpFleetLink udp;
   const bool use_link = config->link.transport == usv::fw::LinkConfig::Transport::kUdp;
   if (use_link && !load_fleet_key(*config, config_path, key, error)) return value_error(error);
-  usv::hal::SocketCanOptions can_options;
-  const std::array<std::uint32_t, 6> wanted = {usv::can::kPgnPositionRapid, usv::can::kPgnAttitude, usv::can::kPgnRateOfTurn,
-                                  usv::can::kPgnSpeedComponents, usv::can::kPgnRollRate,
-                                  usv::can::kPgnSystemTime};
-  for (std::uint32_t pgn : wanted) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
-  // The estimator's sensor set besides (docs/sensing.md): 129029 with the fix type, COG and SOG,
-  // the compass, the paddle wheel. Without them the kernel filter drops them before the decoder.
-  if (config->estimator) {
-    const std::array<std::uint32_t, 4> estimator_pgns = {usv::can::kPgnGnssPositionData, usv::can::kPgnCogSogRapid,
-                                                         usv::can::kPgnVesselHeading, usv::can::kPgnSpeedWater};
-    for (std::uint32_t pgn : estimator_pgns) can_options.pgns[static_cast<std::size_t>(can_options.pgn_count++)] = pgn;
-  }
+  const usv::hal::SocketCanOptions can_options = can_options_for(*config);
   usv::hal::SocketCanBus bus;
   if (!bus.open(iface, can_options, error)) return value_error(error);
   if (use_link) {
