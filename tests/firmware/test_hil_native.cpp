@@ -189,8 +189,8 @@ struct RtkHil {
                                                                 &buses->vessel_link(i), &buses->key());
       hil_buses[static_cast<std::size_t>(i)] =
           std::make_unique<MemoryHilBus>(buses->bus_network(i).endpoint(plant::SeparateBuses::kPlantEndpoint));
-      clock.add(i, apps[static_cast<std::size_t>(i)].get(), i == 0 ? kLeaderStartNs : kSecondNs + 3'000'000 * i,
-                static_cast<std::int64_t>(config->control.period_s * 1e9));
+      const std::int64_t start_ns = i == 0 ? kLeaderStartNs : kSecondNs + std::int64_t{3'000'000} * i;
+      clock.add(i, apps[static_cast<std::size_t>(i)].get(), start_ns, static_cast<std::int64_t>(config->control.period_s * 1e9));
     }
   }
 
