@@ -157,8 +157,10 @@ bool sensing_profile(const std::string& name_or_path, std::optional<plant::Senso
 
 fw::SensorDeclarations declarations_for(const plant::SensorProfile& p) {
   fw::SensorDeclarations d;
-  const double position_sigma_m = std::hypot(p.gnss_position.sigma, p.gnss_wander_sigma_m);
-  d.position_sigma_by_method_m[p.gnss_method & 0x0F] = std::max(position_sigma_m, 1e-3);
+  // The fixes' white part; their wander is declared as such (the estimator's consider states).
+  d.position_sigma_by_method_m[p.gnss_method & 0x0F] = std::max(p.gnss_position.sigma, 1e-3);
+  d.gnss_wander_sigma_m = p.gnss_wander_sigma_m;
+  d.gnss_wander_time_s = p.gnss_wander_time_s;
   // Before the first 129029 (at most 1 s): as declared for its fix type too.
   d.position_rapid_sigma_m = d.position_sigma_by_method_m[p.gnss_method & 0x0F];
   d.gnss_latency_s = p.gnss_position.latency_s;

@@ -19,6 +19,9 @@ namespace usv::est {
 ///    held value (the article's d_u changes at 1.4 N/s RMS, d_v at 0.44 N/s).
 ///  - Larger white roll and yaw moments while the observer holds: its held d_p, d_r drift too.
 ///  - Random walks of the gyro biases.
+///  - The GNSS position error's slow part as the consider states w_x, w_y: a first-order
+///    Gauss-Markov process of stationary sigma and correlation time per axis, as the receiver
+///    declares it (0: the receiver's error is white, as the estimator's bench assumes).
 struct ProcessNoise {
   double surge_force_psd_n2s = 1.0;          ///< white surge force (N^2 s = N^2 / Hz)
   double sway_force_psd_n2s = 1.0;           ///< white sway force (N^2 s)
@@ -37,6 +40,8 @@ struct ProcessNoise {
   double roll_gyro_bias_psd_rad2ps3 = 1e-8;  ///< random walk of b_p ((rad/s)^2 / s)
   double yaw_gyro_bias_psd_rad2ps3 = 1e-8;   ///< random walk of b_r ((rad/s)^2 / s)
   double position_psd_m2ps = 0.0;            ///< kinematic model error on x and y (m^2 / s)
+  double gnss_wander_sigma_m = 0.0;          ///< w_x, w_y: stationary sigma per axis (m)
+  double gnss_wander_time_s = 60.0;          ///< their correlation time (s)
 };
 
 /// The rates' sigmas apply when no gyro has been seen; a rate taken from its gyro gets the gyro

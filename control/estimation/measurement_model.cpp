@@ -20,14 +20,23 @@ ScalarModel direct(const EkfVector& s, int index) {
   return m;
 }
 
+/// A fix is the position plus the receiver's wander (a consider state, whose mean is 0).
+ScalarModel gnss_position(const EkfVector& s, int position, int wander) {
+  ScalarModel m;
+  m.value = s[position] + s[wander];
+  m.jacobian[position] = 1.0;
+  m.jacobian[wander] = 1.0;
+  return m;
+}
+
 }  // namespace
 
 ScalarModel measurement_model(MeasurementKind kind, const EkfVector& s) {
   switch (kind) {
     case MeasurementKind::kPositionNorth:
-      return direct(s, kX);
+      return gnss_position(s, kX, kGnssWanderX);
     case MeasurementKind::kPositionEast:
-      return direct(s, kY);
+      return gnss_position(s, kY, kGnssWanderY);
     case MeasurementKind::kHeading:
     case MeasurementKind::kAttitudeYaw:
       return direct(s, kPsi);

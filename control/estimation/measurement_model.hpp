@@ -8,7 +8,7 @@ namespace usv::est {
 /// h(s) and dh/ds of one scalar measurement at the state s.
 struct ScalarModel {
   double value = 0.0;                 ///< h(s), in the kind's unit
-  EkfRow jacobian = EkfRow::Zero();   ///< dh/ds, 1 x 10
+  EkfRow jacobian = EkfRow::Zero();   ///< dh/ds, 1 x 14
   /// False where h is not differentiable: SOG and COG at zero ground speed (value and
   /// jacobian are then zero and the measurement must not be fused).
   bool defined = true;
@@ -18,7 +18,7 @@ struct ScalarModel {
 double ground_speed_mps(const EkfVector& s);
 
 /// The model of a measurement of `kind` (docs/estimation.md, "Measurement models"):
-///   position north / east   x, y
+///   position north / east   x + w_x, y + w_y        (w: the GNSS wander, a consider state)
 ///   heading, attitude yaw   psi                      (compare wrapped)
 ///   attitude roll           phi
 ///   rate of turn            r cos(phi) + b_r         (the heading rate plus the yaw gyro bias)

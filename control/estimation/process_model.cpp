@@ -38,6 +38,10 @@ ProcessModel make_process_model(const VesselParams& params, const ProcessNoise& 
   model.force_error_decay_ps = 1.0 / noise.force_error_time_s;
   qc[kForceErrorU] = 2.0 * noise.surge_error_sigma_n * noise.surge_error_sigma_n * model.force_error_decay_ps;
   qc[kForceErrorV] = 2.0 * noise.sway_error_sigma_n * noise.sway_error_sigma_n * model.force_error_decay_ps;
+  model.gnss_wander_decay_ps = 1.0 / noise.gnss_wander_time_s;
+  const double wander_qc = 2.0 * noise.gnss_wander_sigma_m * noise.gnss_wander_sigma_m * model.gnss_wander_decay_ps;
+  qc[kGnssWanderX] = wander_qc;
+  qc[kGnssWanderY] = wander_qc;
   model.qc_held = qc;
   model.qc_held[kForceErrorU] = noise.surge_held_drift_psd_n2ps;
   model.qc_held[kForceErrorV] = noise.sway_held_drift_psd_n2ps;
@@ -54,8 +58,11 @@ EkfVector ekf_dynamics(const ProcessModel& model, const EkfVector& s, const Inpu
   EkfVector f = EkfVector::Zero();
   f.head<kStateDim>() = vessel_dynamics(model.params, s.head<kStateDim>(), tau, d);
   if (!held) {
-    f.tail<kConsiderDim>() = -model.force_error_decay_ps * s.tail<kConsiderDim>();
+    f[kForceErrorU] = -model.force_error_decay_ps * s[kForceErrorU];
+    f[kForceErrorV] = -model.force_error_decay_ps * s[kForceErrorV];
   }
+  f[kGnssWanderX] = -model.gnss_wander_decay_ps * s[kGnssWanderX];
+  f[kGnssWanderY] = -model.gnss_wander_decay_ps * s[kGnssWanderY];
   return f;
 }
 
@@ -68,6 +75,8 @@ EkfMatrix ekf_jacobian(const ProcessModel& model, const EkfVector& s, bool held)
     a(kForceErrorU, kForceErrorU) = -model.force_error_decay_ps;
     a(kForceErrorV, kForceErrorV) = -model.force_error_decay_ps;
   }
+  a(kGnssWanderX, kGnssWanderX) = -model.gnss_wander_decay_ps;
+  a(kGnssWanderY, kGnssWanderY) = -model.gnss_wander_decay_ps;
   return a;
 }
 
@@ -81,7 +90,7 @@ State propagate_mean(const VesselParams& q, const State& chi, const Input& tau, 
 
 void propagate(const ProcessModel& model, bool held, const Input& tau, const Disturbance& d_hat, double dt_s,
                EkfVector& s, EkfMatrix& p) {
-  // A's nonzeros from its parts (as ekf_jacobian() assembles them, without the dense 12 x 12).
+  // A's nonzeros from its parts (as ekf_jacobian() assembles them, without the dense 14 x 14).
   SparseEntries<kEkfStateDim> a;
   a.assign(vessel_state_jacobian(model.params, s.head<kStateDim>()));
   a.add(kU, kForceErrorU, 1.0 / model.params.m11());
@@ -90,6 +99,8 @@ void propagate(const ProcessModel& model, bool held, const Input& tau, const Dis
     a.add(kForceErrorU, kForceErrorU, -model.force_error_decay_ps);
     a.add(kForceErrorV, kForceErrorV, -model.force_error_decay_ps);
   }
+  a.add(kGnssWanderX, kGnssWanderX, -model.gnss_wander_decay_ps);
+  a.add(kGnssWanderY, kGnssWanderY, -model.gnss_wander_decay_ps);
   const EkfVector half_qd = (0.5 * dt_s) * (held ? model.qc_held : model.qc_running);
   // Phi (P + Qc h / 2) Phi' = (Phi (Phi M)')' with M symmetric, so M's row-major copy is M.
   RowMatrix m = p;

@@ -8,8 +8,9 @@
 ///   b'   = white (random walk)
 ///   e'   = -e / T + white    while the observer runs: Gauss-Markov, stationary sigma_e
 ///   e'   = white             while it holds (dead reckoning): a random walk of drift PSD q_h
-/// The mean of e is 0 and stays 0 (e is never estimated), so the mean is the vessel model under
-/// d_hat; e shapes the covariance only.
+///   w'   = -w / T_w + white  the GNSS wander: Gauss-Markov, stationary sigma_w, always
+/// The means of e and w are 0 and stay 0 (they are never estimated), so the mean is the vessel
+/// model under d_hat; e and w shape the covariance only.
 #include "estimation/ekf_settings.hpp"
 #include "estimation/ekf_state.hpp"
 #include "estimation/sparse_entries.hpp"
@@ -20,22 +21,24 @@ namespace usv::est {
 /// The constants of the process model, derived once from the parameters and the settings.
 struct ProcessModel {
   VesselParams params;
-  EkfVector qc_running = EkfVector::Zero();  ///< diagonal of Qc while the observer runs (12)
-  EkfVector qc_held = EkfVector::Zero();     ///< diagonal of Qc while it holds (12)
+  EkfVector qc_running = EkfVector::Zero();  ///< diagonal of Qc while the observer runs (14)
+  EkfVector qc_held = EkfVector::Zero();     ///< diagonal of Qc while it holds (14)
   double force_error_decay_ps = 0.0;         ///< 1 / T of e while the observer runs (1/s)
+  double gnss_wander_decay_ps = 0.0;         ///< 1 / T_w of w (1/s)
 };
 
 /// Qc = G W G': white force PSDs divided by m_ii^2 on u, v, p, r ((m/s^2)^2 s, (rad/s^2)^2 s),
-/// bias PSDs on b_p, b_r, position PSD on x, y, and on e_u, e_v 2 sigma_e^2 / T (running) or the
-/// held drift PSD (N^2 / s).
+/// bias PSDs on b_p, b_r, position PSD on x, y, on e_u, e_v 2 sigma_e^2 / T (running) or the
+/// held drift PSD (N^2 / s), and on w_x, w_y 2 sigma_w^2 / T_w (m^2 / s).
 ProcessModel make_process_model(const VesselParams& params, const ProcessNoise& noise);
 
-/// s' = f(s, tau, d_hat): [vessel_dynamics(chi, tau, d_hat + [e_u, e_v, 0, 0]); 0; 0; -e / T or 0].
+/// s' = f(s, tau, d_hat):
+///   [vessel_dynamics(chi, tau, d_hat + [e_u, e_v, 0, 0]); 0; 0; -e / T or 0; -w / T_w].
 EkfVector ekf_dynamics(const ProcessModel& model, const EkfVector& s, const Input& tau, const Disturbance& d_hat,
                        bool held);
 
-/// df/ds (12 x 12): vessel_state_jacobian in the top-left 8 x 8, du'/de_u = 1 / m11,
-/// dv'/de_v = 1 / m22, de'/de = -1 / T (running) or 0 (held), zero elsewhere.
+/// df/ds (14 x 14): vessel_state_jacobian in the top-left 8 x 8, du'/de_u = 1 / m11,
+/// dv'/de_v = 1 / m22, de'/de = -1 / T (running) or 0 (held), dw'/dw = -1 / T_w, zero elsewhere.
 EkfMatrix ekf_jacobian(const ProcessModel& model, const EkfVector& s, bool held);
 
 /// One substep of length dt_s (> 0, <= 0.01 s intended) with tau and d_hat held:
@@ -46,8 +49,8 @@ EkfMatrix ekf_jacobian(const ProcessModel& model, const EkfVector& s, bool held)
 ///                Qd = integral of e^{A t} Qc e^{A' t} over the substep, whose error is
 ///                (A^2 Qc + 2 A Qc A' + Qc A'^2) dt^3 / 12, about (omega dt)^2 / 12 of Qd for the
 ///                fastest mode (roll, omega = 5.8 rad/s): 3e-4 at 10 ms, 2e-5 at 2.5 ms.
-/// Phi M Phi' is applied by Horner's scheme with A's nonzeros (SparseEntries, 28 of 144): six
-/// sparse products of about 340 multiply-adds instead of dense 12 x 12 x 12 ones. P stays
+/// Phi M Phi' is applied by Horner's scheme with A's nonzeros (SparseEntries, 30 of 196): six
+/// sparse products of about 420 multiply-adds instead of dense 14 x 14 x 14 ones. P stays
 /// symmetric (symmetrized).
 void propagate(const ProcessModel& model, bool held, const Input& tau, const Disturbance& d_hat, double dt_s,
                EkfVector& s, EkfMatrix& p);

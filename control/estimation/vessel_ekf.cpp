@@ -74,7 +74,8 @@ bool VesselEkf::settings_valid(const EkfSettings& s) {
        non_negative_finite(q.roll_gyro_bias_psd_rad2ps3) && non_negative_finite(q.yaw_gyro_bias_psd_rad2ps3) &&
        non_negative_finite(q.position_psd_m2ps) && non_negative_finite(q.surge_error_sigma_n) &&
        non_negative_finite(q.sway_error_sigma_n) && positive_finite(q.force_error_time_s) &&
-       non_negative_finite(q.surge_held_drift_psd_n2ps) && non_negative_finite(q.sway_held_drift_psd_n2ps);
+       non_negative_finite(q.surge_held_drift_psd_n2ps) && non_negative_finite(q.sway_held_drift_psd_n2ps) &&
+       non_negative_finite(q.gnss_wander_sigma_m) && positive_finite(q.gnss_wander_time_s);
   ok = ok && positive_finite(i.position_m) && positive_finite(i.roll_rad) && positive_finite(i.heading_rad) &&
        positive_finite(i.surge_mps) && positive_finite(i.sway_mps) && positive_finite(i.roll_rate_radps) &&
        positive_finite(i.yaw_rate_radps) && positive_finite(i.gyro_bias_radps);
@@ -400,12 +401,19 @@ bool VesselEkf::initialize_from_fixes(double t_s) {
   const ProcessNoise& q = settings_.process_noise;
   EkfVector sigma;
   sigma << i.position_m, i.position_m, i.roll_rad, i.heading_rad, i.surge_mps, i.sway_mps, i.roll_rate_radps,
-      i.yaw_rate_radps, i.gyro_bias_radps, i.gyro_bias_radps, q.surge_error_sigma_n, q.sway_error_sigma_n;
+      i.yaw_rate_radps, i.gyro_bias_radps, i.gyro_bias_radps, q.surge_error_sigma_n, q.sway_error_sigma_n,
+      q.gnss_wander_sigma_m, q.gnss_wander_sigma_m;
   p_ = sigma.cwiseAbs2().asDiagonal();
   // A rate taken from its gyro carries the gyro's bias: with p = z_p (b_p = 0) the errors are
   // e_p = -b_p - n and e_b = b_p, so Var(e_p) = sigma_b^2 + R and Cov(e_p, e_b) = -sigma_b^2
   // (likewise r = z_r / cos(phi)). A diagonal P0 would ignore that the two errors cancel in the
   // measurement and stay overconfident in the bias for tens of seconds.
+  // Likewise the position taken from a fix carries the fix's wander w: e_x = w + n, e_w = -w.
+  const double wander_var = q.gnss_wander_sigma_m * q.gnss_wander_sigma_m;
+  p_(kX, kX) += wander_var;
+  p_(kY, kY) += wander_var;
+  p_(kX, kGnssWanderX) = p_(kGnssWanderX, kX) = -wander_var;
+  p_(kY, kGnssWanderY) = p_(kGnssWanderY, kY) = -wander_var;
   const double bias_var = i.gyro_bias_radps * i.gyro_bias_radps;
   if (roll_rate) {
     p_(kP, kP) = bias_var + f.variance[at(MeasurementKind::kRollRate)];

@@ -88,7 +88,7 @@ struct FilterCounters {
 struct StepWork {
   int horizon_steps = 0;        ///< kept steps the fusion horizon moved over
   int measurements = 0;         ///< measurements taken from the buffer (fused, gated, skipped or initializing)
-  int covariance_substeps = 0;  ///< propagate() calls: 12-state mean and covariance, the costly part
+  int covariance_substeps = 0;  ///< propagate() calls: 14-state mean and covariance, the costly part
   int correction_substeps = 0;  ///< propagate_correction() calls: the output predictor's correction, 8-vector
   int output_substeps = 0;      ///< propagate_mean() calls of the output predictor, 8 states
 };
@@ -147,10 +147,10 @@ class VesselEkf {
   /// wrapped (continuous). Its uncertainty is about the horizon's grown by the delay.
   const State& state() const { return output_; }
   /// [b_p, b_r] (rad/s) at the horizon.
-  Eigen::Vector2d gyro_bias_radps() const { return s_.tail<2>(); }
+  Eigen::Vector2d gyro_bias_radps() const { return s_.segment<2>(kBiasP); }
   /// The full estimate at the horizon (the consider states e_u, e_v are always 0).
   const EkfVector& horizon_state() const { return s_; }
-  /// Its covariance (12 x 12).
+  /// Its covariance (14 x 14).
   const EkfMatrix& horizon_covariance() const { return p_; }
   /// True while the process model uses the held-observer noise at the horizon: dead reckoning,
   /// and held_noise_after_s after it.
@@ -211,8 +211,8 @@ class VesselEkf {
 
   EkfSettings settings_;
   ProcessModel model_;  ///< the parameters and the process noise intensities
-  EkfVector s_ = EkfVector::Zero();  ///< estimate at the horizon, 12
-  EkfMatrix p_ = EkfMatrix::Zero();  ///< its covariance, 12 x 12
+  EkfVector s_ = EkfVector::Zero();  ///< estimate at the horizon, 14
+  EkfMatrix p_ = EkfMatrix::Zero();  ///< its covariance, 14 x 14
   State output_ = State::Zero();     ///< the output predictor's state at the present, 8
   double now_s_ = 0.0;
   double horizon_s_ = 0.0;

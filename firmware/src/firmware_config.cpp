@@ -26,6 +26,8 @@ constexpr bounds::Range kSensorLatencyS{0.0, 0.5};
 constexpr bounds::Range kSensorSigma{0.0, 100.0, true, false};
 constexpr bounds::Range kSensorRateHz{0.0, 100.0, true, false};
 constexpr bounds::Range kBiasWalk{0.0, 1e-2};
+constexpr bounds::Range kWanderSigma{0.0, 100.0};
+constexpr bounds::Range kWanderTimeS{0.0, 86400.0, true, false};
 constexpr bounds::Range kSigmaLimitM{0.0, 1000.0, true, false};
 
 /// Which sensors are fitted: `estimator.<name> = on|off`.
@@ -42,6 +44,8 @@ std::vector<EstimatorKey> estimator_keys(SensorDeclarations& x) {
           {"estimator.position_sigma_rtk_fixed_m", &x.position_sigma_by_method_m[4], kSensorSigma},
           {"estimator.position_sigma_rtk_float_m", &x.position_sigma_by_method_m[5], kSensorSigma},
           {"estimator.position_rapid_sigma_m", &x.position_rapid_sigma_m, kSensorSigma},
+          {"estimator.gnss_wander_sigma_m", &x.gnss_wander_sigma_m, kWanderSigma},
+          {"estimator.gnss_wander_time_s", &x.gnss_wander_time_s, kWanderTimeS},
           {"estimator.velocity_sigma_mps", &x.velocity_sigma_mps, kSensorSigma},
           {"estimator.cog_floor_rad", &x.cog_floor_rad, kSensorSigma},
           {"estimator.heading_latency_s", &x.heading_latency_s, kSensorLatencyS},

@@ -40,6 +40,8 @@ est::EkfSettings ekf_settings(const SensorDeclarations& d, double period_s) {
   s.initial.gyro_bias_radps = d.gyro_bias_sigma_radps;
   s.process_noise.roll_gyro_bias_psd_rad2ps3 = d.gyro_bias_walk_psd_rad2ps3;
   s.process_noise.yaw_gyro_bias_psd_rad2ps3 = d.gyro_bias_walk_psd_rad2ps3;
+  s.process_noise.gnss_wander_sigma_m = d.gnss_wander_sigma_m;
+  s.process_noise.gnss_wander_time_s = d.gnss_wander_time_s;
   s.dead_reckoning_after_s = std::max(s.dead_reckoning_after_s, 5.0 / d.gnss_rate_hz);
   if (!d.heading_sensor) {
     s.sensor(est::MeasurementKind::kHeading).required = false;

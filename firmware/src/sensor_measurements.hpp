@@ -29,6 +29,10 @@ struct SensorDeclarations {
                                                        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   /// 129025 without a 129029 (its fix type) in the last kFixTypeTimeoutS.
   double position_rapid_sigma_m = 1.0;
+  /// The position error's slow part, per axis (the sigmas above are its white part): stationary
+  /// sigma (m) and correlation time (s) of a first-order Gauss-Markov process. 0: white only.
+  double gnss_wander_sigma_m = 0.0;
+  double gnss_wander_time_s = 60.0;
   double velocity_sigma_mps = 0.05;       ///< 129026: SOG, and COG's velocity term (EkfSettings)
   double cog_floor_rad = 0.001;           ///< 129026: COG's variance besides the velocity term
   double heading_latency_s = 0.05;

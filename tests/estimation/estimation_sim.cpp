@@ -45,11 +45,19 @@ CaseOneRun::CaseOneRun(const RunConfig& config, const VesselParams& params)
     force_error_ << config.truth_noise.surge_error_sigma_n * normal_(rng_),
         config.truth_noise.sway_error_sigma_n * normal_(rng_);
   }
+  // Drawn only when there is a wander, so that the runs without one keep their random sequence.
+  if (config.gnss_wander_sigma_m > 0.0) {
+    wander_m_ << config.gnss_wander_sigma_m * normal_(rng_), config.gnss_wander_sigma_m * normal_(rng_);
+  }
   history_.reserve(static_cast<std::size_t>(std::ceil(config.duration_s / kTruthStepS)) + 4);
-  EkfVector s;
-  s << chi_, bias_, force_error_;
-  history_.push_back(s);
+  history_.push_back(truth_now());
   sample_sensors(0.0);
+}
+
+EkfVector CaseOneRun::truth_now() const {
+  EkfVector s;
+  s << chi_, bias_, force_error_, wander_m_;
+  return s;
 }
 
 EkfVector CaseOneRun::truth_at(double t_s) const {
@@ -80,8 +88,8 @@ void CaseOneRun::sample_sensors(double t) {
   const auto sq = [](double x) { return x * x; };
   if (gnss && due(s.gnss_position, t)) {
     const double var = sq(s.gnss_position.sigma);
-    queue(MeasurementKind::kPositionNorth, t, chi_[kX], s.gnss_position.sigma, s.gnss_position, var);
-    queue(MeasurementKind::kPositionEast, t, chi_[kY], s.gnss_position.sigma, s.gnss_position, var);
+    queue(MeasurementKind::kPositionNorth, t, chi_[kX] + wander_m_[0], s.gnss_position.sigma, s.gnss_position, var);
+    queue(MeasurementKind::kPositionEast, t, chi_[kY] + wander_m_[1], s.gnss_position.sigma, s.gnss_position, var);
   }
   if (gnss && due(s.gnss_velocity, t)) {
     // The receiver's velocity with white noise per axis; SOG and COG are computed from it.
@@ -183,9 +191,14 @@ bool CaseOneRun::advance(VesselEkf& filter) {
         force_error_[1] = decay * force_error_[1] + keep * q.sway_error_sigma_n * normal_(rng_);
       }
     }
-    EkfVector s;
-    s << chi_, bias_, force_error_;
-    history_.push_back(s);
+    if (config_.gnss_wander_sigma_m > 0.0) {
+      // The wander, discretized exactly.
+      const double wander_decay = std::exp(-kTruthStepS / config_.gnss_wander_time_s);
+      wander_m_ = wander_decay * wander_m_ + std::sqrt(1.0 - wander_decay * wander_decay) *
+                                                 config_.gnss_wander_sigma_m *
+                                                 Eigen::Vector2d(normal_(rng_), normal_(rng_));
+    }
+    history_.push_back(truth_now());
     sample_sensors(t0 + kTruthStepS);
   }
   pushes_refused_ = 0;

@@ -69,6 +69,10 @@ struct RunConfig {
   /// true: d_hat from the disturbance observer on the filter's output; false: the article's d.
   bool observer_d_hat = false;
   SensorSet sensors{};
+  /// The GNSS position error's slow part, added to every fix: a first-order Gauss-Markov process
+  /// per axis of this stationary sigma (m; 0: none) and correlation time (s), started stationary.
+  double gnss_wander_sigma_m = 0.0;
+  double gnss_wander_time_s = 60.0;
   /// GNSS (position, SOG, COG) silent for measurement times in [start, end).
   double gnss_outage_start_s = 1e300;
   double gnss_outage_end_s = -1e300;
@@ -88,8 +92,9 @@ class CaseOneRun {
   double time_s() const { return now_s_; }
   static constexpr double kFilterStepS = 0.01;
   static constexpr double kTruthStepS = 0.0025;
-  /// The true [chi; b_p; b_r; e_u; e_v] at time t_s (a multiple of the truth step, within the run
-  /// so far); e is d - d_hat without the white part (zero in the observer mode).
+  /// The true [chi; b_p; b_r; e_u; e_v; w_x; w_y] at time t_s (a multiple of the truth step,
+  /// within the run so far); e is d - d_hat without the white part (zero in the observer mode),
+  /// w the GNSS wander.
   EkfVector truth_at(double t_s) const;
   /// The last step's push results.
   int pushes_refused() const { return pushes_refused_; }
@@ -120,6 +125,8 @@ class CaseOneRun {
   State chi_ = State::Zero();
   Eigen::Vector2d bias_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d force_error_ = Eigen::Vector2d::Zero();  ///< e_u, e_v (N), matched mode
+  Eigen::Vector2d wander_m_ = Eigen::Vector2d::Zero();     ///< w_x, w_y (m)
+  EkfVector truth_now() const;
   bool filter_dead_reckoning_ = false;  ///< VesselEkf::process_noise_held(): the truth's e and moments follow it
   Input tau_ = Input::Zero();
   Input tau_previous_ = Input::Zero();

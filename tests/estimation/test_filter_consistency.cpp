@@ -24,16 +24,25 @@ struct MonteCarloFigures {
   std::array<double, kMeasurementKindCount> rejected{};
 };
 
-/// NEES every 0.5 s of horizon time from settle_s to the end of the runs.
-MonteCarloFigures monte_carlo(int runs, bool observer_d_hat, double settle_s) {
+/// NEES every 0.5 s of horizon time from settle_s to the end of the runs; base's seed is replaced
+/// by 5000 + run. position_variance_m2 > 0 replaces every position fix's declared variance.
+MonteCarloFigures monte_carlo(int runs, const RunConfig& base, const EkfSettings& settings, double settle_s,
+                              double position_variance_m2 = 0.0) {
   MonteCarloFigures f;
   EkfVector error_sq = EkfVector::Zero(), variance = EkfVector::Zero();
   for (int run = 0; run < runs; ++run) {
-    RunConfig config;
+    RunConfig config = base;
     config.seed = 5000 + static_cast<std::uint64_t>(run);
-    config.observer_d_hat = observer_d_hat;
     CaseOneRun sim(config);
-    VesselEkf filter(VesselParams{}, EkfSettings{});
+    if (position_variance_m2 > 0.0) {
+      sim.tamper = [position_variance_m2](Measurement& m) {
+        if (m.kind == MeasurementKind::kPositionNorth || m.kind == MeasurementKind::kPositionEast) {
+          m.variance = position_variance_m2;
+        }
+        return true;
+      };
+    }
+    VesselEkf filter(VesselParams{}, settings);
     filter.reset(0.0);
     std::size_t sample = 0;
     while (sim.advance(filter)) {
@@ -80,7 +89,7 @@ TEST(FilterConsistency, NeesOfFiftyMonteCarloRunsIsInsideItsChiSquareBounds) {
   const double high = chi_square_quantile(0.975, runs * n) / runs;
   EXPECT_NEAR(low, 439.936 / 50, 1e-3);  // chi2(0.025, 500) / 50 (mpmath)
   EXPECT_NEAR(high, 563.8515 / 50, 1e-3);
-  const MonteCarloFigures f = monte_carlo(runs, false, 10.0);
+  const MonteCarloFigures f = monte_carlo(runs, RunConfig{}, EkfSettings{}, 10.0);
   print("matched noise, 50 runs", f, low, high);
   // 10 s .. 99.5 s every 0.5 s: the horizon ends the 100 s run fusion_delay_s (0.1 s) behind.
   ASSERT_EQ(f.nees_mean.size(), 180u);
@@ -117,7 +126,9 @@ TEST(FilterConsistency, ObserverDrivenRunsStayNearTheirChiSquareBounds) {
   const double n = kEstimatedDim;
   const double low = chi_square_quantile(0.025, runs * n) / runs;
   const double high = chi_square_quantile(0.975, runs * n) / runs;
-  const MonteCarloFigures f = monte_carlo(runs, true, 10.0);
+  RunConfig config;
+  config.observer_d_hat = true;
+  const MonteCarloFigures f = monte_carlo(runs, config, EkfSettings{}, 10.0);
   print("observer d_hat, 10 runs", f, low, high);
   EXPECT_GE(f.nees_time_mean, low);
   EXPECT_LE(f.nees_time_mean, 1.25 * high);
@@ -127,6 +138,54 @@ TEST(FilterConsistency, ObserverDrivenRunsStayNearTheirChiSquareBounds) {
     EXPECT_GE(f.nis_sum[i] / f.fused[i], 0.8) << "kind " << k;
     EXPECT_LE(f.nis_sum[i] / f.fused[i], 1.25) << "kind " << k;
   }
+}
+
+}  // namespace
+}  // namespace usv::est::test
+
+namespace usv::est::test {
+namespace {
+
+// A receiver whose error wanders (5 cm over 30 s beside 1.5 cm of white noise, sbas-like in
+// shape, rtk-like in size). The filter that declares the wander (its consider states w_x, w_y)
+// stays consistent; the filter that takes the whole error as white, the usual shortcut, averages
+// the wander away and is overconfident in position: its NEES leaves the bounds upwards.
+RunConfig wandering_receiver() {
+  RunConfig config;
+  config.gnss_wander_sigma_m = 0.05;
+  config.gnss_wander_time_s = 30.0;
+  return config;
+}
+
+TEST(FilterConsistency, WanderingGnssErrorAsConsiderStatesIsConsistent) {
+  const int runs = 50;
+  const double low = chi_square_quantile(0.025, runs * kEstimatedDim) / runs;
+  const double high = chi_square_quantile(0.975, runs * kEstimatedDim) / runs;
+  const RunConfig config = wandering_receiver();
+  EkfSettings settings;
+  settings.process_noise.gnss_wander_sigma_m = config.gnss_wander_sigma_m;
+  settings.process_noise.gnss_wander_time_s = config.gnss_wander_time_s;
+  const MonteCarloFigures f = monte_carlo(runs, config, settings, 10.0);
+  print("wandering GNSS, declared, 50 runs", f, low, high);
+  EXPECT_GE(f.nees_time_mean, low);
+  EXPECT_LE(f.nees_time_mean, high);
+  // Position in particular: its error is mostly the wander, which the fixes cannot average down.
+  for (const int i : {int{kX}, int{kY}}) {
+    EXPECT_GT(f.error_to_variance[i], 0.7) << i;
+    EXPECT_LT(f.error_to_variance[i], 1.4) << i;
+  }
+}
+
+TEST(FilterConsistency, WanderingGnssErrorTakenAsWhiteIsOverconfident) {
+  const int runs = 20;
+  const double high = chi_square_quantile(0.975, runs * kEstimatedDim) / runs;
+  const RunConfig config = wandering_receiver();
+  const double white_m = config.sensors.gnss_position.sigma;
+  const double all_as_white_m2 = white_m * white_m + config.gnss_wander_sigma_m * config.gnss_wander_sigma_m;
+  const MonteCarloFigures f = monte_carlo(runs, config, EkfSettings{}, 10.0, all_as_white_m2);
+  print("wandering GNSS, taken as white, 20 runs", f, 0.0, high);
+  EXPECT_GT(f.nees_time_mean, high);
+  for (const int i : {int{kX}, int{kY}}) EXPECT_GT(f.error_to_variance[i], 2.0) << i;
 }
 
 }  // namespace

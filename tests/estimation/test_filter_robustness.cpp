@@ -282,7 +282,8 @@ TEST(Outliers, AreRejectedCountedAndLeaveTheEstimateAsIfTheyHadNeverArrived) {
         EXPECT_LT(std::abs(with.output[a] - without.output[a]), 1e-3 * sigma_a) << "seed " << seed << " state " << a;
       }
       for (int b = 0; b < kEkfStateDim; ++b) {
-        EXPECT_LT(std::abs(with.p(a, b) - without.p(a, b)), 1e-3 * sigma_a * std::sqrt(without.p(b, b)))
+        // LE: the wander's block is exactly 0 on this white-noise bench.
+        EXPECT_LE(std::abs(with.p(a, b) - without.p(a, b)), 1e-3 * sigma_a * std::sqrt(without.p(b, b)))
             << "seed " << seed << " P " << a << ", " << b;
       }
     }

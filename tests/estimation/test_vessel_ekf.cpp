@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "estimation/process_model.hpp"
 #include "estimation/vessel_ekf.hpp"
@@ -141,6 +142,36 @@ TEST(VesselEkf, InitializesFromTheFirstFixesOfPositionAndHeading) {
   EXPECT_EQ(s[kBiasP], 0.0);
   // The rate taken from the gyro is correlated with the gyro's bias (P0).
   EXPECT_LT(ekf.horizon_covariance()(kR, kBiasR), 0.0);
+}
+
+TEST(VesselEkf, InitializesThePositionCorrelatedWithTheDeclaredWander) {
+  // The first fix carries the receiver's wander w: e_x = w + n and e_w = -w, so P0 has
+  // Var(e_x) = sigma0^2 + sigma_w^2 and Cov(e_x, e_w) = -sigma_w^2 (docs/estimation.md).
+  EkfSettings settings;
+  settings.process_noise.gnss_wander_sigma_m = 0.3;
+  const State chi = moving_state();
+  VesselEkf ekf(VesselParams{}, settings);
+  ASSERT_TRUE(ekf.reset(0.0));
+  ekf.push(measurement(MeasurementKind::kPositionNorth, 0.005, chi[kX], 1e-4));
+  ekf.push(measurement(MeasurementKind::kPositionEast, 0.005, chi[kY], 1e-4));
+  ekf.push(measurement(MeasurementKind::kHeading, 0.006, chi[kPsi], 1e-5));
+  ekf.push(measurement(MeasurementKind::kRollRate, 0.006, chi[kP] + 0.002, 1e-6));
+  for (int k = 0; k < 12 && !ekf.initialized(); ++k) ekf.step(0.01, Input::Zero(), Disturbance::Zero());
+  ASSERT_TRUE(ekf.initialized());
+  const EkfMatrix& p = ekf.horizon_covariance();
+  const double w2 = 0.09;
+  for (const auto& [pos, wander] : {std::pair{int{kX}, int{kGnssWanderX}}, std::pair{int{kY}, int{kGnssWanderY}}}) {
+    EXPECT_NEAR(p(wander, wander), w2, 1e-6);
+    EXPECT_NEAR(p(pos, wander), -w2, 1e-3);
+    EXPECT_GT(p(pos, pos), w2);
+    // The fix is x + w: its predicted variance is the white part only, not sigma_w^2 on top.
+    const double fix_variance = p(pos, pos) + 2.0 * p(pos, wander) + p(wander, wander);
+    EXPECT_NEAR(fix_variance, p(pos, pos) - w2, 1e-3);
+  }
+  // The wander is a consider state: never estimated.
+  EXPECT_EQ(ekf.horizon_state()[kGnssWanderX], 0.0);
+  // The gyro biases are the bias states (not the consider block at the tail).
+  EXPECT_EQ(ekf.gyro_bias_radps(), ekf.horizon_state().segment<2>(kBiasP));
 }
 
 /// A filter initialized on moving_state() and stepped 1 s with exact fixes at 10 Hz.

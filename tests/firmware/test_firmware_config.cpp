@@ -346,6 +346,8 @@ TEST(FirmwareConfigEstimator, DeclarationsRoundTripAndNeedTheEstimator) {
   SensorDeclarations d;
   d.gnss_latency_s = 0.07;
   d.position_sigma_by_method_m[4] = 0.0085;
+  d.gnss_wander_sigma_m = 0.006;
+  d.gnss_wander_time_s = 45.0;
   d.heading_sensor = false;
   d.position_sigma_limit_m = 0.8;
   const std::optional<FirmwareConfig> on =
@@ -358,6 +360,9 @@ TEST(FirmwareConfigEstimator, DeclarationsRoundTripAndNeedTheEstimator) {
   const ctl::VesselControllerSettings s = vessel_controller_settings(*on);
   ASSERT_TRUE(s.estimator.has_value());
   EXPECT_EQ(s.estimator->position_sigma_limit_m, 0.8);
+  // The wander reaches the estimator's consider states.
+  EXPECT_EQ(s.estimator->process_noise.gnss_wander_sigma_m, 0.006);
+  EXPECT_EQ(s.estimator->process_noise.gnss_wander_time_s, 45.0);
   // Without a heading sensor the AHRS yaw is the required heading.
   EXPECT_FALSE(s.estimator->sensor(est::MeasurementKind::kHeading).required);
   EXPECT_TRUE(s.estimator->sensor(est::MeasurementKind::kAttitudeYaw).required);
