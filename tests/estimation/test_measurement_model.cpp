@@ -26,7 +26,8 @@ EkfVector random_ekf_state(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   EkfVector s;
   s << 50 * uni(rng), 50 * uni(rng), 0.4 * uni(rng), 4.0 * uni(rng), 0.1 + 1.5 * std::abs(uni(rng)), 0.5 * uni(rng),
-      0.5 * uni(rng), 0.5 * uni(rng), 0.01 * uni(rng), 0.01 * uni(rng), 2.0 * uni(rng), 2.0 * uni(rng);
+      0.5 * uni(rng), 0.5 * uni(rng), 0.01 * uni(rng), 0.01 * uni(rng), 2.0 * uni(rng), 2.0 * uni(rng), 0.1 * uni(rng),
+      0.1 * uni(rng);
   return s;
 }
 
@@ -72,8 +73,9 @@ TEST(MeasurementModel, ValuesAreWhatTheSensorsMeasure) {
     const State chi_dot = vessel_dynamics(params, chi, Input::Zero(), Disturbance::Zero());
     EXPECT_NEAR(measurement_model(MeasurementKind::kRateOfTurn, s).value, chi_dot[kPsi] + s[kBiasR], 1e-12);
     EXPECT_NEAR(measurement_model(MeasurementKind::kRollRate, s).value, chi_dot[kPhi] + s[kBiasP], 1e-12);
-    EXPECT_EQ(measurement_model(MeasurementKind::kPositionNorth, s).value, s[kX]);
-    EXPECT_EQ(measurement_model(MeasurementKind::kPositionEast, s).value, s[kY]);
+    // A fix is the position plus the receiver's wander (a consider state).
+    EXPECT_EQ(measurement_model(MeasurementKind::kPositionNorth, s).value, s[kX] + s[kGnssWanderX]);
+    EXPECT_EQ(measurement_model(MeasurementKind::kPositionEast, s).value, s[kY] + s[kGnssWanderY]);
     EXPECT_EQ(measurement_model(MeasurementKind::kHeading, s).value, s[kPsi]);
     EXPECT_EQ(measurement_model(MeasurementKind::kAttitudeYaw, s).value, s[kPsi]);
     EXPECT_EQ(measurement_model(MeasurementKind::kAttitudeRoll, s).value, s[kPhi]);

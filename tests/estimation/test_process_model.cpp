@@ -20,7 +20,7 @@ EkfVector random_process_state(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   EkfVector s;
   s << 30 * uni(rng), 30 * uni(rng), 0.3 * uni(rng), 3.0 * uni(rng), 0.2 + std::abs(uni(rng)), 0.3 * uni(rng),
-      0.5 * uni(rng), 0.4 * uni(rng), 0.01 * uni(rng), 0.01 * uni(rng), 0.0, 0.0;
+      0.5 * uni(rng), 0.4 * uni(rng), 0.01 * uni(rng), 0.01 * uni(rng), 0.0, 0.0, 0.0, 0.0;
   return s;
 }
 
