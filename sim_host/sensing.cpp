@@ -39,16 +39,10 @@ struct NumberKey {
   double scale = 1.0;
 };
 
-constexpr bounds::Range kRateHz{0.0, 100.0, true, false};
-constexpr bounds::Range kLatencyS{0.0, 0.5};
-constexpr bounds::Range kSigmaM{0.0, 100.0};
 constexpr bounds::Range kSigmaMps{0.0, 10.0};
 constexpr bounds::Range kSigmaDeg{0.0, 30.0};
 constexpr bounds::Range kSigmaDegps{0.0, 10.0};
 constexpr bounds::Range kDropout{0.0, 1.0, false, true};
-constexpr bounds::Range kWanderTimeS{0.0, 86400.0, true, false};
-constexpr bounds::Range kBiasWalk{0.0, 1e-2};
-constexpr bounds::Range kSigmaLimitM{0.0, 1000.0, true, false};
 
 struct StreamKeys {
   std::string name;
@@ -59,7 +53,7 @@ struct StreamKeys {
 };
 
 std::vector<StreamKeys> stream_keys(plant::SensorProfile& p) {
-  return {{"gnss_position", &p.gnss_position, "sigma_m", kSigmaM, 1.0},
+  return {{"gnss_position", &p.gnss_position, "sigma_m", bounds::kGnssSigmaM, 1.0},
           {"gnss_velocity", &p.gnss_velocity, "sigma_mps", kSigmaMps, 1.0},
           {"heading", &p.heading, "sigma_deg", kSigmaDeg, plant::kDegToRad},
           {"attitude", &p.attitude, "roll_sigma_deg", kSigmaDeg, plant::kDegToRad},
@@ -72,18 +66,18 @@ std::vector<StreamKeys> stream_keys(plant::SensorProfile& p) {
 std::vector<NumberKey> number_keys(plant::SensorProfile& p) {
   std::vector<NumberKey> keys;
   for (const StreamKeys& s : stream_keys(p)) {
-    keys.push_back({s.name + ".rate_hz", &s.stream->rate_hz, kRateHz});
-    keys.push_back({s.name + ".latency_s", &s.stream->latency_s, kLatencyS});
+    keys.push_back({s.name + ".rate_hz", &s.stream->rate_hz, bounds::kSensorRateHz});
+    keys.push_back({s.name + ".latency_s", &s.stream->latency_s, bounds::kSensorLatencyS});
     keys.push_back({s.name + ".dropout", &s.stream->dropout_fraction, kDropout});
     if (!s.sigma_key.empty()) keys.push_back({s.name + "." + s.sigma_key, &s.stream->sigma, s.sigma_range, s.sigma_scale});
   }
-  keys.push_back({"gnss_position.wander_sigma_m", &p.gnss_wander_sigma_m, kSigmaM});
-  keys.push_back({"gnss_position.wander_time_s", &p.gnss_wander_time_s, kWanderTimeS});
+  keys.push_back({"gnss_position.wander_sigma_m", &p.gnss_wander_sigma_m, bounds::kGnssSigmaM});
+  keys.push_back({"gnss_position.wander_time_s", &p.gnss_wander_time_s, bounds::kGnssWanderTimeS});
   keys.push_back({"attitude.yaw_sigma_deg", &p.attitude_yaw_sigma_rad, kSigmaDeg, plant::kDegToRad});
   keys.push_back({"gyro.density_degps_rthz", &p.gyro_density_radps_rthz, kSigmaDegps, plant::kDegToRad});
   keys.push_back({"gyro.bias_sigma_degps", &p.gyro_bias_sigma_radps, kSigmaDegps, plant::kDegToRad});
-  keys.push_back({"gyro.bias_walk_rad2ps3", &p.gyro_bias_walk_psd_rad2ps3, kBiasWalk});
-  keys.push_back({"estimator.position_sigma_limit_m", &p.position_sigma_limit_m, kSigmaLimitM});
+  keys.push_back({"gyro.bias_walk_rad2ps3", &p.gyro_bias_walk_psd_rad2ps3, bounds::kGyroBiasWalk});
+  keys.push_back({"estimator.position_sigma_limit_m", &p.position_sigma_limit_m, bounds::kPositionSigmaLimitM});
   return keys;
 }
 

@@ -167,6 +167,24 @@ inline constexpr Range kLinkFailsafeAfterS{0.0, 600.0, true, false};
 /// usv-fw --cycles.
 inline constexpr IntRange kCycles{1, 1000000000};
 
+// ---- Sensors: the simulator's profile files and the firmware's `estimator.*` keys ----
+
+/// A sensor's rate: positive (0 would be a sensor never sampled), at most the 100 Hz of the
+/// fastest NMEA 2000 PGN the sensor set sends.
+inline constexpr Range kSensorRateHz{0.0, 100.0, true, false};
+/// A measurement's age when it arrives: half a second at most, five control periods at 0.1 s.
+inline constexpr Range kSensorLatencyS{0.0, 0.5};
+/// A GNSS position error, white or wandering, per axis: 100 m is far worse than a receiver
+/// without any correction.
+inline constexpr Range kGnssSigmaM{0.0, 100.0};
+/// The GNSS wander's correlation time: positive (the Gauss-Markov decay divides by it), a day at
+/// most.
+inline constexpr Range kGnssWanderTimeS{0.0, 86400.0, true, false};
+/// The gyro bias random walk's PSD, (rad/s)^2/s: 1e-2 walks 0.1 rad/s in a second, no gyro.
+inline constexpr Range kGyroBiasWalk{0.0, 1e-2};
+/// The estimator's position sigma past which the estimate is not usable (the failsafe's).
+inline constexpr Range kPositionSigmaLimitM{0.0, 1000.0, true, false};
+
 // ---- usv-sim's counts and HIL options ----
 
 /// usv-sim sweep --runs: each run keeps a summary; a million is days of computing.

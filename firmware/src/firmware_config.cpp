@@ -22,13 +22,7 @@ struct EstimatorKey {
   bounds::Range range;
 };
 
-constexpr bounds::Range kSensorLatencyS{0.0, 0.5};
 constexpr bounds::Range kSensorSigma{0.0, 100.0, true, false};
-constexpr bounds::Range kSensorRateHz{0.0, 100.0, true, false};
-constexpr bounds::Range kBiasWalk{0.0, 1e-2};
-constexpr bounds::Range kWanderSigma{0.0, 100.0};
-constexpr bounds::Range kWanderTimeS{0.0, 86400.0, true, false};
-constexpr bounds::Range kSigmaLimitM{0.0, 1000.0, true, false};
 
 /// Which sensors are fitted: `estimator.<name> = on|off`.
 constexpr std::array<const char*, 4> kEstimatorSensorKeys = {"estimator.heading", "estimator.attitude",
@@ -36,34 +30,34 @@ constexpr std::array<const char*, 4> kEstimatorSensorKeys = {"estimator.heading"
 
 /// The keys and where each value goes in x.
 std::vector<EstimatorKey> estimator_keys(SensorDeclarations& x) {
-  return {{"estimator.gnss_latency_s", &x.gnss_latency_s, kSensorLatencyS},
-          {"estimator.gnss_rate_hz", &x.gnss_rate_hz, kSensorRateHz},
+  return {{"estimator.gnss_latency_s", &x.gnss_latency_s, bounds::kSensorLatencyS},
+          {"estimator.gnss_rate_hz", &x.gnss_rate_hz, bounds::kSensorRateHz},
           {"estimator.position_sigma_gnss_m", &x.position_sigma_by_method_m[1], kSensorSigma},
           {"estimator.position_sigma_dgnss_m", &x.position_sigma_by_method_m[2], kSensorSigma},
           {"estimator.position_sigma_precise_m", &x.position_sigma_by_method_m[3], kSensorSigma},
           {"estimator.position_sigma_rtk_fixed_m", &x.position_sigma_by_method_m[4], kSensorSigma},
           {"estimator.position_sigma_rtk_float_m", &x.position_sigma_by_method_m[5], kSensorSigma},
           {"estimator.position_rapid_sigma_m", &x.position_rapid_sigma_m, kSensorSigma},
-          {"estimator.gnss_wander_sigma_m", &x.gnss_wander_sigma_m, kWanderSigma},
-          {"estimator.gnss_wander_time_s", &x.gnss_wander_time_s, kWanderTimeS},
+          {"estimator.gnss_wander_sigma_m", &x.gnss_wander_sigma_m, bounds::kGnssSigmaM},
+          {"estimator.gnss_wander_time_s", &x.gnss_wander_time_s, bounds::kGnssWanderTimeS},
           {"estimator.velocity_sigma_mps", &x.velocity_sigma_mps, kSensorSigma},
           {"estimator.cog_floor_rad", &x.cog_floor_rad, kSensorSigma},
-          {"estimator.heading_latency_s", &x.heading_latency_s, kSensorLatencyS},
+          {"estimator.heading_latency_s", &x.heading_latency_s, bounds::kSensorLatencyS},
           {"estimator.heading_sigma_rad", &x.heading_sigma_rad, kSensorSigma},
-          {"estimator.attitude_latency_s", &x.attitude_latency_s, kSensorLatencyS},
+          {"estimator.attitude_latency_s", &x.attitude_latency_s, bounds::kSensorLatencyS},
           {"estimator.roll_sigma_rad", &x.roll_sigma_rad, kSensorSigma},
           {"estimator.attitude_yaw_sigma_rad", &x.attitude_yaw_sigma_rad, kSensorSigma},
-          {"estimator.rate_of_turn_latency_s", &x.rate_of_turn_latency_s, kSensorLatencyS},
+          {"estimator.rate_of_turn_latency_s", &x.rate_of_turn_latency_s, bounds::kSensorLatencyS},
           {"estimator.rate_of_turn_sigma_radps", &x.rate_of_turn_sigma_radps, kSensorSigma},
-          {"estimator.roll_rate_latency_s", &x.roll_rate_latency_s, kSensorLatencyS},
+          {"estimator.roll_rate_latency_s", &x.roll_rate_latency_s, bounds::kSensorLatencyS},
           {"estimator.roll_rate_sigma_radps", &x.roll_rate_sigma_radps, kSensorSigma},
-          {"estimator.water_speed_latency_s", &x.water_speed_latency_s, kSensorLatencyS},
+          {"estimator.water_speed_latency_s", &x.water_speed_latency_s, bounds::kSensorLatencyS},
           {"estimator.water_speed_sigma_mps", &x.water_speed_sigma_mps, kSensorSigma},
-          {"estimator.log_latency_s", &x.log_latency_s, kSensorLatencyS},
+          {"estimator.log_latency_s", &x.log_latency_s, bounds::kSensorLatencyS},
           {"estimator.log_sigma_mps", &x.log_sigma_mps, kSensorSigma},
           {"estimator.gyro_bias_sigma_radps", &x.gyro_bias_sigma_radps, kSensorSigma},
-          {"estimator.gyro_bias_walk_rad2ps3", &x.gyro_bias_walk_psd_rad2ps3, kBiasWalk},
-          {"estimator.position_sigma_limit_m", &x.position_sigma_limit_m, kSigmaLimitM}};
+          {"estimator.gyro_bias_walk_rad2ps3", &x.gyro_bias_walk_psd_rad2ps3, bounds::kGyroBiasWalk},
+          {"estimator.position_sigma_limit_m", &x.position_sigma_limit_m, bounds::kPositionSigmaLimitM}};
 }
 
 std::set<std::string> known_keys() {
