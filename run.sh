@@ -164,8 +164,9 @@ case "$cmd" in
       skip_stage "release tests" "the release build failed"
     fi
     # The suite is compile-bound and the HIL VM runs on the real clock, leaving most of the CPU
-    # idle: the asan tree builds meanwhile at the lowest priority (docs/quality.md, "Suite time").
-    ( renice -n 19 "$BASHPID" >/dev/null; build_preset asan ) &
+    # idle: the asan tree builds meanwhile under SCHED_IDLE, so a waking VM thread always preempts
+    # the compiler (nice 19 alone let 113 ms pass; docs/quality.md, "Suite time").
+    ( chrt --idle -p 0 "$BASHPID" >/dev/null 2>&1 || renice -n 19 "$BASHPID" >/dev/null; build_preset asan ) &
     asan_build=$!
     if [ $release_built = 1 ]; then
       run_stage "HIL tests" ctest --preset release -L hil --output-on-failure

@@ -4,7 +4,9 @@ followers against the article"): a point mass from rest at the follower's initia
 pushed by at most Table 2's surge force (50 N, ramped by 10 N per control period) against the
 hull's surge drag, in any direction, with no turning and no sway, is at most R(t) from where it
 started; the error against the metric's slot S(t) (the leader's recorded pose, Eq. 2) is then at
-least |S(t) - p0| - R(t). Prints, per follower, the run's RMSE and the bound.
+least |S(t) - p0| - R(t). Prints, per follower, the run's RMSE and the bound, and the first
+instant at which that lower bound falls inside the band: no follower under those limits can have
+converged (entered the band for good) earlier, beside the run's own convergence instant.
 
 usage: follower_rmse_bound.py RUN_DIR SCENARIO_FILE
   RUN_DIR        a folder written by `usv-sim run` (timeseries.csv, metrics.json)
@@ -61,7 +63,10 @@ def main(argv):
     run_dir, scenario = argv[1], argv[2]
     try:
         with open(os.path.join(run_dir, "metrics.json")) as f:
-            period_s = float(json.load(f)["period_s"])
+            metrics = json.load(f)
+        period_s = float(metrics["period_s"])
+        band_m = float(metrics["band_m"])
+        convergence_s = {v["name"]: v.get("convergence_s") for v in metrics["vessels"]}
         with open(os.path.join(run_dir, "timeseries.csv")) as f:
             rows = list(csv.DictReader(f))
         slots = offsets(scenario)
@@ -79,14 +84,22 @@ def main(argv):
             continue
         p0 = (float(rows[0][f"{name}_x_m"]), float(rows[0][f"{name}_y_m"]))
         bound2 = error2 = 0.0
-        for r, reached_m in zip(rows, reach):
+        earliest_s = None
+        for t_s, r, reached_m in zip(times, rows, reach):
             psi = float(r["leader_psi_rad"])
             sx = float(r["leader_x_m"]) + math.cos(psi) * lx - math.sin(psi) * ly
             sy = float(r["leader_y_m"]) + math.sin(psi) * lx + math.cos(psi) * ly
-            bound2 += max(0.0, math.hypot(sx - p0[0], sy - p0[1]) - reached_m) ** 2
+            gap_m = max(0.0, math.hypot(sx - p0[0], sy - p0[1]) - reached_m)
+            if earliest_s is None and gap_m < band_m:
+                earliest_s = t_s
+            bound2 += gap_m ** 2
             error2 += float(r[f"{name}_error_m"]) ** 2
         n = len(rows)
-        print(f"{name}: RMSE {math.sqrt(error2 / n):.3f} m, point-mass bound {math.sqrt(bound2 / n):.3f} m")
+        earliest = "never" if earliest_s is None else f"{earliest_s:.1f} s"
+        converged = convergence_s.get(name)
+        run = "not converged" if converged is None else f"{converged:.1f} s"
+        print(f"{name}: RMSE {math.sqrt(error2 / n):.3f} m, point-mass bound {math.sqrt(bound2 / n):.3f} m; "
+              f"convergence {run}, point-mass earliest {earliest}")
     return 0
 
 

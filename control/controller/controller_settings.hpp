@@ -58,19 +58,36 @@ inline constexpr mpc::TerminalReuse kOursTerminalReuse{true, 0.05, 0.01, 0.01, 0
 /// the current state stays this close to where it was formed (docs/mpc.md, prediction reuse).
 inline constexpr mpc::PredictionReuse kOursPredictionReuse{true, 0.05, 0.01, 0.01, 0.01};
 
+/// Our followers weigh their position errors this many times the case's Q (x and y), and their
+/// surge and sway velocity errors this many times (u and v); the leader keeps Table 2's Q
+/// (docs/mpc.md, "Follower weights"). A follower is measured against a slot that moves with the
+/// leader's actual heading and position; with Table 2's weights its MSSE was up to 1.8 x the
+/// article's, 4 x brings five of the six below it. 3 x on u, v damps the approach (case 2's
+/// follower 1 overshot 1.46 m with 10 x on x, y alone). Stiffer followers break the standing
+/// link and lock-step equivalence bounds (docs/mpc.md, "Follower weights").
+inline constexpr double kOursFollowerPositionWeightScale = 4.0;
+inline constexpr double kOursFollowerVelocityWeightScale = 3.0;
+
 inline DesiredStateSettings desired_settings_of(const FormationControlSettings& s) {
   DesiredStateSettings d;
   if (s.variant == ControllerVariant::kOurs) d.max_drift_rad = kOursMaxDriftRad;
   return d;
 }
 
-/// The MPC settings of a vessel: role says who yields in the separation rows.
+/// The MPC settings of a vessel: role says who yields in the separation rows, and (our variant)
+/// whether the follower weights apply.
 inline mpc::MpcSettings mpc_settings_of(const FormationControlSettings& s,
                                         mpc::VesselRole role = mpc::VesselRole::kFollower) {
   mpc::MpcSettings m;
   m.separation.role = role;
   m.separation.separation_m = s.separation_m;
   m.q_diagonal = s.q_diagonal;
+  if (s.variant == ControllerVariant::kOurs && role == mpc::VesselRole::kFollower) {
+    m.q_diagonal[kX] *= kOursFollowerPositionWeightScale;
+    m.q_diagonal[kY] *= kOursFollowerPositionWeightScale;
+    m.q_diagonal[kU] *= kOursFollowerVelocityWeightScale;
+    m.q_diagonal[kV] *= kOursFollowerVelocityWeightScale;
+  }
   m.period_s = s.period_s;
   m.linearization = s.variant == ControllerVariant::kOurs ? mpc::Linearization::kCurrentState
                                                           : mpc::Linearization::kDesired;

@@ -39,6 +39,17 @@ TEST(LeaderControllerArticle, SettingsAreTheArticlesLiteralChoices) {
   EXPECT_EQ(mpc_settings_of(ours).linearization, mpc::Linearization::kCurrentState);
   EXPECT_TRUE(mpc_settings_of(ours).terminal_reuse.enabled);
   EXPECT_EQ(desired_settings_of(ours).max_drift_rad, kOursMaxDriftRad);
+  // The article's Q for every vessel; ours for the leader, and heavier on a follower's x, y, u, v.
+  const Eigen::Matrix<double, kStateDim, 1> q = article.q_diagonal;
+  EXPECT_EQ(mpc_settings_of(article, mpc::VesselRole::kFollower).q_diagonal, q);
+  EXPECT_EQ(mpc_settings_of(ours, mpc::VesselRole::kLeader).q_diagonal, q);
+  const Eigen::Matrix<double, kStateDim, 1> follower = mpc_settings_of(ours, mpc::VesselRole::kFollower).q_diagonal;
+  for (int i = 0; i < kStateDim; ++i) {
+    const double scale = (i == kX || i == kY)   ? kOursFollowerPositionWeightScale
+                         : (i == kU || i == kV) ? kOursFollowerVelocityWeightScale
+                                                : 1.0;
+    EXPECT_EQ(follower[i], scale * q[i]) << i;
+  }
 }
 
 TEST(LeaderControllerArticle, FirstBroadcastIntegratesTheDesiredInputsThenShiftsThePrediction) {

@@ -1,7 +1,7 @@
 # Hardware-in-the-loop on real SocketCAN inside a QEMU virtual machine (docs/hil.md), label hil.
 # Release builds only: the VM emulates the CPU (TCG), so a sanitizer build would not keep real time,
 # and one VM run per `./run.sh test` is enough. hil_vm_boot runs the VM (a 40 s formation run, a
-# 40 s run on simulated rtk sensors and a 30 s run with the SocketCAN error checks); the four checks
+# 60 s run on simulated rtk sensors and a 30 s run with the SocketCAN error checks); the four checks
 # read its results and report SKIPPED when it was skipped (no qemu, no kernel package).
 if(USV_SANITIZE OR CMAKE_CROSSCOMPILING)
   return()
@@ -17,8 +17,10 @@ add_test(NAME hil_accel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_accel.sh $<TARG
 add_test(NAME hil_formation COMMAND ${hil_check} formation --results ${hil_out} --offline ${hil_out}/offline)
 add_test(NAME hil_socketcan_errors COMMAND ${hil_check} errors --results ${hil_out})
 # hil_sensors: the VM's sensors run (usv-sim hil --sensors rtk, every usv-fw on its estimator and
-# the standard sensor set) against the offline rtk run of the same seed (docs/hil.md).
-add_test(NAME hil_sensors COMMAND ${hil_check} sensors --results ${hil_out} --offline ${hil_out}/offline-rtk)
+# the standard sensor set) against the offline rtk run of the same seed (docs/hil.md); 60 s, the
+# MSSE over its last 40 s (tests/hil/run_vm.sh).
+add_test(NAME hil_sensors COMMAND ${hil_check} sensors --results ${hil_out} --offline ${hil_out}/offline-rtk
+         --duration 60 --window 40)
 add_test(NAME hil_canboat COMMAND ${hil_check} canboat --results ${hil_out}
          --analyzer ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/.bin/analyzerjs)
 # The canboat check of our proprietary frames and 128006 on a log of our own encoder's frames

@@ -7,6 +7,10 @@ set -uo pipefail
 bin=$1 out=$2
 here=$(cd "$(dirname "$0")" && pwd)
 sensor_seed=3
+# The sensors run is longer than the main one: its check compares the MSSE over t >= 20 s with a
+# 0.01 m tolerance, and 2 s blocks of the HIL - offline error scatter by about +-0.01 m under TCG,
+# so a 40 s window (400 instants) halves the variance of the 20 s a 40 s run leaves.
+sensors_duration=60
 rm -rf "$out/main" "$out/sensors" "$out/errors" "$out/offline" "$out/offline-rtk" "$out/timings.txt"
 mkdir -p "$out"
 if ! command -v qemu-system-x86_64 >/dev/null; then
@@ -15,11 +19,11 @@ if ! command -v qemu-system-x86_64 >/dev/null; then
   exit 77
 fi
 "$bin/usv-sim" run --case 3 --method nmpc --duration 40 --out "$out/offline" --quiet || { echo "offline run failed"; exit 1; }
-"$bin/usv-sim" run --case 3 --method nmpc --duration 40 --sensors rtk --sensor-seed $sensor_seed --out "$out/offline-rtk" \
+"$bin/usv-sim" run --case 3 --method nmpc --duration $sensors_duration --sensors rtk --sensor-seed $sensor_seed --out "$out/offline-rtk" \
   --quiet || { echo "offline rtk run failed"; exit 1; }
 # The kernel package is kept in the build tree between runs (work/kernel).
 "$here/../../toolchain/hil-vm.sh" --bin "$bin" --out "$out" --work "$out/work" --kernel-dir "$out/work/kernel" \
-  --duration 40 --error-duration 30 --sensors-duration 40 --sensor-seed $sensor_seed
+  --duration 40 --error-duration 30 --sensors-duration $sensors_duration --sensor-seed $sensor_seed
 rc=$?
 [ $rc -eq 77 ] && { echo "SKIP: see the message above (hil-vm.sh)"; exit 77; }
 [ $rc -eq 0 ] || { echo "hil-vm.sh failed ($rc): its message and the console's last lines are above; whole console: $out/console.log"; exit 1; }
