@@ -9,7 +9,13 @@ endif()
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(hil_out ${CMAKE_BINARY_DIR}/hil)
 set(hil_check ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_hil.py)
-add_test(NAME hil_vm_boot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vm.sh $<TARGET_FILE_DIR:usv-sim> ${hil_out})
+# The sensors run is longer than the main one: its check compares the MSSE over t >= 20 s with a
+# 0.01 m tolerance, and under TCG 2 s blocks of the HIL - offline error scatter by about +-0.01 m,
+# so 60 s (a 40 s window, 400 instants) halves the variance a 40 s run's 20 s left.
+set(hil_sensors_duration_s 60)
+math(EXPR hil_sensors_window_s "${hil_sensors_duration_s} - 20")
+add_test(NAME hil_vm_boot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vm.sh $<TARGET_FILE_DIR:usv-sim> ${hil_out}
+         ${hil_sensors_duration_s})
 # hil_accel: the choice of accelerator and the hang watchdog of hil-vm.sh against a stand-in qemu
 # whose KVM hangs (tests/hil/test_accel.sh, docs/hil.md "Accelerator").
 add_test(NAME hil_accel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_accel.sh $<TARGET_FILE_DIR:usv-sim>
@@ -17,10 +23,9 @@ add_test(NAME hil_accel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_accel.sh $<TARG
 add_test(NAME hil_formation COMMAND ${hil_check} formation --results ${hil_out} --offline ${hil_out}/offline)
 add_test(NAME hil_socketcan_errors COMMAND ${hil_check} errors --results ${hil_out})
 # hil_sensors: the VM's sensors run (usv-sim hil --sensors rtk, every usv-fw on its estimator and
-# the standard sensor set) against the offline rtk run of the same seed (docs/hil.md); 60 s, the
-# MSSE over its last 40 s (tests/hil/run_vm.sh).
+# the standard sensor set) against the offline rtk run of the same seed (docs/hil.md), over t >= 20 s.
 add_test(NAME hil_sensors COMMAND ${hil_check} sensors --results ${hil_out} --offline ${hil_out}/offline-rtk
-         --duration 60 --window 40)
+         --duration ${hil_sensors_duration_s} --window ${hil_sensors_window_s})
 add_test(NAME hil_canboat COMMAND ${hil_check} canboat --results ${hil_out}
          --analyzer ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/.bin/analyzerjs)
 # The canboat check of our proprietary frames and 128006 on a log of our own encoder's frames

@@ -1,16 +1,15 @@
 #!/bin/bash
 # CTest hil_vm_boot (docs/hil.md): the offline MPC reference runs (exact state; rtk sensors of seed
 # SENSOR_SEED), then the HIL virtual machine.
-#   run_vm.sh BIN_DIR OUT_DIR
+#   run_vm.sh BIN_DIR OUT_DIR SENSORS_DURATION_S
 # Exit 0, 1 on failure, 77 (skipped) only when qemu or Debian's kernel package cannot be had.
 set -uo pipefail
-bin=$1 out=$2
+# SENSORS_DURATION_S: the sensors run's length, set once in tests/hil/CMakeLists.txt (its check
+# takes the same value).
+[ $# -eq 3 ] || { echo "usage: run_vm.sh BIN_DIR OUT_DIR SENSORS_DURATION_S" >&2; exit 2; }
+bin=$1 out=$2 sensors_duration=$3
 here=$(cd "$(dirname "$0")" && pwd)
 sensor_seed=3
-# The sensors run is longer than the main one: its check compares the MSSE over t >= 20 s with a
-# 0.01 m tolerance, and 2 s blocks of the HIL - offline error scatter by about +-0.01 m under TCG,
-# so a 40 s window (400 instants) halves the variance of the 20 s a 40 s run leaves.
-sensors_duration=60
 rm -rf "$out/main" "$out/sensors" "$out/errors" "$out/offline" "$out/offline-rtk" "$out/timings.txt"
 mkdir -p "$out"
 if ! command -v qemu-system-x86_64 >/dev/null; then
