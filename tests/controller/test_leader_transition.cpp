@@ -1,0 +1,81 @@
+// Our leader's start-up transition (docs/mpc.md, "The leader's closing accelerations"): the
+// reference it tracks closes a gap across the path at the leader's cross-track acceleration and a
+// gap along it at its along-track one, both from rest, neither exceeded. Read from the reference's
+// positions by second differences, against the closed form of the trapezoid's first phase.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "controller/leader_controller.hpp"
+
+namespace usv::ctl {
+namespace {
+
+constexpr int kOursNp = kOursHorizon;
+using OursLeader = LeaderController<kOursNp>;
+
+FormationControlSettings ours_on_a_line() {
+  FormationControlSettings s;
+  s.variant = ControllerVariant::kOurs;
+  s.q_diagonal << 1000, 1000, 1000, 1000, 100, 100, 100, 100;
+  // Along x at 0.8 m/s from the origin.
+  s.leader_path = LeaderPath::line(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.8, 0.0));
+  return s;
+}
+
+State leader_at_rest(double x_m, double y_m) {
+  State chi = State::Zero();
+  chi[kX] = x_m;
+  chi[kY] = y_m;
+  return chi;
+}
+
+struct ReferenceAccel {
+  double largest = 0.0;   ///< of |second difference| / h^2 over the horizon
+  double first = 0.0;     ///< the first one (s = 1)
+};
+
+/// The reference's acceleration along one axis (0: x, along the path; 1: y, across it).
+ReferenceAccel reference_accel(const OursLeader& leader, int axis, double h_s) {
+  const auto& chi = leader.reference().chi;
+  ReferenceAccel e;
+  for (int s = 1; s < kOursNp; ++s) {
+    const double a = (chi[s + 1][axis] - 2.0 * chi[s][axis] + chi[s - 1][axis]) / (h_s * h_s);
+    if (s == 1) e.first = a;
+    e.largest = std::max(e.largest, std::abs(a));
+  }
+  return e;
+}
+
+TEST(LeaderTransition, ClosesAGapAcrossThePathAtTheLeadersCrossTrackAcceleration) {
+  const FormationControlSettings s = ours_on_a_line();
+  OursLeader leader(s);
+  const State chi0 = leader_at_rest(0.0, 4.5);  // 4.5 m to the side of the path's start
+  leader.reset(chi0);
+  (void)leader.step(0.0, chi0, Input::Zero(), Disturbance::Zero());
+  const ReferenceAccel across = reference_accel(leader, kY, s.period_s);
+  // D = 4.5 - a t^2 / 2 in the first phase (0.8 m/s is reached after 2.7 s, beyond the horizon).
+  EXPECT_NEAR(across.first, -kOursLeaderCrossTrackAccelMps2, 1e-6);
+  EXPECT_LE(across.largest, kOursLeaderCrossTrackAccelMps2 + 1e-6);
+  EXPECT_GT(kOursLeaderCrossTrackAccelMps2, TransitionSettings{}.closing_accel_mps2);  // not the followers'
+  // On a line, closing across leaves the along-track motion the path's.
+  EXPECT_LE(reference_accel(leader, kX, s.period_s).largest, 1e-6);
+}
+
+TEST(LeaderTransition, ClosesAGapAlongThePathAtTheLeadersAlongTrackAcceleration) {
+  const FormationControlSettings s = ours_on_a_line();
+  OursLeader leader(s);
+  const State chi0 = leader_at_rest(3.0, 0.0);  // 3 m ahead of the path's start, on it
+  leader.reset(chi0);
+  (void)leader.step(0.0, chi0, Input::Zero(), Disturbance::Zero());
+  const ReferenceAccel along = reference_accel(leader, kX, s.period_s);
+  // The time shift slows the reference from the path's 0.8 m/s towards 40 % of it at the
+  // along-track acceleration (0.48 m/s to shed: 0.96 s at 0.5 m/s^2).
+  EXPECT_NEAR(along.first, -kOursLeaderAlongTrackAccelMps2, 1e-6);
+  EXPECT_LE(along.largest, kOursLeaderAlongTrackAccelMps2 + 1e-6);
+  EXPECT_LE(reference_accel(leader, kY, s.period_s).largest, 1e-6);
+}
+
+}  // namespace
+}  // namespace usv::ctl
