@@ -7,6 +7,7 @@
 
 #include "common/angles.hpp"
 #include "controller/leader_controller.hpp"
+#include "controller_test_support.hpp"
 #include "formation/tracking_differentiator.hpp"
 #include "model/vessel_model.hpp"
 
@@ -16,13 +17,7 @@ namespace {
 constexpr int kNp = kArticleHorizon;
 using Leader = LeaderController<kNp>;
 
-FormationControlSettings article_settings() {
-  FormationControlSettings s;
-  s.variant = ControllerVariant::kArticle;
-  s.q_diagonal << 1000, 1000, 1000, 1000, 100, 100, 100, 100;
-  s.leader_path = LeaderPath::line(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32));
-  return s;
-}
+FormationControlSettings article_settings() { return test::line_settings(ControllerVariant::kArticle); }
 
 State on_the_path(const FormationControlSettings& s, double t_s) {
   DesiredStateGenerator gen(s.vessel, desired_settings_of(s));

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "controller/leader_controller.hpp"
+#include "controller_test_support.hpp"
 
 namespace usv::ctl {
 namespace {
@@ -15,20 +16,9 @@ namespace {
 constexpr int kOursNp = kOursHorizon;
 using OursLeader = LeaderController<kOursNp>;
 
+// Along x at 0.8 m/s from the origin.
 FormationControlSettings ours_on_a_line() {
-  FormationControlSettings s;
-  s.variant = ControllerVariant::kOurs;
-  s.q_diagonal << 1000, 1000, 1000, 1000, 100, 100, 100, 100;
-  // Along x at 0.8 m/s from the origin.
-  s.leader_path = LeaderPath::line(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.8, 0.0));
-  return s;
-}
-
-State leader_at_rest(double x_m, double y_m) {
-  State chi = State::Zero();
-  chi[kX] = x_m;
-  chi[kY] = y_m;
-  return chi;
+  return test::line_settings(ControllerVariant::kOurs, Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.8, 0.0));
 }
 
 struct ReferenceAccel {
@@ -51,7 +41,7 @@ ReferenceAccel reference_accel(const OursLeader& leader, int axis, double h_s) {
 TEST(LeaderTransition, ClosesAGapAcrossThePathAtTheLeadersCrossTrackAcceleration) {
   const FormationControlSettings s = ours_on_a_line();
   OursLeader leader(s);
-  const State chi0 = leader_at_rest(0.0, 4.5);  // 4.5 m to the side of the path's start
+  const State chi0 = test::at_rest(0.0, 4.5);  // 4.5 m to the side of the path's start
   leader.reset(chi0);
   (void)leader.step(0.0, chi0, Input::Zero(), Disturbance::Zero());
   const ReferenceAccel across = reference_accel(leader, kY, s.period_s);
@@ -66,7 +56,7 @@ TEST(LeaderTransition, ClosesAGapAcrossThePathAtTheLeadersCrossTrackAcceleration
 TEST(LeaderTransition, ClosesAGapAlongThePathAtTheLeadersAlongTrackAcceleration) {
   const FormationControlSettings s = ours_on_a_line();
   OursLeader leader(s);
-  const State chi0 = leader_at_rest(3.0, 0.0);  // 3 m ahead of the path's start, on it
+  const State chi0 = test::at_rest(3.0, 0.0);  // 3 m ahead of the path's start, on it
   leader.reset(chi0);
   (void)leader.step(0.0, chi0, Input::Zero(), Disturbance::Zero());
   const ReferenceAccel along = reference_accel(leader, kX, s.period_s);

@@ -7,6 +7,7 @@
 
 #include "alloc_counter.hpp"
 #include "controller/vessel_controller.hpp"
+#include "controller_test_support.hpp"
 #include "formation/formation_geometry.hpp"
 #include "formation/input_limits.hpp"
 #include "model/vessel_model.hpp"
@@ -17,21 +18,14 @@ namespace {
 VesselControllerSettings settings(bool leader, ControllerVariant variant = ControllerVariant::kOurs,
                                   double period_s = 0.1) {
   VesselControllerSettings s;
-  s.control.variant = variant;
+  s.control = test::line_settings(variant);
   s.control.period_s = period_s;
-  s.control.q_diagonal << 1000, 1000, 1000, 1000, 100, 100, 100, 100;
-  s.control.leader_path = LeaderPath::line(Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d(0.8, 0.32));
   s.leader = leader;
   s.offset_body_m = Eigen::Vector2d(-3.0, 6.0);
   return s;
 }
 
-State at(double x_m, double y_m) {
-  State chi = State::Zero();
-  chi[kX] = x_m;
-  chi[kY] = y_m;
-  return chi;
-}
+State at(double x_m, double y_m) { return test::at_rest(x_m, y_m); }
 
 TEST(HorizonFor, ArticleSevenStepsOursTwoSecondsAtEveryPeriod) {
   EXPECT_EQ(horizon_for(ControllerVariant::kArticle, 0.1).prediction_steps, 7);
