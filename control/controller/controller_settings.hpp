@@ -4,7 +4,6 @@
 
 #include "formation/desired_state.hpp"
 #include "formation/leader_path.hpp"
-#include "formation/transition_reference.hpp"
 #include "mpc/qih_mpc.hpp"
 
 namespace usv::ctl {
@@ -68,28 +67,6 @@ inline constexpr mpc::PredictionReuse kOursPredictionReuse{true, 0.05, 0.01, 0.0
 /// link and lock-step equivalence bounds (docs/mpc.md, "Follower weights").
 inline constexpr double kOursFollowerPositionWeightScale = 4.0;
 inline constexpr double kOursFollowerVelocityWeightScale = 3.0;
-
-/// Our leader's start-up transition closes its gap across the path at up to 0.3 m/s^2 and its
-/// gap along the path (the time shift's speed change) at up to 0.5 m/s^2; the followers keep the
-/// transition's 0.2 m/s^2. Case 3's leader then converges in 5.1 s instead of 5.8 s (the
-/// article's is 5.0 s), every leader's RMSE falls by 8-14 %, and the followers' MSSE and
-/// overshoot fall in cases 1 and 3 (docs/mpc.md, "The leader's closing accelerations").
-inline constexpr double kOursLeaderCrossTrackAccelMps2 = 0.3;
-inline constexpr double kOursLeaderAlongTrackAccelMps2 = 0.5;
-
-/// The leader's transition across its path (our variant).
-inline TransitionSettings leader_cross_track_settings() {
-  TransitionSettings t;
-  t.closing_accel_mps2 = kOursLeaderCrossTrackAccelMps2;
-  return t;
-}
-
-/// The leader's time shift along its path (our variant).
-inline TransitionSettings leader_along_track_settings() {
-  TransitionSettings t;
-  t.closing_accel_mps2 = kOursLeaderAlongTrackAccelMps2;
-  return t;
-}
 
 inline DesiredStateSettings desired_settings_of(const FormationControlSettings& s) {
   DesiredStateSettings d;

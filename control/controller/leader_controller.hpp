@@ -34,8 +34,8 @@ class LeaderController {
   void reset(const State& chi0) {
     first_ = true;
     references_shared_ = true;
-    transition_ = TransitionReference(leader_cross_track_settings());
-    shift_ = PathTimeShift(leader_along_track_settings());
+    transition_ = TransitionReference();
+    shift_ = PathTimeShift();
     differentiator_.reset(chi0[kPsi], 0.0);
     mpc_.reset();
   }
@@ -176,8 +176,8 @@ class LeaderController {
   DesiredStateGenerator generator_;
   DesiredStateGenerator true_generator_;
   Mpc mpc_;
-  TransitionReference transition_{leader_cross_track_settings()};
-  PathTimeShift shift_{leader_along_track_settings()};
+  TransitionReference transition_;
+  PathTimeShift shift_;
   TrackingDifferentiator differentiator_;
   typename Mpc::Reference ref_{};
   std::array<State, Np + 2> previous_states_{};

@@ -1,7 +1,8 @@
-// Our leader's start-up transition (docs/mpc.md, "The leader's closing accelerations"): the
-// reference it tracks closes a gap across the path at the leader's cross-track acceleration and a
-// gap along it at its along-track one, both from rest, neither exceeded. Read from the reference's
-// positions by second differences, against the closed form of the trapezoid's first phase.
+// Our leader's start-up transition (docs/mpc.md, "Feasible references during the leader's start-up
+// transient"): the reference it tracks closes a gap across the path by the transition reference
+// and a gap along it by the time shift, each at the closing acceleration from rest and never
+// faster, and leaves the other axis the path's. Read from the reference's positions by second
+// differences, against the closed form of the trapezoid's first phase.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@ namespace usv::ctl {
 namespace {
 
 constexpr int kOursNp = kOursHorizon;
+constexpr double kClosingAccelMps2 = TransitionSettings{}.closing_accel_mps2;
 using OursLeader = LeaderController<kOursNp>;
 
 // Along x at 0.8 m/s from the origin.
@@ -38,32 +40,31 @@ ReferenceAccel reference_accel(const OursLeader& leader, int axis, double h_s) {
   return e;
 }
 
-TEST(LeaderTransition, ClosesAGapAcrossThePathAtTheLeadersCrossTrackAcceleration) {
+TEST(LeaderTransition, ClosesAGapAcrossThePathAtTheClosingAcceleration) {
   const FormationControlSettings s = ours_on_a_line();
   OursLeader leader(s);
   const State chi0 = test::at_rest(0.0, 4.5);  // 4.5 m to the side of the path's start
   leader.reset(chi0);
   (void)leader.step(0.0, chi0, Input::Zero(), Disturbance::Zero());
   const ReferenceAccel across = reference_accel(leader, kY, s.period_s);
-  // D = 4.5 - a t^2 / 2 in the first phase (0.8 m/s is reached after 2.7 s, beyond the horizon).
-  EXPECT_NEAR(across.first, -kOursLeaderCrossTrackAccelMps2, 1e-6);
-  EXPECT_LE(across.largest, kOursLeaderCrossTrackAccelMps2 + 1e-6);
-  EXPECT_GT(kOursLeaderCrossTrackAccelMps2, TransitionSettings{}.closing_accel_mps2);  // not the followers'
+  // D = 4.5 - a t^2 / 2 in the first phase (0.8 m/s is reached after 4 s, beyond the horizon).
+  EXPECT_NEAR(across.first, -kClosingAccelMps2, 1e-6);
+  EXPECT_LE(across.largest, kClosingAccelMps2 + 1e-6);
   // On a line, closing across leaves the along-track motion the path's.
   EXPECT_LE(reference_accel(leader, kX, s.period_s).largest, 1e-6);
 }
 
-TEST(LeaderTransition, ClosesAGapAlongThePathAtTheLeadersAlongTrackAcceleration) {
+TEST(LeaderTransition, ClosesAGapAlongThePathAtTheClosingAcceleration) {
   const FormationControlSettings s = ours_on_a_line();
   OursLeader leader(s);
   const State chi0 = test::at_rest(3.0, 0.0);  // 3 m ahead of the path's start, on it
   leader.reset(chi0);
   (void)leader.step(0.0, chi0, Input::Zero(), Disturbance::Zero());
   const ReferenceAccel along = reference_accel(leader, kX, s.period_s);
-  // The time shift slows the reference from the path's 0.8 m/s towards 40 % of it at the
-  // along-track acceleration (0.48 m/s to shed: 0.96 s at 0.5 m/s^2).
-  EXPECT_NEAR(along.first, -kOursLeaderAlongTrackAccelMps2, 1e-6);
-  EXPECT_LE(along.largest, kOursLeaderAlongTrackAccelMps2 + 1e-6);
+  // The time shift slows the reference from the path's 0.8 m/s towards 40 % of it at the closing
+  // acceleration (0.48 m/s to shed: 2.4 s at 0.2 m/s^2, beyond the horizon).
+  EXPECT_NEAR(along.first, -kClosingAccelMps2, 1e-6);
+  EXPECT_LE(along.largest, kClosingAccelMps2 + 1e-6);
   EXPECT_LE(reference_accel(leader, kY, s.period_s).largest, 1e-6);
 }
 

@@ -68,16 +68,17 @@ TEST(LockstepFleet, AtHalfThePeriodTheFirmwarePlansWhatTheSimulatorPlans) {
   // few mm from the codec's quantization alone (docs/separation.md), which would hide a horizon
   // mismatch. Case 2, not case 1: at this period case 1's follower1 has an episode (its slot,
   // inside the leader's start-up turn, slows to 0.15 m/s and its course turns by pi) whose
-  // outcome the codec's quantization decides, up to 4.5 m apart (docs/mpc.md). Measured here:
-  // MSSE within 0.2 mm, the leader's track within 5 mm, the followers' RMS within 12 mm; with
-  // the firmware planning 20 steps, 1.25 mm, 74 mm and 39 mm.
+  // outcome the codec's quantization decides, 0.3 m apart today and up to 4.5 m with other leader
+  // settings (docs/mpc.md). Measured here: MSSE within 0.11 mm, the leader's track within 5.3 mm,
+  // the followers' within 5.4 mm RMS; with the firmware planning 20 steps, 1.21 mm, 33 mm and
+  // 20 / 16 mm.
   Scenario s = *paper_case(2);
   s.period_s = 0.05;
   s.separation_m = 0.0;
   const LockstepAgainstOffline runs = expect_lockstep_matches_offline(s, 0.001);
   EXPECT_LE(track_distance(runs.lockstep, runs.offline, 0).max_m, 0.02) << "leader";
   for (int i = 1; i < s.vessel_count(); ++i) {
-    EXPECT_LE(track_distance(runs.lockstep, runs.offline, i).rms_m, 0.02) << kVesselNames[i];
+    EXPECT_LE(track_distance(runs.lockstep, runs.offline, i).rms_m, 0.01) << kVesselNames[i];
   }
 }
 
