@@ -83,7 +83,7 @@ TEST(LockstepFleet, AtHalfThePeriodTheFirmwarePlansWhatTheSimulatorPlans) {
 }
 
 TEST(LockstepFleet, AtHalfThePeriodWithSeparationRowsTheFirmwareFollowsTheSimulator) {
-  // Case 1 with the rows: within 0.01 m of MSSE, as the other fleets (measured: 1.5 mm).
+  // Case 1 with the rows: within 0.01 m of MSSE, as the other fleets (3.3 mm when first measured).
   Scenario s = *paper_case(1);
   s.period_s = 0.05;
   ASSERT_GT(s.separation_m, 0.0);
