@@ -235,11 +235,13 @@ int build_separation_rows(const SeparationSettings& settings, const Eigen::Vecto
     const std::uint32_t bit = n.id < 32 ? (std::uint32_t{1} << n.id) : 0U;
     const bool was_yielding = (yielding & bit) != 0U;
     // The margin: planning_margin_m, or what the pair can close in one period, whichever is larger.
-    // The leader takes its share once the follower comes closer than d_safe plus the margin and
-    // the follower's growth (the trigger at d_safe alone came too late: docs/separation.md).
+    // The leader takes its share once the tracking follower's prediction comes closer than d_safe
+    // plus the margin (d_safe alone came too late), its buffer then growing with the beacon's age.
+    // Not the growth in the trigger: under bursty loss a 1.7 s old beacon of a follower in its
+    // slot 5 m away made the leader leave its path (docs/separation.md, "The leader's trigger").
     const double per_period = settings.margin_speed_mps * period_s;
     const double margin = settings.planning_margin_m > per_period ? settings.planning_margin_m : per_period;
-    const double trigger = d_safe + margin + growth + (was_yielding ? settings.leader_hysteresis_m : 0.0);
+    const double trigger = d_safe + margin + (was_yielding ? settings.leader_hysteresis_m : 0.0);
     const SeparationShare share = separation_share(settings.role, n.role, closest, trigger);
     if (settings.role == VesselRole::kLeader && n.role == VesselRole::kFollower) {
       yielding = share.rows ? (yielding | bit) : (yielding & ~bit);

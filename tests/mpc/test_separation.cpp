@@ -170,8 +170,8 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
     EXPECT_NEAR(rows[0].buffer_m, 0.5 * (d + m) + kMaxNeighbourAgeS * s.stale_speed_mps, 1e-9);
   }
 
-  // The leader: no rows against a fresh follower 3 m away, rows once it is within d_safe + margin
-  // + the follower's growth (2.8 m fresh).
+  // The leader: no rows against a fresh follower 3 m away, rows once its prediction is within
+  // d_safe + margin (2.8 m), whatever the beacon's age.
   s.role = VesselRole::kLeader;
   NeighbourSet one;
   one.count = 1;
@@ -189,9 +189,13 @@ TEST(Separation, WhoYieldsAndStaleNeighboursGrow) {
   one.items[0] = follower_at(-3.9, 0.0);
   EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, one, rows, yielding), 0);
   EXPECT_EQ(yielding, 0U);
-  // A stale follower triggers earlier: 2 s old (growth 3.2 m), the leader yields to it at 3 m.
+  // A stale follower does not trigger earlier: 2 s old (growth 3.2 m) at 3 m, no rows; within
+  // 2.8 m, rows whose buffer carries the growth.
   one.items[0] = follower_at(-3.0, 2.0);
+  EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, one, rows, yielding), 0);
+  one.items[0] = follower_at(-2.0, 2.0);
   EXPECT_EQ(build_separation_rows<kNp>(s, plan[0], plan, kH, one, rows, yielding), Steps::kCount);
+  EXPECT_NEAR(rows[0].buffer_m, 0.5 * (d + m) + stale_growth_m(s, 2.0), 1e-9);
   yielding = 0;
   // Out of the relevance range: no rows.
   set.items[1] = straight_neighbour(Eigen::Vector2d(0.0, -9.0), Eigen::Vector2d(0.8, 0.0), 2, VesselRole::kFollower);
