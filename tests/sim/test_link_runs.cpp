@@ -56,6 +56,11 @@ TEST(LinkSweep, CaseOneConvergesUpToHalfASecondAndThirtyPercentLossAndDegradesGr
     if (p.delay_s <= 0.5 && p.loss <= 0.3 && !p.burst) {
       EXPECT_TRUE(p.converged) << "delay " << p.delay_s << " loss " << p.loss;
     }
+    // Bursts too: with the beacons' growth in the leader's trigger, 50 % in bursts broke case 1 at
+    // every delay (the leader yielded to a follower in its slot, docs/link.md).
+    if (p.delay_s <= 0.5 && p.burst) {
+      EXPECT_TRUE(p.converged) << "delay " << p.delay_s << " loss " << p.loss << " in bursts";
+    }
   }
   ASSERT_NE(ideal, nullptr);
   ASSERT_NE(typical, nullptr);
