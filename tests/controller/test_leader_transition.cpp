@@ -40,32 +40,38 @@ ReferenceAccel reference_accel(const OursLeader& leader, int axis, double h_s) {
   return e;
 }
 
-TEST(LeaderTransition, ClosesAGapAcrossThePathAtTheClosingAcceleration) {
+/// The reference's accelerations after the first step of a leader at rest at chi0.
+struct FirstReference {
+  ReferenceAccel along;   ///< x, the path's direction
+  ReferenceAccel across;  ///< y
+};
+
+FirstReference first_reference_from(const State& chi0) {
   const FormationControlSettings s = ours_on_a_line();
   OursLeader leader(s);
-  const State chi0 = test::at_rest(0.0, 4.5);  // 4.5 m to the side of the path's start
   leader.reset(chi0);
   (void)leader.step(0.0, chi0, Input::Zero(), Disturbance::Zero());
-  const ReferenceAccel across = reference_accel(leader, kY, s.period_s);
-  // D = 4.5 - a t^2 / 2 in the first phase (0.8 m/s is reached after 4 s, beyond the horizon).
-  EXPECT_NEAR(across.first, -kClosingAccelMps2, 1e-6);
-  EXPECT_LE(across.largest, kClosingAccelMps2 + 1e-6);
+  return {reference_accel(leader, kX, s.period_s), reference_accel(leader, kY, s.period_s)};
+}
+
+TEST(LeaderTransition, ClosesAGapAcrossThePathAtTheClosingAcceleration) {
+  // 4.5 m to the side of the path's start: D = 4.5 - a t^2 / 2 in the first phase (0.8 m/s is
+  // reached after 4 s, beyond the horizon).
+  const FirstReference r = first_reference_from(test::at_rest(0.0, 4.5));
+  EXPECT_NEAR(r.across.first, -kClosingAccelMps2, 1e-6);
+  EXPECT_LE(r.across.largest, kClosingAccelMps2 + 1e-6);
   // On a line, closing across leaves the along-track motion the path's.
-  EXPECT_LE(reference_accel(leader, kX, s.period_s).largest, 1e-6);
+  EXPECT_LE(r.along.largest, 1e-6);
 }
 
 TEST(LeaderTransition, ClosesAGapAlongThePathAtTheClosingAcceleration) {
-  const FormationControlSettings s = ours_on_a_line();
-  OursLeader leader(s);
-  const State chi0 = test::at_rest(3.0, 0.0);  // 3 m ahead of the path's start, on it
-  leader.reset(chi0);
-  (void)leader.step(0.0, chi0, Input::Zero(), Disturbance::Zero());
-  const ReferenceAccel along = reference_accel(leader, kX, s.period_s);
-  // The time shift slows the reference from the path's 0.8 m/s towards 40 % of it at the closing
-  // acceleration (0.48 m/s to shed: 2.4 s at 0.2 m/s^2, beyond the horizon).
-  EXPECT_NEAR(along.first, -kClosingAccelMps2, 1e-6);
-  EXPECT_LE(along.largest, kClosingAccelMps2 + 1e-6);
-  EXPECT_LE(reference_accel(leader, kY, s.period_s).largest, 1e-6);
+  // 3 m ahead of the path's start, on it: the time shift slows the reference from the path's
+  // 0.8 m/s towards 40 % of it at the closing acceleration (0.48 m/s to shed: 2.4 s at 0.2 m/s^2,
+  // beyond the horizon).
+  const FirstReference r = first_reference_from(test::at_rest(3.0, 0.0));
+  EXPECT_NEAR(r.along.first, -kClosingAccelMps2, 1e-6);
+  EXPECT_LE(r.along.largest, kClosingAccelMps2 + 1e-6);
+  EXPECT_LE(r.across.largest, 1e-6);
 }
 
 }  // namespace
